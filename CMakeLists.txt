@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.20)
+project(impulse VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with optimization unless the user asks otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(IMPULSE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(IMPULSE_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(IMPULSE_NATIVE "Optimize for the build machine (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(IMPULSE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+include(cmake/Dependencies.cmake)
+
+# Where tests and benchmarks find the shared source meshes (../shared/assets).
+set(IMPULSE_SHARED_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets" CACHE PATH
+    "Directory holding the shared source meshes")
+set(IMPULSE_ASSETS "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "The project's own assets")
+
+add_subdirectory(sim)
+add_subdirectory(scenes)
+# add_subdirectory(app)  (the impulse program arrives with the scene issue)
+
+if(IMPULSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IMPULSE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,29 @@
+# Every dependency comes from Debian 12 packages (tools/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# CHOLMOD (SuiteSparse 5.x in Debian 12 ships no CMake config).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(impulse_cholmod INTERFACE)
+target_include_directories(impulse_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(impulse_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+
+# Gmsh (GPL): MSH reading and primitive generation.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(impulse_gmsh INTERFACE)
+target_include_directories(impulse_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(impulse_gmsh INTERFACE ${GMSH_LIBRARY})
+
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+if(IMPULSE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(IMPULSE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

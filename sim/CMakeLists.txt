@@ -1,0 +1,20 @@
+add_library(impulse_sim
+  cholmod_solver.cpp
+  diagnostics.cpp
+  dihedral_angle.cpp
+  energy.cpp
+  gravity_energy.cpp
+  implicit_euler_stepper.cpp
+  inertia_energy.cpp
+  materials/discrete_shell_bending.cpp
+  materials/neo_hookean.cpp
+  materials/stvk_membrane.cpp
+  model.cpp
+  model_builder.cpp
+  newton_solver.cpp
+  potential.cpp
+  stepper.cpp
+)
+add_library(impulse::sim ALIAS impulse_sim)
+target_include_directories(impulse_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod)

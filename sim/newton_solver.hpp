@@ -1,0 +1,58 @@
+#pragma once
+// Newton's method on a Potential [Nocedal and Wright 2006, ch. 3]: SPD-projected
+// Hessian, CHOLMOD Cholesky, backtracking (Armijo) line search that rejects
+// non-finite values and steps that invert elements not inverted at the start of
+// the line search. Stops when ||dx||_inf / dt < tolerance * L (L the scene size,
+// as in IPC [Li et al. 2020]) or at the iteration cap.
+#include "sim/cholmod_solver.hpp"
+#include "sim/potential.hpp"
+#include "sim/stepper.hpp"
+
+namespace impulse {
+
+/// How element Hessians enter the Newton matrix.
+enum class HessianProjection {
+  Always,    ///< every element Hessian projected to SPD (robust; linear rate near
+             ///< solutions where the exact Hessian has negative element modes)
+  Never,     ///< exact Hessian (quadratic rate; fails where it is indefinite)
+  Adaptive,  ///< projected until the Newton step has shrunk below adaptive_switch
+             ///< times the first step of the solve, then exact while CHOLMOD
+             ///< accepts the exact matrix as positive definite
+};
+
+struct NewtonOptions {
+  double tolerance = 1e-5;   ///< on ||dx||_inf / (dt L), 1/s
+  int max_iterations = 50;
+  HessianProjection projection = HessianProjection::Adaptive;
+  double adaptive_switch = 1e-2;
+  double armijo = 1e-4;      ///< sufficient-decrease constant
+  int max_line_search = 40;  ///< halvings before giving up
+};
+
+class NewtonSolver {
+ public:
+  explicit NewtonSolver(NewtonOptions options = {}) : options_(options) {}
+  const NewtonOptions& options() const { return options_; }
+
+  /// Minimizes `potential` starting from *x (pinned vertices stay). dt and the
+  /// scene size L scale the stopping test. Fills stats (iterations, residual,
+  /// converged, times). Re-analyzes the pattern when `pattern_changed`.
+  void minimize(Potential* potential, double dt, double scene_size, bool pattern_changed,
+                Positions* x, StepStats* stats);
+
+ private:
+  /// Assembles and factorizes the Newton matrix at x; projects element
+  /// Hessians as the mode and *use_exact say, and falls back to projection
+  /// when the exact matrix is not positive definite.
+  void assemble_and_factorize(Potential* potential, const Positions& x, bool* use_exact,
+                              StepStats* stats);
+
+  NewtonOptions options_;
+  CholmodSolver cholmod_;
+  Eigen::VectorXd gradient_, direction_, rhs_;
+  std::vector<double> hessian_;
+  Positions trial_;
+  std::vector<std::vector<char>> inverted_before_;
+};
+
+}  // namespace impulse

@@ -1,0 +1,48 @@
+#include "sim/stepper.hpp"
+
+#include <chrono>
+
+namespace impulse {
+namespace {
+
+int first_non_finite_row(const Positions& p) {
+  for (int i = 0; i < p.rows(); ++i)
+    if (!p.row(i).allFinite()) return i;
+  return -1;
+}
+
+}  // namespace
+
+void Stepper::step(const Model& model, const State& state, State* next) {
+  const int n = model.vertex_count();
+  if (next == nullptr || next == &state)
+    throw std::invalid_argument(name() + ": step() needs a distinct output state");
+  if (state.x.rows() != n || state.v.rows() != n)
+    throw std::invalid_argument(name() + ": state has " + std::to_string(state.x.rows()) +
+                                " positions and " + std::to_string(state.v.rows()) +
+                                " velocities; the model has " + std::to_string(n) + " vertices");
+  if (!(model.dt() > 0.0)) throw std::invalid_argument(name() + ": dt must be positive");
+  if (first_non_finite_row(state.x) >= 0 || first_non_finite_row(state.v) >= 0 ||
+      !std::isfinite(state.t))
+    throw std::invalid_argument(name() + ": input state at t = " + std::to_string(state.t) +
+                                " is not finite");
+
+  const auto start = std::chrono::steady_clock::now();
+  stats_.iterations = 0;
+  stats_.residual = 0.0;
+  stats_.converged = true;
+  stats_.assembly_ms = stats_.factorization_ms = stats_.solve_ms = 0.0;
+  stats_.line_search_ms = stats_.analysis_ms = 0.0;
+  stats_.residual_history.clear();
+  do_step(model, state, next, &stats_);
+  stats_.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  const int bad_x = first_non_finite_row(next->x), bad_v = first_non_finite_row(next->v);
+  if (bad_x >= 0 || bad_v >= 0)
+    throw SimulationError(name() + ": non-finite " + (bad_x >= 0 ? "position" : "velocity") +
+                          " at vertex " + std::to_string(bad_x >= 0 ? bad_x : bad_v) +
+                          " after the step from t = " + std::to_string(state.t));
+}
+
+}  // namespace impulse

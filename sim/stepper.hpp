@@ -1,0 +1,54 @@
+#pragma once
+// The Stepper interface shared by the reference implicit-Euler stepper and the
+// neural steppers. Drake habit: the public, non-virtual step() checks its
+// preconditions and throws with a message; derived classes override do_step().
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/model.hpp"
+#include "sim/state.hpp"
+
+namespace impulse {
+
+/// What one step cost and how it ended.
+struct StepStats {
+  int iterations = 0;       ///< Newton iterations (IE) or message-passing layers (GNN)
+  double residual = 0.0;    ///< final ||dx||_inf / dt (m/s) for Newton; 0 otherwise
+  bool converged = true;    ///< false when Newton hit its cap or the line search failed
+  double total_ms = 0.0;
+  double assembly_ms = 0.0;       ///< gradient + Hessian assembly (incl. SPD projection)
+  double factorization_ms = 0.0;  ///< CHOLMOD numeric factorization
+  double solve_ms = 0.0;          ///< triangular solves
+  double line_search_ms = 0.0;
+  double analysis_ms = 0.0;       ///< CHOLMOD symbolic analysis (when the pattern changed)
+  /// ||dx||_inf / dt of every Newton iteration (for convergence-rate checks).
+  /// Capacity reserved up front.
+  std::vector<double> residual_history;
+};
+
+/// A step that could not be completed (non-finite state, solver failure).
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  virtual std::string name() const = 0;
+
+  /// Advances `state` by model.dt() into `next` (which may not alias `state`).
+  /// Throws std::invalid_argument for bad input and SimulationError when the
+  /// result is not finite.
+  void step(const Model& model, const State& state, State* next);
+  const StepStats& last_stats() const { return stats_; }
+
+ protected:
+  virtual void do_step(const Model& model, const State& state, State* next, StepStats* stats) = 0;
+
+ private:
+  StepStats stats_;
+};
+
+}  // namespace impulse

@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+add_library(impulse_test_support
+  support/energy_cases.cpp
+  support/test_meshes.cpp
+)
+target_include_directories(impulse_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(impulse_test_support PUBLIC impulse::sim impulse::scenes GTest::gtest)
+
+# One executable per source folder; tests mirror the source tree.
+add_executable(test_sim
+  sim/test_energy_derivatives.cpp
+  sim/test_energy_invariants.cpp
+  sim/test_hard_starts.cpp
+  sim/test_implicit_euler.cpp
+  sim/test_model_builder.cpp
+  sim/test_pins.cpp
+)
+target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
+gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -1,0 +1,131 @@
+// The reference implicit-Euler stepper against closed forms and the properties
+// implicit Euler must have.
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "sim/diagnostics.hpp"
+#include "sim/implicit_euler_stepper.hpp"
+#include "tests/support/test_meshes.hpp"
+
+namespace impulse::testing {
+namespace {
+
+State twisted(const Model& model, double angle_per_m, const Vec3& center) {
+  State s = model.rest_state();
+  for (int i = 0; i < s.x.rows(); ++i) {
+    const Vec3 p = s.x.row(i).transpose() - center;
+    const double a = angle_per_m * p.y();
+    s.x.row(i) << center.x() + std::cos(a) * p.x() - std::sin(a) * p.z(), center.y() + p.y(),
+        center.z() + std::sin(a) * p.x() + std::cos(a) * p.z();
+  }
+  return s;
+}
+
+void spin(State* s, const Model& model, const Vec3& v, const Vec3& w) {
+  const Vec3 c = center_of_mass(model.masses(), s->x, 0, model.vertex_count());
+  for (int i = 0; i < s->x.rows(); ++i)
+    s->v.row(i) = (v + w.cross(s->x.row(i).transpose() - c)).transpose();
+}
+
+TEST(ImplicitEuler, FreeFallMatchesClosedForm) {
+  const Vec3 g(0.0, -9.81, 0.0);
+  const double dt = 0.01;
+  const Model model = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, dt, g);
+  ImplicitEulerStepper ie;
+  State s = model.rest_state(), next;
+  const int steps = 50;
+  for (int n = 0; n < steps; ++n) {
+    ie.step(model, s, &next);
+    std::swap(s, next);
+  }
+  // Implicit Euler: v_n = n dt g, x_n = x_0 + dt^2 g n (n + 1) / 2.
+  const Vec3 expected_shift = dt * dt * g * steps * (steps + 1) / 2.0;
+  for (int i = 0; i < s.x.rows(); ++i) {
+    const Vec3 shift = (s.x.row(i) - model.rest_positions().row(i)).transpose();
+    EXPECT_NEAR((shift - expected_shift).norm(), 0.0, 1e-10 * expected_shift.norm());
+    EXPECT_NEAR((s.v.row(i).transpose() - steps * dt * g).norm(), 0.0, 1e-9);
+  }
+  EXPECT_GT(expected_shift.norm(), 0.1);
+}
+
+TEST(ImplicitEuler, NewtonConvergesQuadraticallyOnStiffBar) {
+  const TetMesh bar = box_tet_mesh(2, 8, 2, Vec3(0.05, 0.5, 0.05));
+  ModelBuilder b;
+  b.add_solid("bar", bar.vertices, bar.tets, {1e8, 0.3, 1000.0});
+  b.set_time_step(1.0 / 30.0);
+  const Model model = b.build();
+  NewtonOptions opt;
+  opt.tolerance = 1e-10;
+  opt.max_iterations = 30;
+  // Near rest, stable Neo-Hookean's element Hessians have slightly negative
+  // rotation modes; clamping them on every iteration (HessianProjection::Always)
+  // converges only linearly. The default, Adaptive, switches to the exact
+  // Hessian near the solution, where it is positive definite.
+  ASSERT_EQ(opt.projection, HessianProjection::Adaptive);
+  ImplicitEulerStepper ie(opt);
+  State s = twisted(model, 0.8, Vec3(0.025, 0.25, 0.025)), next;
+  ie.step(model, s, &next);
+  const auto& r = ie.last_stats().residual_history;
+  ASSERT_GE(r.size(), 4u);
+  // Quadratic convergence: with e_k = r_k / r_0, once e_k is small,
+  // e_{k+1} <= C e_k^2 (C = 10 here), i.e. the number of correct digits doubles.
+  std::ostringstream os;
+  for (double rk : r) os << rk / r[0] << " ";
+  const std::string history = os.str();
+  RecordProperty("relative_step_history", history);
+  std::cout << "  Newton ||dx||_inf/dt relative to the first step: " << history << "\n";
+  bool quadratic = false;
+  for (size_t k = 0; k + 1 < r.size(); ++k) {
+    const double ek = r[k] / r[0], next = r[k + 1] / r[0];
+    if (ek < 1e-3 && next < 10.0 * ek * ek && next < 1e-3 * ek) quadratic = true;
+  }
+  EXPECT_TRUE(quadratic) << history;
+  EXPECT_TRUE(ie.last_stats().converged);
+}
+
+TEST(ImplicitEuler, SpinningCubeKeepsLinearMomentum) {
+  const Model model = cube_model(3, 0.3, {5e4, 0.4, 1000.0}, 1.0 / 60.0, Vec3::Zero());
+  ImplicitEulerStepper ie;
+  State s = model.rest_state(), next;
+  spin(&s, model, Vec3(0.5, 0.2, -0.1), Vec3(1.0, 4.0, 2.0));
+  const Diagnostics d0 = compute_diagnostics(model, s);
+  double worst = 0.0;
+  for (int n = 0; n < 200; ++n) {
+    ie.step(model, s, &next);
+    std::swap(s, next);
+    const Diagnostics d = compute_diagnostics(model, s);
+    worst = std::max(worst, (d.linear_momentum - d0.linear_momentum).norm() /
+                                d0.linear_momentum.norm());
+  }
+  std::cout << "  max relative linear momentum drift over 200 steps: " << worst << "\n";
+  EXPECT_LT(worst, 1e-10);
+  // The cube really deformed and rotated (the test is not trivial).
+  EXPECT_GT(compute_diagnostics(model, s).elastic, 0.0);
+}
+
+TEST(ImplicitEuler, ReleasedTwistedCubeLosesEnergy) {
+  const Model model = cube_model(3, 0.3, {5e4, 0.4, 1000.0}, 1.0 / 60.0, Vec3::Zero());
+  ImplicitEulerStepper ie;
+  State s = twisted(model, 3.0, Vec3(0.15, 0.15, 0.15)), next;
+  const double e0 = compute_diagnostics(model, s).total_energy();
+  ASSERT_GT(e0, 0.0);
+  double previous = e0, max_increase = 0.0;
+  for (int n = 0; n < 120; ++n) {
+    ie.step(model, s, &next);
+    std::swap(s, next);
+    const double e = compute_diagnostics(model, s).total_energy();
+    max_increase = std::max(max_increase, (e - previous) / e0);
+    previous = e;
+  }
+  std::cout << "  energy after 120 steps: " << previous / e0
+            << " of initial; largest one-step increase " << max_increase << " of initial\n";
+  // Implicit Euler dissipates: the total energy falls, and no step may add more
+  // than 1e-3 of the initial energy (the incremental potential only bounds the
+  // energy for convex elasticity; Neo-Hookean is not convex).
+  EXPECT_LT(previous, 0.8 * e0);
+  EXPECT_LT(max_increase, 1e-3);
+}
+
+}  // namespace
+}  // namespace impulse::testing

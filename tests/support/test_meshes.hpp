@@ -1,0 +1,22 @@
+#pragma once
+// Small structured meshes for unit tests (scenes use Gmsh-generated ones).
+#include "scenes/tet_mesh_io.hpp"
+#include "sim/model_builder.hpp"
+
+namespace impulse::testing {
+
+/// Box [0,size]^3 split into n^3 cubes of 6 positively oriented tets each.
+TetMesh box_tet_mesh(int nx, int ny, int nz, const Vec3& size);
+/// Sheet in the x-z plane (y = 0) of size sx by sz with nx by nz quads, each
+/// split in two triangles with alternating diagonals.
+TriMesh grid_sheet(int nx, int nz, double sx, double sz);
+
+/// Deterministic random generator used by the tests.
+Eigen::VectorXd random_vector(int n, unsigned seed, double scale = 1.0);
+/// Random rotation matrix.
+Mat3 random_rotation(unsigned seed);
+
+/// A single-body model of a soft cube (side 'side' m, n cells per side).
+Model cube_model(int n, double side, const SolidMaterial& mat, double dt, const Vec3& gravity);
+
+}  // namespace impulse::testing
