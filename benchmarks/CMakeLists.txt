@@ -1,1 +1,4 @@
-
+add_executable(ie_armadillo ie_armadillo.cpp)
+target_link_libraries(ie_armadillo PRIVATE impulse::sim impulse::scenes)
+target_compile_definitions(ie_armadillo PRIVATE
+  IMPULSE_SHARED_ASSETS_DIR="${IMPULSE_SHARED_ASSETS}")

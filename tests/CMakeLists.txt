@@ -18,3 +18,9 @@ add_executable(test_sim
 )
 target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(test_scenes
+  scenes/test_stepper_factory.cpp
+)
+target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main)
+gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

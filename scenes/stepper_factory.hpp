@@ -1,0 +1,30 @@
+#pragma once
+// Maps stepper names to steppers (DESIGN.md: `ie`, `momentum-gnn`, `mgn`,
+// `mgn-vp`, `ie-constrained`). Options come as a JSON object (the scene file's
+// `steppers.<name>` section or the command line); unknown names and unknown or
+// mistyped options are errors that list what is valid.
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/stepper.hpp"
+
+namespace impulse {
+
+class StepperConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Names of the steppers this build provides.
+std::vector<std::string> stepper_names();
+
+/// Creates a stepper. `json_path` prefixes error messages (e.g. "steppers.ie").
+std::unique_ptr<Stepper> make_stepper(const std::string& name,
+                                      const nlohmann::json& options = nlohmann::json::object(),
+                                      const std::string& json_path = "");
+
+}  // namespace impulse

@@ -1,0 +1,46 @@
+#include <gtest/gtest.h>
+
+#include "scenes/stepper_factory.hpp"
+#include "sim/implicit_euler_stepper.hpp"
+
+namespace impulse {
+namespace {
+
+TEST(StepperFactory, MakesTheImplicitEulerStepperWithOptions) {
+  auto s = make_stepper("ie", {{"tolerance", 1e-7}, {"max_iterations", 7}, {"projection", "always"}});
+  ASSERT_EQ(s->name(), "ie");
+  const auto& ie = dynamic_cast<const ImplicitEulerStepper&>(*s);
+  EXPECT_EQ(ie.options().tolerance, 1e-7);
+  EXPECT_EQ(ie.options().max_iterations, 7);
+  EXPECT_EQ(ie.options().projection, HessianProjection::Always);
+}
+
+TEST(StepperFactory, UnknownNameListsTheValidOnes) {
+  try {
+    make_stepper("rk4");
+    FAIL();
+  } catch (const StepperConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown stepper 'rk4' (valid: ie"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(StepperFactory, BadOptionsNameTheirPath) {
+  const std::pair<nlohmann::json, std::string> cases[] = {
+      {{{"tolerance", -1}}, "steppers.ie.tolerance: expected a positive number"},
+      {{{"max_iterations", 2.5}}, "steppers.ie.max_iterations: expected a positive integer"},
+      {{{"projection", "sometimes"}}, "steppers.ie.projection: expected"},
+      {{{"tolerence", 1e-3}}, "steppers.ie.tolerence: unknown option"},
+  };
+  for (const auto& [options, fragment] : cases) {
+    try {
+      make_stepper("ie", options, "steppers.ie");
+      FAIL() << fragment;
+    } catch (const StepperConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace impulse
