@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(impulse VERSION 0.1.0 LANGUAGES CXX)
+project(impulse VERSION 0.1.0 LANGUAGES C CXX)
 
 # Release with optimization unless the user asks otherwise.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -34,7 +34,7 @@ set(IMPULSE_ASSETS "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "The project's own as
 
 add_subdirectory(sim)
 add_subdirectory(scenes)
-# add_subdirectory(app)  (the impulse program arrives with the scene issue)
+add_subdirectory(app)
 
 if(IMPULSE_BUILD_TESTS)
   enable_testing()

@@ -19,6 +19,8 @@ target_include_directories(impulse_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(impulse_gmsh INTERFACE ${GMSH_LIBRARY})
 
 find_package(nlohmann_json 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG REQUIRED)
 
 if(IMPULSE_BUILD_TESTS)

@@ -1,8 +1,18 @@
 add_library(impulse_scenes
+  frame_export.cpp
   gmsh_session.cpp
+  hdf5_util.cpp
+  json_reader.cpp
+  mesh_generation.cpp
+  recorder.cpp
+  scene_builder.cpp
+  scene_parser.cpp
   stepper_factory.cpp
+  surface_mesh_io.cpp
   tet_mesh_io.cpp
+  trajectory_file.cpp
+  xdmf_writer.cpp
 )
 add_library(impulse::scenes ALIAS impulse_scenes)
 target_include_directories(impulse_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_scenes PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE impulse_gmsh)
+target_link_libraries(impulse_scenes PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)

@@ -11,6 +11,7 @@ add_library(impulse_sim
   materials/stvk_membrane.cpp
   model.cpp
   model_builder.cpp
+  momentum_drift.cpp
   newton_solver.cpp
   potential.cpp
   stepper.cpp

@@ -105,8 +105,10 @@ int ModelBuilder::add_shell(const std::string& name, const Positions& vertices,
 }
 
 void ModelBuilder::add_pins(int body, const std::vector<int>& local_vertices,
-                            const PinMotion& motion) {
-  pins_.push_back({body, local_vertices, motion});
+                            const PinMotion& motion, const Positions* anchors) {
+  PinInput in{body, local_vertices, motion, std::nullopt};
+  if (anchors) in.anchors = *anchors;
+  pins_.push_back(std::move(in));
 }
 
 void ModelBuilder::set_gravity(const Vec3& g) { gravity_ = g; }
@@ -195,6 +197,9 @@ Model ModelBuilder::build() const {
       fail(label + " has a non-finite motion");
     if (std::isnan(in.motion.release_time) || in.motion.release_time < 0.0)
       fail(label + " release_time must be non-negative");
+    if (in.anchors && (in.anchors->rows() != static_cast<int>(in.vertices.size()) ||
+                       !in.anchors->allFinite()))
+      fail(label + " anchors must be finite, one row per pinned vertex");
     PinGroup g;
     g.body = in.body;
     g.motion = in.motion;
@@ -205,7 +210,10 @@ Model ModelBuilder::build() const {
         fail(label + " vertex " + std::to_string(v) + " is outside " + body_label(body) +
              " [0, " + std::to_string(body.vertex_count) + ")");
       g.vertices.push_back(body.first_vertex + v);
-      g.anchors.row(k) = m.rest_.row(body.first_vertex + v);
+      if (in.anchors)
+        g.anchors.row(k) = in.anchors->row(k);
+      else
+        g.anchors.row(k) = m.rest_.row(body.first_vertex + v);
     }
     m.pins_.push_back(std::move(g));
   }

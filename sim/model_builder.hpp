@@ -2,6 +2,7 @@
 // Builds a Model from arrays, validating everything: the C++ API that tests use
 // and that the scene loader builds on. Every problem is reported as a
 // ModelError whose message names the body, element, vertex or parameter.
+#include <optional>
 #include <stdexcept>
 
 #include "sim/model.hpp"
@@ -23,8 +24,11 @@ class ModelBuilder {
   /// material.bending_scale == 0). triangles: #F by 3 local indices.
   int add_shell(const std::string& name, const Positions& vertices, const TriList& triangles,
                 const ShellMaterial& material);
-  /// Pins vertices of a body (local indices), optionally moving them.
-  void add_pins(int body, const std::vector<int>& local_vertices, const PinMotion& motion = {});
+  /// Pins vertices of a body (local indices), optionally moving them. The pins
+  /// hold the vertices at `anchors` (their positions at t = 0, one row per
+  /// vertex; default: the rest positions).
+  void add_pins(int body, const std::vector<int>& local_vertices, const PinMotion& motion = {},
+                const Positions* anchors = nullptr);
   void set_gravity(const Vec3& g);
   void set_time_step(double dt);
 
@@ -42,6 +46,7 @@ class ModelBuilder {
     int body;
     std::vector<int> vertices;
     PinMotion motion;
+    std::optional<Positions> anchors;
   };
   std::vector<BodyInput> bodies_;
   std::vector<PinInput> pins_;

@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_library(impulse_test_support
   support/energy_cases.cpp
+  support/temp_files.cpp
   support/test_meshes.cpp
 )
 target_include_directories(impulse_test_support PUBLIC ${PROJECT_SOURCE_DIR})
@@ -20,7 +21,11 @@ target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(test_scenes
+  scenes/test_meshes.cpp
+  scenes/test_scene_validation.cpp
   scenes/test_stepper_factory.cpp
+  scenes/test_trajectory_file.cpp
 )
-target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main)
+target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main hdf5::hdf5)
+target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -1,0 +1,9 @@
+add_executable(impulse
+  info_command.cpp
+  main.cpp
+  progress.cpp
+  run_command.cpp
+  validate_command.cpp
+)
+target_include_directories(impulse PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(impulse PRIVATE impulse::scenes impulse::sim CLI11::CLI11)

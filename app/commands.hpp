@@ -1,0 +1,35 @@
+#pragma once
+// The `impulse` subcommands. Each returns the process exit code.
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace impulse::app {
+
+/// Exit codes (docs/cli.md).
+enum ExitCode : int {
+  kOk = 0,
+  kFailure = 1,        ///< an unexpected internal error
+  kInvalidInput = 2,   ///< bad scene, mesh, option or file
+  kSimulationFailed = 3,
+  kInterrupted = 130,  ///< SIGINT (SIGTERM: 143)
+};
+
+struct RunArgs {
+  std::string scene, stepper, weights, out;
+  std::optional<int> steps;
+  std::optional<double> duration, dt;
+  bool quiet = false, force = false;
+};
+
+void add_run_command(CLI::App& app, RunArgs* args);
+int run_command(const RunArgs& args);
+
+void add_validate_command(CLI::App& app, std::string* scene);
+int validate_command(const std::string& scene);
+
+void add_info_command(CLI::App& app, std::string* file);
+int info_command(const std::string& file);
+
+}  // namespace impulse::app

@@ -1,0 +1,45 @@
+// `impulse info FILE`: summarize a trajectory file.
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "scenes/trajectory_file.hpp"
+
+namespace impulse::app {
+
+void add_info_command(CLI::App& app, std::string* file) {
+  CLI::App* i = app.add_subcommand("info", "Summarize a trajectory file");
+  i->add_option("file", *file, "trajectory.h5")->required();
+}
+
+int info_command(const std::string& file) {
+  Trajectory t;
+  try {
+    t = read_trajectory(file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impulse info: %s\n", e.what());
+    return kInvalidInput;
+  }
+  std::printf("%s: impulse trajectory (format version %s)\n", file.c_str(),
+              t.attributes["format_version"].c_str());
+  std::printf("scene      %s\n", t.attributes["scene_file"].c_str());
+  std::printf("stepper    %s %s\n", t.attributes["stepper"].c_str(),
+              t.attributes["stepper_options"].c_str());
+  std::printf("dt         %s s\n", t.attributes["dt"].c_str());
+  std::printf("vertices   %ld, tets %ld, triangles %ld\n", long(t.rest_positions.rows()),
+              long(t.tets.rows()), long(t.triangles.rows()));
+  for (const auto& b : nlohmann::json::parse(t.bodies_json))
+    std::printf("  body '%s': %s, %d vertices\n", b["name"].get<std::string>().c_str(),
+                b["kind"].get<std::string>().c_str(), b["vertex_count"].get<int>());
+  std::printf("frames     %zu", t.times.size());
+  if (!t.times.empty()) std::printf(" (t = %g .. %g s)", t.times.front(), t.times.back());
+  std::printf("\nsteps      %zu diagnostics rows\n",
+              t.diagnostics.empty() ? size_t(0) : t.diagnostics.begin()->second.size());
+  bool finite = true;
+  for (const auto& x : t.positions) finite = finite && x.allFinite();
+  std::printf("finite     %s\n", finite ? "yes" : "NO");
+  return kOk;
+}
+
+}  // namespace impulse::app

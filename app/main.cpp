@@ -1,0 +1,35 @@
+// impulse: run scenes with the reference or neural steppers, validate scenes,
+// inspect trajectory files. docs/cli.md documents every command.
+#include <cstdio>
+#include <string>
+
+#include "app/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace impulse::app;
+  CLI::App app{"impulse: deformable-body simulation with implicit-Euler and neural steppers"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("impulse 0.1.0"));
+
+  RunArgs run;
+  add_run_command(app, &run);
+  std::string validate_scene, info_file;
+  add_validate_command(app, &validate_scene);
+  add_info_command(app, &info_file);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kInvalidInput;
+  }
+  try {
+    if (app.got_subcommand("run")) return run_command(run);
+    if (app.got_subcommand("validate")) return validate_command(validate_scene);
+    if (app.got_subcommand("info")) return info_command(info_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impulse: internal error: %s\n", e.what());
+    return kFailure;
+  }
+  return kInvalidInput;
+}

@@ -1,0 +1,177 @@
+// `impulse run SCENE`: simulate a scene with one stepper and record the run.
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <numeric>
+
+#include "app/commands.hpp"
+#include "app/progress.hpp"
+#include "scenes/json_reader.hpp"
+#include "scenes/recorder.hpp"
+#include "scenes/scene_builder.hpp"
+#include "scenes/stepper_factory.hpp"
+#include "sim/momentum_drift.hpp"
+
+namespace impulse::app {
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+int invalid(const std::string& message) {
+  std::fprintf(stderr, "impulse run: %s\n", message.c_str());
+  return kInvalidInput;
+}
+
+void print_summary(long steps, const std::vector<double>& ms, const std::vector<int>& iterations,
+                   int unconverged, const MomentumDrift& drift, const Recorder& rec) {
+  const double total_iterations = std::accumulate(iterations.begin(), iterations.end(), 0.0);
+  std::printf("steps               %ld\n", steps);
+  std::printf("median ms/step      %.3f\n", median(ms));
+  std::printf("iterations/step     %.2f (mean)%s\n", steps ? total_iterations / steps : 0.0,
+              unconverged ? (", " + std::to_string(unconverged) + " steps did not converge").c_str()
+                          : "");
+  if (drift.applicable) {
+    std::printf("linear momentum drift   %.3e kg m/s (%.3e of M R/dt)\n", drift.max_linear_abs,
+                drift.max_linear_rel());
+    std::printf("angular momentum drift  %.3e kg m^2/s (%.3e of M R^2/dt)\n", drift.max_angular_abs,
+                drift.max_angular_rel());
+  } else {
+    std::printf("momentum drift      n/a (pins or contact exchange momentum with the bodies)\n");
+  }
+  std::printf("frames written      %ld to %s\n", rec.frames(), rec.directory().c_str());
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, RunArgs* a) {
+  CLI::App* run = app.add_subcommand("run", "Simulate a scene and write trajectory.h5, "
+                                            "trajectory.xdmf and diagnostics.csv");
+  run->add_option("scene", a->scene, "Scene file (JSON)")->required();
+  run->add_option("--stepper", a->stepper, "Stepper (default: the scene's steppers.default)");
+  run->add_option("--weights", a->weights, "Weights file for a neural stepper");
+  auto* steps = run->add_option("--steps", a->steps, "Number of steps (overrides the scene)");
+  run->add_option("--duration", a->duration, "Simulated time in s (overrides the scene)")->excludes(steps);
+  run->add_option("--dt", a->dt, "Time step in s (overrides the scene)");
+  run->add_option("--out", a->out, "Output directory (default: the scene's output.directory, "
+                                   "else out/<scene name>)");
+  run->add_flag("--quiet", a->quiet, "No progress bar");
+  run->add_flag("--force", a->force, "Overwrite an existing trajectory in the output directory");
+}
+
+int run_command(const RunArgs& a) {
+  SceneSpec spec;
+  try {
+    spec = parse_scene_file(a.scene);
+  } catch (const SceneError& e) {
+    return invalid(e.what());
+  }
+  if (a.dt) {
+    if (!(*a.dt > 0)) return invalid("--dt must be positive");
+    const double duration = spec.steps * spec.dt;
+    spec.dt = *a.dt;
+    spec.steps = std::max(1, int(std::lround(duration / spec.dt)));
+  }
+  if (a.steps) {
+    if (*a.steps < 1) return invalid("--steps must be at least 1");
+    spec.steps = *a.steps;
+  }
+  if (a.duration) {
+    if (!(*a.duration > 0)) return invalid("--duration must be positive");
+    spec.steps = std::max(1, int(std::lround(*a.duration / spec.dt)));
+  }
+  const std::string stepper_name = a.stepper.empty() ? spec.default_stepper : a.stepper;
+  nlohmann::json options = spec.stepper_options.value(stepper_name, nlohmann::json::object());
+  if (!a.weights.empty()) {
+    if (stepper_name == "ie") return invalid("--weights: the ie stepper takes no weights");
+    options["weights"] = a.weights;
+  }
+  std::unique_ptr<Stepper> stepper;
+  try {
+    stepper = make_stepper(stepper_name, options, "steppers." + stepper_name);
+  } catch (const std::invalid_argument& e) {
+    return invalid(e.what());
+  }
+
+  const std::filesystem::path dir =
+      !a.out.empty() ? std::filesystem::path(a.out)
+      : !spec.output.directory.empty() ? std::filesystem::path(spec.output.directory)
+                                       : std::filesystem::path("out") / spec.name;
+  std::error_code ec;
+  if (std::filesystem::exists(dir / "trajectory.h5", ec) && !a.force)
+    return invalid((dir / "trajectory.h5").string() +
+                   " exists; pass --force to overwrite it or --out to choose another directory");
+
+  BuiltScene scene;
+  try {
+    scene = build_scene(spec);
+  } catch (const SceneError& e) {
+    return invalid(e.what());
+  } catch (const std::invalid_argument& e) {
+    return invalid(spec.file.string() + ": " + e.what());
+  }
+
+  std::unique_ptr<Recorder> rec;
+  try {
+    rec = std::make_unique<Recorder>(dir, scene, stepper_name, options);
+  } catch (const std::exception& e) {
+    return invalid(std::string("cannot write the output: ") + e.what());
+  }
+  g_signal = 0;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  const Model& model = scene.model;
+  State state = scene.initial, next;
+  const bool exchanges = !model.pin_groups().empty() || !spec.colliders.empty();
+  MomentumDriftTracker drift(model, state, exchanges);
+  rec->record(0, state, StepStats{});
+  if (!a.quiet)
+    std::fprintf(stderr, "%s: %d vertices, %d steps of %g s with %s -> %s\n", spec.name.c_str(),
+                 model.vertex_count(), spec.steps, spec.dt, stepper_name.c_str(), dir.c_str());
+  Progress progress(spec.steps, a.quiet);
+  std::vector<double> ms;
+  std::vector<int> iterations;
+  int unconverged = 0;
+  for (long n = 1; n <= spec.steps; ++n) {
+    try {
+      stepper->step(model, state, &next);
+    } catch (const std::exception& e) {
+      progress.finish();
+      rec->finish();
+      std::fprintf(stderr, "impulse run: simulation failed at step %ld (t = %g s): %s\n", n,
+                   state.t, e.what());
+      std::fprintf(stderr, "impulse run: %ld frames before the failure are in %s\n", rec->frames(),
+                   dir.c_str());
+      return kSimulationFailed;
+    }
+    std::swap(state, next);
+    const StepStats& st = stepper->last_stats();
+    ms.push_back(st.total_ms);
+    iterations.push_back(st.iterations);
+    unconverged += !st.converged;
+    drift.add(state);
+    rec->record(n, state, st);
+    progress.update(n);
+    if (const int sig = g_signal.load()) {
+      progress.finish();
+      rec->finish();
+      std::fprintf(stderr, "impulse run: interrupted by %s after step %ld; %ld frames saved in %s\n",
+                   sig == SIGINT ? "SIGINT" : "SIGTERM", n, rec->frames(), dir.c_str());
+      return sig == SIGINT ? kInterrupted : 128 + SIGTERM;
+    }
+  }
+  progress.finish();
+  rec->finish();
+  print_summary(spec.steps, ms, iterations, unconverged, drift.drift(), *rec);
+  return kOk;
+}
+
+}  // namespace impulse::app

@@ -1,0 +1,18 @@
+#pragma once
+// Per-frame surface export for Blender and other mesh tools: OBJ or ASCII PLY
+// of every body's surface (shell triangles, and the boundary faces of tet meshes).
+#include <filesystem>
+
+#include "sim/model.hpp"
+
+namespace impulse {
+
+/// Boundary triangles of a tet mesh (faces used by exactly one tet), oriented outward.
+TriList tet_boundary_faces(const TetList& tets);
+/// All surface triangles of the model (global vertex indices).
+TriList model_surface(const Model& model);
+
+void write_obj(const std::filesystem::path& path, const Positions& x, const TriList& faces);
+void write_ply(const std::filesystem::path& path, const Positions& x, const TriList& faces);
+
+}  // namespace impulse

@@ -1,0 +1,200 @@
+#include "scenes/hdf5_util.hpp"
+
+#include <stdexcept>
+
+namespace impulse::h5 {
+namespace {
+
+herr_t collect_message(unsigned n, const H5E_error2_t* err, void* data) {
+  auto* out = static_cast<std::string*>(data);
+  if (n == 0 && err->desc) *out = err->desc;
+  return 0;
+}
+
+std::string last_error() {
+  std::string msg;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_message, &msg);
+  return msg.empty() ? "HDF5 error" : msg;
+}
+
+}  // namespace
+
+QuietErrors::QuietErrors() {
+  H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+hid_t check(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error(what + ": " + last_error());
+  return id;
+}
+
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  Handle type(check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
+  H5Tset_size(type, value.empty() ? 1 : value.size());
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle attr(check(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                    "create attribute " + name),
+              H5Aclose);
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(attr, type, padded.data()), "write attribute " + name);
+}
+
+void write_double_attribute(hid_t object, const std::string& name, double value) {
+  Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    "create attribute " + name),
+              H5Aclose);
+  check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+}
+
+void write_int_attribute(hid_t object, const std::string& name, long value) {
+  Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    "create attribute " + name),
+              H5Aclose);
+  check(H5Awrite(attr, H5T_NATIVE_LONG, &value), "write attribute " + name);
+}
+
+bool has_attribute(hid_t object, const std::string& name) {
+  return H5Aexists(object, name.c_str()) > 0;
+}
+
+std::string read_string_attribute(hid_t object, const std::string& name) {
+  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name),
+              H5Aclose);
+  Handle type(check(H5Aget_type(attr), "attribute type"), H5Tclose);
+  if (H5Tget_class(type) != H5T_STRING)
+    throw std::runtime_error("attribute " + name + " is not a string");
+  if (H5Tis_variable_str(type) > 0) {
+    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem, H5T_VARIABLE);
+    char* s = nullptr;
+    check(H5Aread(attr, mem, &s), "read attribute " + name);
+    std::string out = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  const size_t n = H5Tget_size(type);
+  std::string out(n, '\0');
+  check(H5Aread(attr, type, out.data()), "read attribute " + name);
+  const auto end = out.find('\0');
+  if (end != std::string::npos) out.resize(end);
+  return out;
+}
+
+double read_double_attribute(hid_t object, const std::string& name) {
+  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name),
+              H5Aclose);
+  double v = 0;
+  check(H5Aread(attr, H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  return v;
+}
+
+long read_int_attribute(hid_t object, const std::string& name) {
+  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name),
+              H5Aclose);
+  long v = 0;
+  check(H5Aread(attr, H5T_NATIVE_LONG, &v), "read attribute " + name);
+  return v;
+}
+
+std::vector<std::string> attribute_names(hid_t object) {
+  std::vector<std::string> names;
+  H5O_info_t info;
+  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) return names;
+  for (hsize_t i = 0; i < info.num_attrs; ++i) {
+    char buf[256];
+    const ssize_t n = H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, i, buf,
+                                         sizeof(buf), H5P_DEFAULT);
+    if (n > 0) names.emplace_back(buf, std::min<size_t>(n, sizeof(buf) - 1));
+  }
+  return names;
+}
+
+void write_dataset(hid_t parent, const std::string& name, hid_t type,
+                   const std::vector<hsize_t>& dims, const void* data) {
+  Handle space(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                     "dataspace for " + name),
+               H5Sclose);
+  Handle set(check(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
+                              H5P_DEFAULT),
+                   "create dataset " + name),
+             H5Dclose);
+  hsize_t total = 1;
+  for (hsize_t d : dims) total *= d;
+  if (total > 0) {
+    const hid_t mem = H5Tget_class(type) == H5T_FLOAT ? H5T_NATIVE_DOUBLE
+                      : H5Tget_size(type) == 8       ? H5T_NATIVE_LONG
+                                                     : H5T_NATIVE_INT;
+    check(H5Dwrite(set, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  }
+}
+
+std::vector<hsize_t> dataset_dims(hid_t parent, const std::string& name) {
+  Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle space(check(H5Dget_space(set), "dataspace of " + name), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(std::max(rank, 0));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  return dims;
+}
+
+namespace {
+template <typename T>
+void read_all(hid_t parent, const std::string& name, hid_t mem, std::vector<T>* out,
+              std::vector<hsize_t>* dims_out) {
+  Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle space(check(H5Dget_space(set), "dataspace of " + name), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(std::max(rank, 0));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  hsize_t total = 1;
+  for (hsize_t d : dims) total *= d;
+  out->resize(total);
+  if (total > 0) check(H5Dread(set, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()), "read " + name);
+  if (dims_out) *dims_out = dims;
+}
+}  // namespace
+
+void read_doubles(hid_t parent, const std::string& name, std::vector<double>* out,
+                  std::vector<hsize_t>* dims) {
+  read_all(parent, name, H5T_NATIVE_DOUBLE, out, dims);
+}
+
+void read_ints(hid_t parent, const std::string& name, std::vector<long>* out,
+               std::vector<hsize_t>* dims) {
+  read_all(parent, name, H5T_NATIVE_LONG, out, dims);
+}
+
+bool exists(hid_t parent, const std::string& path) {
+  // Check each component so that a missing intermediate group is not an error.
+  size_t pos = 0;
+  while (true) {
+    const size_t next = path.find('/', pos + 1);
+    const std::string prefix = path.substr(0, next);
+    if (!prefix.empty() && prefix != "/" && H5Lexists(parent, prefix.c_str(), H5P_DEFAULT) <= 0)
+      return false;
+    if (next == std::string::npos) return true;
+    pos = next;
+  }
+}
+
+std::vector<std::string> children(hid_t group) {
+  std::vector<std::string> names;
+  H5G_info_t info;
+  if (H5Gget_info(group, &info) < 0) return names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    char buf[512];
+    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, buf,
+                                         sizeof(buf), H5P_DEFAULT);
+    if (n > 0) names.emplace_back(buf, std::min<size_t>(n, sizeof(buf) - 1));
+  }
+  return names;
+}
+
+}  // namespace impulse::h5

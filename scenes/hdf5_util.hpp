@@ -1,0 +1,78 @@
+#pragma once
+// Small RAII and helper layer over the HDF5 C API, shared by the trajectory,
+// dataset and weights files.
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+namespace impulse::h5 {
+
+/// Owns an HDF5 identifier and closes it with the matching H5*close.
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*closer)(hid_t)) : id_(id), closer_(closer) {}
+  ~Handle() { reset(); }
+  Handle(Handle&& o) noexcept : id_(o.id_), closer_(o.closer_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_;
+      closer_ = o.closer_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  operator hid_t() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void reset() {
+    if (id_ >= 0 && closer_) closer_(id_);
+    id_ = -1;
+  }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*closer_)(hid_t) = nullptr;
+};
+
+/// Silences HDF5's automatic error printing for the life of the object.
+class QuietErrors {
+ public:
+  QuietErrors();
+  ~QuietErrors();
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+/// Throws std::runtime_error("<what>: <HDF5 message>") when id < 0.
+hid_t check(hid_t id, const std::string& what);
+
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value);
+void write_double_attribute(hid_t object, const std::string& name, double value);
+void write_int_attribute(hid_t object, const std::string& name, long value);
+bool has_attribute(hid_t object, const std::string& name);
+std::string read_string_attribute(hid_t object, const std::string& name);
+double read_double_attribute(hid_t object, const std::string& name);
+long read_int_attribute(hid_t object, const std::string& name);
+std::vector<std::string> attribute_names(hid_t object);
+
+/// Writes a fixed-size dataset of `dims` (row-major data).
+void write_dataset(hid_t parent, const std::string& name, hid_t type,
+                   const std::vector<hsize_t>& dims, const void* data);
+/// Reads a dataset's dimensions.
+std::vector<hsize_t> dataset_dims(hid_t parent, const std::string& name);
+/// Reads a whole dataset into `out` (resized to the product of its dims).
+void read_doubles(hid_t parent, const std::string& name, std::vector<double>* out,
+                  std::vector<hsize_t>* dims = nullptr);
+void read_ints(hid_t parent, const std::string& name, std::vector<long>* out,
+               std::vector<hsize_t>* dims = nullptr);
+bool exists(hid_t parent, const std::string& path);
+std::vector<std::string> children(hid_t group);
+
+}  // namespace impulse::h5

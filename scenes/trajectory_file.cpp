@@ -1,0 +1,250 @@
+#include "scenes/trajectory_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "scenes/hdf5_util.hpp"
+
+namespace impulse {
+namespace {
+
+using h5::check;
+using h5::Handle;
+
+constexpr const char* kFormat = "impulse.trajectory";
+constexpr long kFormatVersion = 1;
+
+/// Dataset of shape (0, row...) growing along the first axis.
+Handle create_extendable(hid_t parent, const std::string& name, hid_t type,
+                         const std::vector<hsize_t>& row, hsize_t chunk_rows) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{chunk_rows};
+  for (hsize_t d : row) {
+    dims.push_back(d);
+    maxdims.push_back(d);
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  Handle space(check(H5Screate_simple(int(dims.size()), dims.data(), maxdims.data()), name),
+               H5Sclose);
+  Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), name), H5Pclose);
+  H5Pset_chunk(dcpl, int(chunk.size()), chunk.data());
+  return Handle(check(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                      "create dataset " + name),
+                H5Dclose);
+}
+
+/// Writes one row at index `at` (growing the dataset to at + 1 rows).
+void append_row(hid_t set, hsize_t at, hid_t mem_type, const void* data,
+                const std::vector<hsize_t>& row) {
+  std::vector<hsize_t> dims{at + 1}, start{at}, count{1};
+  for (hsize_t d : row) {
+    dims.push_back(d);
+    start.push_back(0);
+    count.push_back(d);
+  }
+  check(H5Dset_extent(set, dims.data()), "extend dataset");
+  Handle file_space(check(H5Dget_space(set), "dataspace"), H5Sclose);
+  H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  Handle mem_space(check(H5Screate_simple(int(count.size()), count.data(), nullptr), "mem space"),
+                   H5Sclose);
+  check(H5Dwrite(set, mem_type, mem_space, file_space, H5P_DEFAULT, data), "append row");
+}
+
+std::string bodies_json(const Model& model) {
+  nlohmann::json bodies = nlohmann::json::array();
+  for (const Body& b : model.bodies())
+    bodies.push_back({{"name", b.name},
+                      {"kind", b.kind == BodyKind::Solid ? "solid" : "shell"},
+                      {"first_vertex", b.first_vertex},
+                      {"vertex_count", b.vertex_count}});
+  return bodies.dump();
+}
+
+}  // namespace
+
+struct TrajectoryWriter::Impl {
+  Handle file, positions, velocities, steps, times;
+  std::vector<std::string> columns;
+  std::vector<Handle> diagnostics;
+  hsize_t vertices = 0, diagnostic_rows = 0;
+};
+
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Model& model,
+                                   const TrajectoryMetadata& meta,
+                                   const std::vector<std::string>& diagnostic_columns)
+    : impl_(std::make_unique<Impl>()) {
+  h5::QuietErrors quiet;
+  Impl& s = *impl_;
+  const std::string name = path.string();
+  try {
+    Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), name), H5Pclose);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    s.file = Handle(check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), "create " + name),
+                    H5Fclose);
+    h5::write_string_attribute(s.file, "format", kFormat);
+    h5::write_int_attribute(s.file, "format_version", kFormatVersion);
+    h5::write_string_attribute(s.file, "scene_json", meta.scene_json);
+    h5::write_string_attribute(s.file, "scene_file", meta.scene_file);
+    h5::write_string_attribute(s.file, "stepper", meta.stepper);
+    h5::write_string_attribute(s.file, "stepper_options", meta.stepper_options);
+    h5::write_double_attribute(s.file, "dt", meta.dt);
+
+    const hsize_t nv = model.vertex_count();
+    s.vertices = nv;
+    Handle topo(check(H5Gcreate2(s.file, "topology", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create /topology"),
+                H5Gclose);
+    std::vector<int> tets, tris;
+    for (const Body& b : model.bodies()) {
+      for (int t = 0; t < b.tets.rows(); ++t)
+        for (int c = 0; c < 4; ++c) tets.push_back(b.tets(t, c));
+      for (int t = 0; t < b.triangles.rows(); ++t)
+        for (int c = 0; c < 3; ++c) tris.push_back(b.triangles(t, c));
+    }
+    h5::write_dataset(topo, "tets", H5T_STD_I32LE, {tets.size() / 4, 4}, tets.data());
+    h5::write_dataset(topo, "triangles", H5T_STD_I32LE, {tris.size() / 3, 3}, tris.data());
+    h5::write_string_attribute(topo, "bodies", bodies_json(model));
+    h5::write_dataset(s.file, "rest_positions", H5T_IEEE_F64LE, {nv, 3}, model.rest_positions().data());
+    h5::write_dataset(s.file, "masses", H5T_IEEE_F64LE, {nv}, model.masses().data());
+
+    Handle frames(check(H5Gcreate2(s.file, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                        "create /frames"),
+                  H5Gclose);
+    s.positions = create_extendable(frames, "positions", H5T_IEEE_F64LE, {nv, 3}, 1);
+    s.velocities = create_extendable(frames, "velocities", H5T_IEEE_F64LE, {nv, 3}, 1);
+    s.steps = create_extendable(frames, "step", H5T_STD_I64LE, {}, 256);
+    s.times = create_extendable(frames, "time", H5T_IEEE_F64LE, {}, 256);
+
+    Handle diag(check(H5Gcreate2(s.file, "diagnostics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create /diagnostics"),
+                H5Gclose);
+    nlohmann::json order = diagnostic_columns;
+    h5::write_string_attribute(diag, "columns", order.dump());
+    s.columns = diagnostic_columns;
+    for (const auto& c : diagnostic_columns)
+      s.diagnostics.push_back(create_extendable(diag, c, H5T_IEEE_F64LE, {}, 256));
+    check(H5Fstart_swmr_write(s.file), "start SWMR writing");
+  } catch (const std::runtime_error& e) {
+    throw TrajectoryError(name + ": " + e.what());
+  }
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void TrajectoryWriter::append_frame(long step, const State& state) {
+  h5::QuietErrors quiet;
+  Impl& s = *impl_;
+  if (!s.file.valid()) throw TrajectoryError("trajectory file is closed");
+  const hsize_t at = frames_;
+  try {
+    append_row(s.positions, at, H5T_NATIVE_DOUBLE, state.x.data(), {s.vertices, 3});
+    append_row(s.velocities, at, H5T_NATIVE_DOUBLE, state.v.data(), {s.vertices, 3});
+    append_row(s.steps, at, H5T_NATIVE_LONG, &step, {});
+    append_row(s.times, at, H5T_NATIVE_DOUBLE, &state.t, {});  // last: it defines the frame count
+  } catch (const std::runtime_error& e) {
+    throw TrajectoryError(std::string("writing frame ") + std::to_string(at) + ": " + e.what());
+  }
+  ++frames_;
+  flush();
+}
+
+void TrajectoryWriter::append_diagnostics(const std::vector<double>& row) {
+  h5::QuietErrors quiet;
+  Impl& s = *impl_;
+  if (row.size() != s.columns.size())
+    throw TrajectoryError("diagnostics row has " + std::to_string(row.size()) + " values, expected " +
+                          std::to_string(s.columns.size()));
+  for (size_t c = 0; c < row.size(); ++c)
+    append_row(s.diagnostics[c], s.diagnostic_rows, H5T_NATIVE_DOUBLE, &row[c], {});
+  ++s.diagnostic_rows;
+}
+
+void TrajectoryWriter::flush() {
+  if (impl_->file.valid()) H5Fflush(impl_->file, H5F_SCOPE_GLOBAL);
+}
+
+void TrajectoryWriter::close() {
+  Impl& s = *impl_;
+  if (!s.file.valid()) return;
+  flush();
+  s.diagnostics.clear();
+  s.positions.reset();
+  s.velocities.reset();
+  s.steps.reset();
+  s.times.reset();
+  s.file.reset();
+}
+
+Trajectory read_trajectory(const std::filesystem::path& path) {
+  h5::QuietErrors quiet;
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw TrajectoryError(name + ": no such file");
+  Trajectory t;
+  try {
+    Handle file(check(H5Fopen(name.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT),
+                      "not a readable HDF5 file"),
+                H5Fclose);
+    if (!h5::has_attribute(file, "format") || h5::read_string_attribute(file, "format") != kFormat)
+      throw std::runtime_error("not an impulse trajectory (attribute 'format' is not '" +
+                               std::string(kFormat) + "')");
+    for (const auto& a : h5::attribute_names(file)) {
+      if (a == "dt") t.attributes[a] = std::to_string(h5::read_double_attribute(file, a));
+      else if (a == "format_version") t.attributes[a] = std::to_string(h5::read_int_attribute(file, a));
+      else t.attributes[a] = h5::read_string_attribute(file, a);
+    }
+    std::vector<double> d;
+    std::vector<long> l;
+    std::vector<hsize_t> dims;
+    h5::read_doubles(file, "rest_positions", &d, &dims);
+    const long nv = dims.at(0);
+    t.rest_positions = Eigen::Map<Positions>(d.data(), nv, 3);
+    h5::read_doubles(file, "masses", &d);
+    t.masses = Eigen::Map<Eigen::VectorXd>(d.data(), d.size());
+    h5::read_ints(file, "topology/tets", &l, &dims);
+    t.tets.resize(dims.at(0), 4);
+    for (size_t k = 0; k < l.size(); ++k) t.tets(k / 4, k % 4) = int(l[k]);
+    h5::read_ints(file, "topology/triangles", &l, &dims);
+    t.triangles.resize(dims.at(0), 3);
+    for (size_t k = 0; k < l.size(); ++k) t.triangles(k / 3, k % 3) = int(l[k]);
+    {
+      Handle topo(check(H5Gopen2(file, "topology", H5P_DEFAULT), "open /topology"), H5Gclose);
+      t.bodies_json = h5::read_string_attribute(topo, "bodies");
+    }
+    std::vector<double> times, pos, vel;
+    h5::read_doubles(file, "frames/time", &times);
+    h5::read_ints(file, "frames/step", &l);
+    h5::read_doubles(file, "frames/positions", &pos);
+    h5::read_doubles(file, "frames/velocities", &vel);
+    // A run killed mid-frame may have grown some datasets one row further than
+    // `time`; the frame count is that of the shortest.
+    const size_t frame_size = size_t(nv) * 3;
+    const size_t frames = std::min({times.size(), l.size(), pos.size() / frame_size,
+                                    vel.size() / frame_size});
+    for (size_t f = 0; f < frames; ++f) {
+      t.times.push_back(times[f]);
+      t.steps.push_back(l[f]);
+      t.positions.push_back(Eigen::Map<Positions>(pos.data() + f * frame_size, nv, 3));
+      t.velocities.push_back(Eigen::Map<Positions>(vel.data() + f * frame_size, nv, 3));
+    }
+    Handle diag(check(H5Gopen2(file, "diagnostics", H5P_DEFAULT), "open /diagnostics"), H5Gclose);
+    t.diagnostic_columns = nlohmann::json::parse(h5::read_string_attribute(diag, "columns"))
+                               .get<std::vector<std::string>>();
+    size_t rows = std::numeric_limits<size_t>::max();
+    for (const auto& c : t.diagnostic_columns) {
+      h5::read_doubles(diag, c, &t.diagnostics[c]);
+      rows = std::min(rows, t.diagnostics[c].size());
+    }
+    for (auto& [c, v] : t.diagnostics) v.resize(rows);
+  } catch (const TrajectoryError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw TrajectoryError(name + ": " + e.what());
+  }
+  return t;
+}
+
+}  // namespace impulse

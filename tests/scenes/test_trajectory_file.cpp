@@ -1,0 +1,81 @@
+// Trajectory files: written frame by frame, read back intact; the XDMF sidecar
+// references datasets that exist.
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "scenes/hdf5_util.hpp"
+#include "scenes/trajectory_file.hpp"
+#include "scenes/xdmf_writer.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tests/support/test_meshes.hpp"
+
+namespace impulse::testing {
+namespace {
+
+TEST(TrajectoryFile, FramesAndDiagnosticsRoundTrip) {
+  const auto dir = fresh_directory();
+  const Model model = cube_model(1, 0.1, {}, 0.01, Vec3::Zero());
+  TrajectoryMetadata meta{"{\"a\":1}", "x.json", "ie", "{}", 0.01};
+  {
+    TrajectoryWriter w(dir / "t.h5", model, meta, {"step", "t"});
+    State s = model.rest_state();
+    for (int f = 0; f < 5; ++f) {
+      s.t = 0.01 * f;
+      s.x.array() += 0.001;
+      s.v.setConstant(f);
+      w.append_frame(f, s);
+      w.append_diagnostics({double(f), s.t});
+    }
+  }
+  const Trajectory t = read_trajectory(dir / "t.h5");
+  ASSERT_EQ(t.positions.size(), 5u);
+  EXPECT_EQ(t.steps[4], 4);
+  EXPECT_DOUBLE_EQ(t.times[3], 0.03);
+  EXPECT_NEAR((t.positions[4] - (model.rest_positions().array() + 0.005).matrix()).norm(), 0, 1e-12);
+  EXPECT_EQ(t.velocities[2](0, 0), 2.0);
+  EXPECT_EQ(t.attributes.at("scene_json"), "{\"a\":1}");
+  EXPECT_EQ(t.tets.rows(), model.bodies()[0].tets.rows());
+  EXPECT_EQ(t.diagnostics.at("t").size(), 5u);
+}
+
+TEST(TrajectoryFile, NotATrajectoryIsAClearError) {
+  const auto dir = fresh_directory();
+  write_file(dir / "junk.h5", "this is not HDF5");
+  EXPECT_THROW(read_trajectory(dir / "junk.h5"), TrajectoryError);
+  try {
+    read_trajectory(dir / "missing.h5");
+    FAIL();
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.h5: no such file"), std::string::npos);
+  }
+}
+
+TEST(TrajectoryFile, XdmfReferencesDatasetsThatExist) {
+  const auto dir = fresh_directory();
+  const Model model = cube_model(1, 0.1, {}, 0.01, Vec3::Zero());
+  {
+    TrajectoryWriter w(dir / "trajectory.h5", model, {}, {"step"});
+    State s = model.rest_state();
+    w.append_frame(0, s);
+    w.append_frame(1, s);
+  }
+  write_xdmf(dir / "trajectory.xdmf", "trajectory.h5",
+             {model.vertex_count(), long(model.bodies()[0].tets.rows()), 0}, {0.0, 0.01});
+  const std::string xml = read_text(dir / "trajectory.xdmf");
+  std::regex ref("trajectory\\.h5:(/[A-Za-z_/]+)");
+  int refs = 0;
+  h5::QuietErrors quiet;
+  hid_t f = H5Fopen((dir / "trajectory.h5").c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), ref); it != std::sregex_iterator(); ++it) {
+    EXPECT_TRUE(h5::exists(f, (*it)[1].str())) << (*it)[1].str();
+    ++refs;
+  }
+  H5Fclose(f);
+  EXPECT_GE(refs, 6);  // topology + positions + velocities, two frames
+  EXPECT_NE(xml.find("<Time Value=\"0.01\"/>"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace impulse::testing
