@@ -29,3 +29,12 @@ add_executable(test_scenes
 target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main hdf5::hdf5)
 target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+
+add_executable(test_app
+  app/test_cli.cpp
+)
+target_link_libraries(test_app PRIVATE impulse_test_support GTest::gtest_main)
+target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>")
+add_dependencies(test_app impulse)
+gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -1,0 +1,155 @@
+// The `impulse` program end to end: a scene runs and its files read back; bad
+// input exits with code 2 and writes nothing; SIGINT during a run leaves a
+// readable file and a non-zero exit.
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "scenes/trajectory_file.hpp"
+#include "tests/support/temp_files.hpp"
+
+namespace impulse::testing {
+namespace {
+
+const std::string kImpulse = IMPULSE_BIN;
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = kImpulse + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof(buf), p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string cube_scene(int steps) {
+  return R"({"description": "test cube", "time": {"dt": 0.02, "steps": )" + std::to_string(steps) +
+         R"(}, "gravity": [0, 0, 0],
+  "bodies": [{"name": "cube", "type": "solid",
+              "mesh": {"primitive": "box", "size": [0.2, 0.2, 0.2], "resolution": 0.1},
+              "initial_velocity": {"linear": [1, 0, 0], "angular": [0, 2, 0]}}]})";
+}
+
+TEST(Cli, RunWritesTrajectoryXdmfAndCsv) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(12));
+  const Result r = run("run " + scene.string() + " --out " + (dir / "out").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("median ms/step"), std::string::npos);
+  EXPECT_NE(r.output.find("linear momentum drift"), std::string::npos);
+  const Trajectory t = read_trajectory(dir / "out/trajectory.h5");
+  ASSERT_EQ(t.positions.size(), 13u);  // initial state + 12 steps
+  for (const auto& x : t.positions) EXPECT_TRUE(x.allFinite());
+  EXPECT_NEAR(t.times.back(), 12 * 0.02, 1e-12);
+  EXPECT_GT((t.positions.back() - t.positions.front()).norm(), 0.1);  // it moved
+  EXPECT_EQ(t.attributes.at("stepper"), "ie");
+  EXPECT_NE(t.attributes.at("scene_json").find("test cube"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/trajectory.xdmf"));
+  std::ifstream csv(dir / "out/diagnostics.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("step,t,px,py,pz,Lx,Ly,Lz,com_x,com_y,com_z,kinetic,elastic,gravity,iterations", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 13);
+  // `impulse info` summarizes it.
+  const Result info = run("info " + (dir / "out/trajectory.h5").string());
+  EXPECT_EQ(info.code, 0) << info.output;
+  EXPECT_NE(info.output.find("frames     13"), std::string::npos) << info.output;
+  // Running again into the same directory needs --force.
+  const Result again = run("run " + scene.string() + " --out " + (dir / "out").string() + " --quiet");
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.output.find("exists; pass --force"), std::string::npos);
+  EXPECT_EQ(run("run " + scene.string() + " --out " + (dir / "out").string() + " --quiet --force --steps 2").code, 0);
+  EXPECT_EQ(read_trajectory(dir / "out/trajectory.h5").positions.size(), 3u);
+}
+
+TEST(Cli, InvalidSceneExitsTwoAndWritesNothing) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(
+      dir / "bad.json", R"({"bodies": [{"type": "solid", "mesh": {"primitive": "box", "resolution": 0.1},
+                             "material": {"poisson_ratio": 0.5}}]})");
+  const Result r = run("run " + scene.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("bodies[0].material.poisson_ratio"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  const Result v = run("validate " + scene.string());
+  EXPECT_EQ(v.code, 2);
+  EXPECT_NE(v.output.find("poisson_ratio"), std::string::npos);
+  EXPECT_EQ(run("run " + scene.string() + " --stepper warp --out " + (dir / "o2").string()).code, 2);
+  const Result unknown = run("run " + write_file(dir / "ok.json", cube_scene(1)).string() +
+                             " --stepper warp --out " + (dir / "o3").string());
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.output.find("unknown stepper 'warp' (valid: ie"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "o3"));
+  EXPECT_EQ(run("info " + scene.string()).code, 2);
+  EXPECT_EQ(run("run").code, 2);
+}
+
+TEST(Cli, ValidatePrintsWhatItWouldBuild) {
+  const auto dir = fresh_directory();
+  const Result r = run("validate " + write_file(dir / "cube.json", cube_scene(5)).string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("body 0 'cube': solid"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("energies neo_hookean"), std::string::npos);
+  EXPECT_NE(r.output.find("5 steps"), std::string::npos);
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const std::string sub : {"", "run ", "validate ", "info "}) {
+    const Result r = run(sub + "--help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << r.output;
+  }
+}
+
+TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
+  const auto out = dir / "out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(kImpulse.c_str(), kImpulse.c_str(), "run", scene.c_str(), "--out", out.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until some steps are recorded, then interrupt.
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream csv(out / "diagnostics.csv");
+    int lines = 0;
+    std::string l;
+    while (std::getline(csv, l)) ++lines;
+    if (lines > 20) break;
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const Trajectory t = read_trajectory(out / "trajectory.h5");
+  EXPECT_GT(t.positions.size(), 10u);
+  EXPECT_LT(t.positions.size(), 100001u);
+  for (size_t f = 0; f < t.positions.size(); ++f) {
+    EXPECT_TRUE(t.positions[f].allFinite());
+    EXPECT_EQ(t.steps[f], long(f));
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "trajectory.xdmf"));
+}
+
+}  // namespace
+}  // namespace impulse::testing
