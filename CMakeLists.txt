@@ -33,6 +33,7 @@ set(IMPULSE_SHARED_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets" CACHE PATH
 set(IMPULSE_ASSETS "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "The project's own assets")
 
 add_subdirectory(sim)
+add_subdirectory(contact)
 add_subdirectory(scenes)
 add_subdirectory(app)
 

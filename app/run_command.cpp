@@ -130,7 +130,7 @@ int run_command(const RunArgs& a) {
 
   const Model& model = scene.model;
   State state = scene.initial, next;
-  const bool exchanges = !model.pin_groups().empty() || !spec.colliders.empty();
+  const bool exchanges = !model.pin_groups().empty() || model.contact() != nullptr;
   MomentumDriftTracker drift(model, state, exchanges);
   rec->record(0, state, StepStats{});
   if (!a.quiet)

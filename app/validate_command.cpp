@@ -3,6 +3,7 @@
 
 #include "app/commands.hpp"
 #include "scenes/json_reader.hpp"
+#include "contact/penalty_contact_system.hpp"
 #include "scenes/scene_builder.hpp"
 
 namespace impulse::app {
@@ -46,6 +47,14 @@ int validate_command(const std::string& file) {
                 std::isfinite(g.motion.release_time)
                     ? (", released at " + std::to_string(g.motion.release_time) + " s").c_str()
                     : "");
+  }
+  if (const auto* contact = dynamic_cast<const PenaltyContactSystem*>(m.contact())) {
+    for (const auto& c : contact->colliders())
+      std::printf("collider '%s': %s, friction %g\n", c->name().c_str(), c->shape().kind().c_str(),
+                  c->friction());
+    std::printf("contact: stiffness %g 1/s^2, thickness %g m; energies contact%s\n",
+                contact->parameters().stiffness, contact->parameters().thickness,
+                contact->make_step_terms(m).size() > 1 ? " + friction" : "");
   }
   std::printf("total: %d vertices, mass %.6g kg, size %.4g m; default stepper %s\n",
               m.vertex_count(), m.total_mass(), m.characteristic_length(),

@@ -20,6 +20,14 @@ target_link_libraries(impulse_gmsh INTERFACE ${GMSH_LIBRARY})
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
+# OpenVDB: Debian's FindOpenVDB.cmake drags in Boost components we do not use;
+# the library and its headers are all we need.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath REQUIRED)
+add_library(impulse_openvdb INTERFACE)
+target_include_directories(impulse_openvdb SYSTEM INTERFACE ${OPENVDB_INCLUDE_DIR})
+target_link_libraries(impulse_openvdb INTERFACE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG REQUIRED)
 

@@ -1,4 +1,5 @@
 add_library(impulse_scenes
+  collider_builder.cpp
   frame_export.cpp
   gmsh_session.cpp
   hdf5_util.cpp
@@ -15,4 +16,4 @@ add_library(impulse_scenes
 )
 add_library(impulse::scenes ALIAS impulse_scenes)
 target_include_directories(impulse_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_scenes PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)
+target_link_libraries(impulse_scenes PUBLIC impulse::sim impulse::contact nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)

@@ -8,6 +8,7 @@
 #include <gmsh.h>
 
 #include "scenes/gmsh_session.hpp"
+#include "sim/mesh_topology.hpp"
 
 namespace impulse {
 namespace {
@@ -197,18 +198,6 @@ TriMesh generate_surface_primitive(const PrimitiveSpec& spec) {
   });
 }
 
-bool is_closed_manifold(const TriMesh& mesh) {
-  std::map<std::pair<int, int>, int> uses;
-  for (int t = 0; t < mesh.triangles.rows(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.triangles(t, k), b = mesh.triangles(t, (k + 1) % 3);
-      uses[{std::min(a, b), std::max(a, b)}]++;
-    }
-  for (const auto& [e, n] : uses)
-    if (n != 2) return false;
-  return !uses.empty();
-}
-
 void orient_consistently(TriMesh* mesh, const std::string& label) {
   TriList& F = mesh->triangles;
   const int nf = static_cast<int>(F.rows());
@@ -266,7 +255,7 @@ void orient_consistently(TriMesh* mesh, const std::string& label) {
 }
 
 TetMesh tetrahedralize_surface(const TriMesh& surface, double tet_size, const std::string& label) {
-  if (!is_closed_manifold(surface))
+  if (!is_closed_manifold(surface.triangles))
     throw MeshError(label + ": the surface is open or non-manifold; a solid needs a closed, "
                             "manifold surface to tetrahedralize");
   GmshSession session;

@@ -42,7 +42,5 @@ TetMesh tetrahedralize_surface(const TriMesh& surface, double tet_size, const st
 /// Makes the triangle orientation consistent across each connected component
 /// (and outward for closed components). Throws MeshError on non-manifold edges.
 void orient_consistently(TriMesh* mesh, const std::string& label);
-/// True when every edge is shared by exactly two triangles.
-bool is_closed_manifold(const TriMesh& mesh);
 
 }  // namespace impulse

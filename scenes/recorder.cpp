@@ -11,18 +11,21 @@ const std::vector<std::string>& diagnostic_columns() {
   static const std::vector<std::string> columns{
       "step",  "t",     "px",    "py",      "pz",      "Lx",      "Ly",
       "Lz",    "com_x", "com_y", "com_z",   "kinetic", "elastic", "gravity",
-      "iterations", "residual", "converged", "ms"};
+      "iterations", "residual", "converged", "ms",
+      "max_penetration", "mean_penetration", "penetrating_fraction", "contact_impulse"};
   return columns;
 }
 
-std::vector<double> diagnostic_row(long step, const Diagnostics& d, const StepStats& s) {
+std::vector<double> diagnostic_row(long step, const Diagnostics& d, const StepStats& s,
+                                   const ContactStats& c) {
   return {double(step),          d.t,
           d.linear_momentum.x(), d.linear_momentum.y(), d.linear_momentum.z(),
           d.angular_momentum.x(), d.angular_momentum.y(), d.angular_momentum.z(),
           d.center_of_mass.x(),  d.center_of_mass.y(),  d.center_of_mass.z(),
           d.kinetic,             d.elastic,             d.gravitational,
           double(s.iterations),  s.residual,            s.converged ? 1.0 : 0.0,
-          s.total_ms};
+          s.total_ms,            c.max_penetration,     c.mean_penetration,
+          c.penetrating_fraction, s.contact_impulse};
 }
 
 Recorder::Recorder(const std::filesystem::path& directory, const BuiltScene& scene,
@@ -59,7 +62,9 @@ long Recorder::frames() const { return trajectory_ ? trajectory_->frame_count() 
 
 void Recorder::record(long step, const State& state, const StepStats& stats) {
   const Diagnostics d = compute_diagnostics(scene_.model, state);
-  const std::vector<double> row = diagnostic_row(step, d, stats);
+  const ContactStats contact =
+      scene_.model.contact() ? scene_.model.contact()->statistics(state.x, state.t) : ContactStats{};
+  const std::vector<double> row = diagnostic_row(step, d, stats, contact);
   trajectory_->append_diagnostics(row);
   for (size_t c = 0; c < row.size(); ++c) std::fprintf(csv_, "%s%.17g", c ? "," : "", row[c]);
   std::fprintf(csv_, "\n");

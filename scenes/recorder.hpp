@@ -16,7 +16,8 @@ namespace impulse {
 /// Column names of diagnostics.csv and /diagnostics (in this order).
 const std::vector<std::string>& diagnostic_columns();
 /// One row of diagnostics for the state after `step` steps.
-std::vector<double> diagnostic_row(long step, const Diagnostics& d, const StepStats& stats);
+std::vector<double> diagnostic_row(long step, const Diagnostics& d, const StepStats& stats,
+                                   const ContactStats& contact);
 
 class Recorder {
  public:

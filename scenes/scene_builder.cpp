@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include "scenes/collider_builder.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/surface_mesh_io.hpp"
 #include "sim/diagnostics.hpp"
@@ -109,6 +110,7 @@ BuiltScene build_scene(const SceneSpec& spec) {
   ModelBuilder builder;
   builder.set_time_step(spec.dt);
   builder.set_gravity(spec.gravity);
+  builder.set_contact(build_contact(spec.colliders, spec.contact, spec.file));
   std::vector<Positions> initial_positions;
   BuiltScene out;
   for (size_t bi = 0; bi < spec.bodies.size(); ++bi) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "scenes/collider_builder.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/scene_spec.hpp"
 #include "scenes/stepper_factory.hpp"
@@ -280,12 +281,10 @@ SceneSpec parse_scene(const nlohmann::json& json, const std::filesystem::path& f
     s.bodies.push_back(parse_body(bodies[i], i, file.parent_path()));
   if (root.has("colliders")) {
     const nlohmann::json& c = root.raw("colliders");
-    if (!c.is_array()) root.fail("colliders", "expected an array");
-    if (!c.empty())
-      root.fail("colliders", "colliders are not supported by this build yet (contact is a later "
-                             "issue); remove them or use an empty array");
+    if (!c.is_array()) root.fail("colliders", "expected an array of objects, got " + c.dump());
     s.colliders = c;
   }
+  s.contact = parse_contact_parameters(root.optional_object("contact"));
   if (auto st = root.optional_object("steppers")) parse_steppers(*st, &s);
   if (auto o = root.optional_object("output")) parse_output(*o, &s);
   root.finish();

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "contact/contact_energies.hpp"
 #include "scenes/mesh_generation.hpp"
 #include "sim/model.hpp"
 
@@ -82,7 +83,8 @@ struct SceneSpec {
   int steps = 0;            ///< from time.steps or round(time.duration / dt)
   Vec3 gravity = Vec3(0, -9.81, 0);
   std::vector<BodySpec> bodies;
-  nlohmann::json colliders = nlohmann::json::array();
+  nlohmann::json colliders = nlohmann::json::array();  ///< built by build_scene
+  ContactParameters contact;
   std::string default_stepper = "ie";
   nlohmann::json stepper_options = nlohmann::json::object();  ///< name -> options
   OutputSpec output;

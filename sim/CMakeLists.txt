@@ -9,6 +9,7 @@ add_library(impulse_sim
   materials/discrete_shell_bending.cpp
   materials/neo_hookean.cpp
   materials/stvk_membrane.cpp
+  mesh_topology.cpp
   model.cpp
   model_builder.cpp
   momentum_drift.cpp

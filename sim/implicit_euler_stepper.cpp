@@ -15,6 +15,9 @@ void ImplicitEulerStepper::bind(const Model& model) {
   inertia_ = std::make_unique<InertiaEnergy>(model.masses(), model.dt());
   std::vector<const Energy*> terms{inertia_.get()};
   for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
+  step_terms_.clear();
+  if (model.contact()) step_terms_ = model.contact()->make_step_terms(model);
+  for (const auto& t : step_terms_) terms.push_back(&t->energy());
   potential_ = std::make_unique<Potential>(terms, model.vertex_count());
   bound_model_ = &model;
 }
@@ -34,12 +37,20 @@ void ImplicitEulerStepper::do_step(const Model& model, const State& state, State
   }
 
   inertia_->set_target(momentum_step(model, state));
+  for (const auto& t : step_terms_) t->begin_step(state, t_end);
   next->x = inertia_->target();
   model.apply_pin_targets(t_end, &next->x);
   newton_.minimize(potential_.get(), dt, model.characteristic_length(), pattern_changed, &next->x,
                    stats);
   next->v = (next->x - state.x) / dt;
   next->t = t_end;
+  stats->contact_impulse = 0.0;
+  if (!step_terms_.empty()) {  // |net contact + friction force| dt at the solution
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(3 * model.vertex_count());
+    for (const auto& t : step_terms_) g += t->energy().gradient(next->x);
+    stats->contact_impulse = dt * Eigen::Map<const Positions>(g.data(), model.vertex_count(), 3)
+                                      .colwise().sum().norm();
+  }
 }
 
 }  // namespace impulse

@@ -3,7 +3,8 @@
 // Gast and Schroeder 2015], the paper's eqs. 8-9:
 //
 //   x_m     = x_n + dt v_n + dt^2 g                                  (momentum step)
-//   x_{n+1} = argmin_x  1/(2 dt^2) ||x - x_m||_M^2 + E_int(x)         (pins prescribed)
+//   x_{n+1} = argmin_x  1/(2 dt^2) ||x - x_m||_M^2 + E_int(x) + E_contact(x) + D_friction(x)
+//                                                                     (pins prescribed)
 //   v_{n+1} = (x_{n+1} - x_n) / dt
 //
 // solved by NewtonSolver. The Potential (inertia + internal energies) and the
@@ -35,6 +36,7 @@ class ImplicitEulerStepper final : public Stepper {
   NewtonSolver newton_;
   const Model* bound_model_ = nullptr;
   std::unique_ptr<InertiaEnergy> inertia_;
+  std::vector<std::unique_ptr<StepTerm>> step_terms_;  ///< contact and friction
   std::unique_ptr<Potential> potential_;
 };
 

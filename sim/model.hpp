@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/contact_system.hpp"
 #include "sim/energy.hpp"
 #include "sim/materials/material_parameters.hpp"
 #include "sim/state.hpp"
@@ -62,6 +63,8 @@ class Model {
   /// Bounding-box diagonal of the rest configuration (m): the scene size used
   /// by tolerances and metrics.
   double characteristic_length() const { return length_; }
+  /// Contact with colliders; null when the scene has none.
+  const ContactSystem* contact() const { return contact_.get(); }
 
   /// Vertices held by a pin during the step that ends at time t_end (1 = pinned).
   std::vector<char> pinned_mask(double t_end) const;
@@ -86,6 +89,7 @@ class Model {
   Vec3 gravity_ = Vec3::Zero();
   double dt_ = 1.0 / 60.0;
   double length_ = 1.0;
+  std::shared_ptr<const ContactSystem> contact_;
 };
 
 }  // namespace impulse

@@ -122,6 +122,7 @@ Model ModelBuilder::build() const {
   Model m;
   m.gravity_ = gravity_;
   m.dt_ = dt_;
+  m.contact_ = contact_;
   int total = 0;
   for (const BodyInput& in : bodies_) total += static_cast<int>(in.vertices.rows());
   m.rest_.resize(total, 3);

@@ -30,6 +30,8 @@ class ModelBuilder {
   void add_pins(int body, const std::vector<int>& local_vertices, const PinMotion& motion = {},
                 const Positions* anchors = nullptr);
   void set_gravity(const Vec3& g);
+  /// Attaches contact (colliders); see sim/contact_system.hpp.
+  void set_contact(std::shared_ptr<const ContactSystem> contact) { contact_ = std::move(contact); }
   void set_time_step(double dt);
 
   /// Validates and builds. Throws ModelError.
@@ -52,6 +54,7 @@ class ModelBuilder {
   std::vector<PinInput> pins_;
   Vec3 gravity_ = Vec3::Zero();
   double dt_ = 1.0 / 60.0;
+  std::shared_ptr<const ContactSystem> contact_;
 };
 
 }  // namespace impulse

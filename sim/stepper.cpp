@@ -32,7 +32,7 @@ void Stepper::step(const Model& model, const State& state, State* next) {
   stats_.residual = 0.0;
   stats_.converged = true;
   stats_.assembly_ms = stats_.factorization_ms = stats_.solve_ms = 0.0;
-  stats_.line_search_ms = stats_.analysis_ms = 0.0;
+  stats_.line_search_ms = stats_.analysis_ms = stats_.contact_impulse = 0.0;
   stats_.residual_history.clear();
   do_step(model, state, next, &stats_);
   stats_.total_ms =

@@ -22,6 +22,7 @@ struct StepStats {
   double solve_ms = 0.0;          ///< triangular solves
   double line_search_ms = 0.0;
   double analysis_ms = 0.0;       ///< CHOLMOD symbolic analysis (when the pattern changed)
+  double contact_impulse = 0.0;   ///< |net contact + friction impulse| of the step (N s)
   /// ||dx||_inf / dt of every Newton iteration (for convergence-rate checks).
   /// Capacity reserved up front.
   std::vector<double> residual_history;

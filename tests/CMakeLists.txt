@@ -38,3 +38,12 @@ target_link_libraries(test_app PRIVATE impulse_test_support GTest::gtest_main)
 target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>")
 add_dependencies(test_app impulse)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(test_contact
+  contact/test_colliders.cpp
+  contact/test_contact_derivatives.cpp
+  contact/test_contact_scenes.cpp
+)
+target_link_libraries(test_contact PRIVATE impulse_test_support impulse::contact GTest::gtest_main)
+target_compile_definitions(test_contact PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
+gtest_discover_tests(test_contact DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

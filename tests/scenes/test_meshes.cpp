@@ -5,6 +5,7 @@
 #include "scenes/mesh_generation.hpp"
 #include "scenes/surface_mesh_io.hpp"
 #include "scenes/tet_mesh_io.hpp"
+#include "sim/mesh_topology.hpp"
 #include "tests/support/temp_files.hpp"
 
 namespace impulse::testing {
@@ -46,7 +47,7 @@ TEST(Meshes, AssimpSurfaceLoadsWithTheRightCounts) {
   const TriMesh m = read_surface_mesh(kAssets / "meshes/torus.obj");
   EXPECT_EQ(m.vertices.rows(), 200);
   EXPECT_EQ(m.triangles.rows(), 400);  // closed genus-1 surface: F = 2V
-  EXPECT_TRUE(is_closed_manifold(m));
+  EXPECT_TRUE(is_closed_manifold(m.triangles));
   const auto dir = fresh_directory();
   const auto ply = write_file(dir / "quad.ply",
                               "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"

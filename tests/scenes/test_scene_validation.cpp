@@ -144,8 +144,14 @@ TEST(SceneValidation, StructuralErrors) {
                                            {"matrix", {{-1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}};
   expect_scene_error(s, {"bodies[0].initial_deformation.matrix: must have a positive determinant"});
   s = valid_scene();
-  s["colliders"] = {{{"type", "plane"}}};
-  expect_scene_error(s, {"colliders: colliders are not supported"});
+  s["colliders"] = {{{"type", "plane"}, {"frction", 0.3}}};
+  expect_scene_error(s, {"colliders[0].frction: unknown key"});
+  s = valid_scene();
+  s["colliders"] = {{{"type", "cone"}}};
+  expect_scene_error(s, {"colliders[0].type: expected one of"});
+  s = valid_scene();
+  s["contact"] = {{"stiffness", -1}};
+  expect_scene_error(s, {"contact.stiffness: expected a number in (0, inf)"});
   s = valid_scene();
   s["steppers"] = {{"default", "rk4"}};
   expect_scene_error(s, {"steppers.default: unknown stepper 'rk4' (valid: ie"});
