@@ -43,6 +43,7 @@ add_executable(test_contact
   contact/test_colliders.cpp
   contact/test_contact_derivatives.cpp
   contact/test_contact_scenes.cpp
+  contact/test_momentum_step_contact.cpp
 )
 target_link_libraries(test_contact PRIVATE impulse_test_support impulse::contact GTest::gtest_main)
 target_compile_definitions(test_contact PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
