@@ -34,6 +34,7 @@ set(IMPULSE_ASSETS "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "The project's own as
 
 add_subdirectory(sim)
 add_subdirectory(contact)
+add_subdirectory(neural)
 add_subdirectory(scenes)
 add_subdirectory(app)
 

@@ -29,6 +29,16 @@ int run_command(const RunArgs& args);
 void add_validate_command(CLI::App& app, std::string* scene);
 int validate_command(const std::string& scene);
 
+struct WeightsArgs {
+  std::string model, body, out, file;
+  int latent = 128, layers = 10;
+  unsigned seed = 0;
+  double scale = 1.0;
+  bool force = false;
+};
+void add_weights_command(CLI::App& app, WeightsArgs* args);
+int weights_command(const CLI::App& app, const WeightsArgs& args);
+
 void add_info_command(CLI::App& app, std::string* file);
 int info_command(const std::string& file);
 

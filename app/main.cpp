@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   std::string validate_scene, info_file;
   add_validate_command(app, &validate_scene);
   add_info_command(app, &info_file);
+  WeightsArgs weights;
+  add_weights_command(app, &weights);
 
   try {
     app.parse(argc, argv);
@@ -27,6 +29,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("run")) return run_command(run);
     if (app.got_subcommand("validate")) return validate_command(validate_scene);
     if (app.got_subcommand("info")) return info_command(info_file);
+    if (app.got_subcommand("weights")) return weights_command(app, weights);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse: internal error: %s\n", e.what());
     return kFailure;

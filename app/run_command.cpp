@@ -118,6 +118,12 @@ int run_command(const RunArgs& a) {
     return invalid(spec.file.string() + ": " + e.what());
   }
 
+  try {
+    stepper->prepare(scene.model);
+  } catch (const std::invalid_argument& e) {
+    return invalid(stepper_name + ": " + e.what());
+  }
+
   std::unique_ptr<Recorder> rec;
   try {
     rec = std::make_unique<Recorder>(dir, scene, stepper_name, options);

@@ -11,9 +11,10 @@ add_library(impulse_scenes
   stepper_factory.cpp
   surface_mesh_io.cpp
   tet_mesh_io.cpp
+  weights_file.cpp
   trajectory_file.cpp
   xdmf_writer.cpp
 )
 add_library(impulse::scenes ALIAS impulse_scenes)
 target_include_directories(impulse_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_scenes PUBLIC impulse::sim impulse::contact nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)
+target_link_libraries(impulse_scenes PUBLIC impulse::sim impulse::contact impulse::neural nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)

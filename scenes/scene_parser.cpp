@@ -244,7 +244,12 @@ void parse_steppers(JsonObject st, SceneSpec* s) {
   }
   for (const auto& name : names) {
     if (!st.has(name)) continue;
-    const nlohmann::json& options = st.raw(name);
+    nlohmann::json options = st.raw(name);
+    // Weights files named in a scene resolve relative to the scene file.
+    if (options.is_object() && options.contains("weights") && options["weights"].is_string()) {
+      const std::filesystem::path w = options["weights"].get<std::string>();
+      if (w.is_relative()) options["weights"] = (s->file.parent_path() / w).lexically_normal().string();
+    }
     try {
       make_stepper(name, options, st.path_of(name));  // validates the options
     } catch (const std::invalid_argument& e) {

@@ -1,5 +1,8 @@
 #include "scenes/stepper_factory.hpp"
 
+#include "neural/mesh_graph_net_stepper.hpp"
+#include "neural/momentum_gnn_stepper.hpp"
+#include "scenes/weights_file.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 
 namespace impulse {
@@ -47,9 +50,44 @@ NewtonOptions newton_options(const nlohmann::json& options, const std::string& p
   return o;
 }
 
+std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann::json& options,
+                                        const std::string& path) {
+  NeuralOptions o;
+  o.velocity_projection = name != "mgn";
+  std::string weights;
+  for (const auto& [key, value] : options.items()) {
+    const std::string where = at(path, key);
+    if (key == "weights") {
+      if (!value.is_string()) throw StepperConfigError(where + ": expected a file name, got " + value.dump());
+      weights = value.get<std::string>();
+    } else if (key == "velocity_projection") {
+      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
+      o.velocity_projection = value.get<bool>();
+    } else if (key == "allow_out_of_range") {
+      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
+      o.allow_out_of_range = value.get<bool>();
+    } else {
+      throw StepperConfigError(where + ": unknown option for the " + name +
+                               " stepper (valid: weights, velocity_projection, allow_out_of_range)");
+    }
+  }
+  if (weights.empty())
+    throw StepperConfigError(
+        "the " + name + " stepper needs weights: pass --weights FILE or set " + at(path, "weights") +
+        " (make untrained ones with `impulse weights init`, or train them: docs/training.md)");
+  const NetworkKind kind = name == "momentum-gnn" ? NetworkKind::MomentumGnn : NetworkKind::MeshGraphNet;
+  try {
+    auto w = std::make_shared<const NetworkWeights>(read_weights(weights, kind));
+    if (kind == NetworkKind::MomentumGnn) return std::make_unique<MomentumGnnStepper>(w, o);
+    return std::make_unique<MeshGraphNetStepper>(w, o);
+  } catch (const std::invalid_argument& e) {
+    throw StepperConfigError(at(path, "weights") + ": " + e.what());
+  }
+}
+
 }  // namespace
 
-std::vector<std::string> stepper_names() { return {"ie"}; }
+std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp"}; }
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,
                                       const std::string& json_path) {
@@ -57,6 +95,8 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::j
     throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) +
                              ": expected an object, got " + options.dump());
   if (name == "ie") return std::make_unique<ImplicitEulerStepper>(newton_options(options, json_path));
+  if (name == "momentum-gnn" || name == "mgn" || name == "mgn-vp")
+    return neural_stepper(name, options, json_path);
   throw StepperConfigError("unknown stepper '" + name + "' (valid: " + joined(stepper_names()) +
                            ")");
 }

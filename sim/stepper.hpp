@@ -43,10 +43,15 @@ class Stepper {
   /// Throws std::invalid_argument for bad input and SimulationError when the
   /// result is not finite.
   void step(const Model& model, const State& state, State* next);
+  /// Binds the stepper to a model ahead of the first step (optional: step()
+  /// does it too). Throws std::invalid_argument when the stepper cannot run
+  /// this model (e.g. network weights for another kind of body).
+  void prepare(const Model& model) { do_prepare(model); }
   const StepStats& last_stats() const { return stats_; }
 
  protected:
   virtual void do_step(const Model& model, const State& state, State* next, StepStats* stats) = 0;
+  virtual void do_prepare(const Model& model) {}
 
  private:
   StepStats stats_;

@@ -48,3 +48,11 @@ add_executable(test_contact
 target_link_libraries(test_contact PRIVATE impulse_test_support impulse::contact GTest::gtest_main)
 target_compile_definitions(test_contact PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
 gtest_discover_tests(test_contact DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(test_neural
+  neural/test_momentum_conservation.cpp
+  neural/test_neural_geometry.cpp
+  neural/test_neural_steppers.cpp
+)
+target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)
+gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -1,0 +1,14 @@
+add_library(impulse_neural
+  features.cpp
+  graph_network.cpp
+  mesh_graph.cpp
+  mesh_graph_net_stepper.cpp
+  mlp.cpp
+  momentum_gnn_stepper.cpp
+  network_weights.cpp
+  neural_stepper.cpp
+  velocity_projection.cpp
+)
+add_library(impulse::neural ALIAS impulse_neural)
+target_include_directories(impulse_neural PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json)

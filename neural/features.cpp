@@ -1,0 +1,126 @@
+#include "neural/features.hpp"
+
+#include <cmath>
+
+#include "sim/dihedral_angle.hpp"
+
+namespace impulse {
+namespace {
+
+Vec3 at(const Positions& x, int i) { return x.row(i).transpose(); }
+
+double hinge_angle(const MeshGraph& g, int h, const Positions& x) {
+  const auto& v = g.hinges[h];
+  if (is_degenerate_hinge<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3])))
+    return g.rest_angle[h];
+  return dihedral_angle<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3]));
+}
+
+}  // namespace
+
+MatrixF material_node_columns(const Model& model, NetworkBody body) {
+  const int cols = body == NetworkBody::Shell ? 5 : 4;
+  MatrixF f(model.vertex_count(), cols);
+  for (const Body& b : model.bodies()) {
+    const bool shell = b.kind == BodyKind::Shell;
+    const double E = shell ? b.shell.youngs_modulus : b.solid.youngs_modulus;
+    const double nu = shell ? b.shell.poisson_ratio : b.solid.poisson_ratio;
+    const double rho = shell ? b.shell.density : b.solid.density;
+    for (int i = b.first_vertex; i < b.first_vertex + b.vertex_count; ++i) {
+      f(i, 0) = float(std::log10(E));
+      f(i, 1) = float(nu);
+      f(i, 2) = float(std::log10(rho));
+      if (body == NetworkBody::Shell) f(i, 3) = float(std::log10(shell ? b.shell.thickness : 1.0));
+      f(i, cols - 1) = float(std::log10(model.dt()));
+    }
+  }
+  return f;
+}
+
+void normalize_columns(const VectorF& mean, const VectorF& std, MatrixF* f) {
+  for (int c = 0; c < f->cols(); ++c) {
+    const float s = std[c] > 0 ? std[c] : 1.0f;
+    f->col(c) = (f->col(c).array() - mean[c]) / s;
+  }
+}
+
+MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
+                                   const std::vector<char>& pinned) {
+  const MatrixF mat = material_node_columns(model, w.body);
+  MatrixF f(model.vertex_count(), 1 + mat.cols());
+  for (int i = 0; i < model.vertex_count(); ++i) f(i, 0) = pinned[i] ? 1.0f : 0.0f;
+  f.rightCols(mat.cols()) = mat;
+  normalize_columns(w.node_mean, w.node_std, &f);
+  return f;
+}
+
+void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,
+                   std::vector<double>* dihedral_deviation) {
+  const int E = int(g.edges.size());
+  strain->resize(E);
+  for (int e = 0; e < E; ++e)
+    (*strain)[e] = (x.row(g.edges[e][0]) - x.row(g.edges[e][1])).norm() / g.rest_length[e] - 1.0;
+  if (dihedral_deviation) {
+    dihedral_deviation->assign(E, 0.0);
+    for (size_t h = 0; h < g.hinges.size(); ++h)
+      (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(hinge_angle(g, int(h), x) - g.rest_angle[h]);
+  }
+}
+
+MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
+                                   const Positions& x_start, const Positions& x_m) {
+  const bool shell = w.body == NetworkBody::Shell;
+  std::vector<double> strain_m, strain_n, dihedral;
+  edge_geometry(g, x_m, &strain_m, shell ? &dihedral : nullptr);
+  edge_geometry(g, x_start, &strain_n, nullptr);
+  const int E = int(g.edges.size());
+  MatrixF f(2 * E, shell ? 6 : 3);
+  for (int e = 0; e < E; ++e) {
+    for (int d = 2 * e; d < 2 * e + 2; ++d) {
+      f(d, 0) = float(std::log10(g.rest_length[e]));
+      f(d, 1) = float(strain_m[e]);
+      f(d, 2) = float(strain_n[e]);
+      if (shell) {
+        const int h = g.edge_hinge[e];
+        f(d, 3) = float(dihedral[e]);
+        f(d, 4) = h >= 0 ? float(g.rest_angle[h]) : 0.0f;
+        f(d, 5) = h >= 0 ? 1.0f : 0.0f;
+      }
+    }
+  }
+  normalize_columns(w.edge_mean, w.edge_std, &f);
+  return f;
+}
+
+MatrixF mgn_node_features(const Model& model, const NetworkWeights& w,
+                          const std::vector<char>& pinned, const Positions& v_start) {
+  const MatrixF mat = material_node_columns(model, w.body);
+  MatrixF f(model.vertex_count(), 4 + mat.cols());
+  for (int i = 0; i < model.vertex_count(); ++i) {
+    for (int c = 0; c < 3; ++c) f(i, c) = float(v_start(i, c) * model.dt());
+    f(i, 3) = pinned[i] ? 1.0f : 0.0f;
+  }
+  f.rightCols(mat.cols()) = mat;
+  normalize_columns(w.node_mean, w.node_std, &f);
+  return f;
+}
+
+MatrixF mgn_edge_features(const MeshGraph& g, const NetworkWeights& w, const Positions& rest,
+                          const Positions& x_m) {
+  const int D = g.directed_edge_count();
+  MatrixF f(D, 8);
+  for (int d = 0; d < D; ++d) {
+    const int i = g.receiver(d), j = g.sender(d);
+    const Vec3 dx = at(x_m, j) - at(x_m, i), dX = at(rest, j) - at(rest, i);
+    for (int c = 0; c < 3; ++c) {
+      f(d, c) = float(dx[c]);
+      f(d, 4 + c) = float(dX[c]);
+    }
+    f(d, 3) = float(dx.norm());
+    f(d, 7) = float(dX.norm());
+  }
+  normalize_columns(w.edge_mean, w.edge_std, &f);
+  return f;
+}
+
+}  // namespace impulse

@@ -1,0 +1,42 @@
+#pragma once
+// Network input features (docs/neural.md lists them with units). All are
+// normalized as (f - mean) / std with the statistics stored in the weights.
+//
+// MomentumGNN (invariant to rigid motions, so the stepper is equivariant):
+//   node: pinned (0/1), log10 E, nu, log10 rho, [log10 h for shells], log10 dt
+//   edge: log10 rest length, strain at the momentum step l(x_m)/l_rest - 1,
+//         strain at the start of the step (with the previous one it carries the
+//         rate of stretch), [shells: dihedral deviation theta(x_m) - theta_rest,
+//         rest dihedral, is-hinge flag]
+//   per-layer geometry (eq. 20): strain and [dihedral deviation] at x^(l-1),
+//         normalized with the statistics of the momentum-step columns.
+// MeshGraphNets (world frame, not invariant; trained with random rotations):
+//   node: v_n dt (3), pinned, log10 E, nu, log10 rho, [log10 h], log10 dt
+//   edge (directed i <- j): x_m,j - x_m,i (3) and its norm, X_j - X_i (3, rest) and its norm
+#include "neural/mesh_graph.hpp"
+#include "neural/network_weights.hpp"
+
+namespace impulse {
+
+/// Per-node material and dt inputs shared by both networks (raw, not normalized).
+MatrixF material_node_columns(const Model& model, NetworkBody body);
+
+/// Normalizes columns in place: (f - mean) / std (std 0 counts as 1).
+void normalize_columns(const VectorF& mean, const VectorF& std, MatrixF* f);
+
+MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
+                                   const std::vector<char>& pinned);
+/// Directed edge features (2E rows; both directions of an edge are equal).
+MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
+                                   const Positions& x_start, const Positions& x_m);
+/// Strain and dihedral deviation of every undirected edge at x (dihedral 0 for
+/// edges without a hinge), the raw values of eq. 20.
+void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,
+                   std::vector<double>* dihedral_deviation);
+
+MatrixF mgn_node_features(const Model& model, const NetworkWeights& w,
+                          const std::vector<char>& pinned, const Positions& v_start);
+MatrixF mgn_edge_features(const MeshGraph& g, const NetworkWeights& w, const Positions& rest,
+                          const Positions& x_m);
+
+}  // namespace impulse

@@ -1,0 +1,54 @@
+#include "neural/graph_network.hpp"
+
+#include <tbb/parallel_for.h>
+
+namespace impulse {
+
+GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph)
+    : w_(weights), g_(graph) {}
+
+void GraphNetwork::encode(const MatrixF& node_features, const MatrixF& edge_features) {
+  w_.node_encoder.apply(node_features, &R_, &scratch_);
+  w_.edge_encoder.apply(edge_features, &S_, &scratch_);
+  flops_ += w_.node_encoder.flops(node_features.rows()) + w_.edge_encoder.flops(edge_features.rows());
+}
+
+void GraphNetwork::process(int l, const MatrixF& geometry) {
+  const NetworkLayer& L = w_.layers[l];
+  const int H = w_.latent, D = g_.directed_edge_count(), N = g_.nodes;
+  const int gdim = L.edge.in() - 3 * H;
+  const MatrixF& W = L.edge.hidden.weight;  // H x (3H + g)
+  // Node blocks of the first edge-MLP layer, once per node.
+  proj_recv_.noalias() = R_ * W.middleCols(H, H).transpose();
+  proj_send_.noalias() = R_ * W.middleCols(2 * H, H).transpose();
+  hidden_.noalias() = S_ * W.leftCols(H).transpose();
+  if (gdim > 0) hidden_.noalias() += geometry * W.rightCols(gdim).transpose();
+  flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim);
+  const VectorF& b = L.edge.hidden.bias;
+  tbb::parallel_for(tbb::blocked_range<int>(0, D, 512), [&](const tbb::blocked_range<int>& r) {
+    for (int d = r.begin(); d < r.end(); ++d)
+      hidden_.row(d) += proj_recv_.row(g_.receiver(d)) + proj_send_.row(g_.sender(d)) + b.transpose();
+  });
+  gelu_inplace(&hidden_);
+  L.edge.output.apply(hidden_, &message_);
+  L.edge.norm.apply_inplace(&message_);
+  flops_ += L.edge.output.flops(D);
+  S_ += message_;  // eq. 2
+
+  // Aggregate messages at receivers (each node sums its incident directed edges).
+  node_in_.resize(N, 2 * H);
+  node_in_.leftCols(H) = R_;
+  node_in_.rightCols(H).setZero();
+  for (int d = 0; d < D; ++d) node_in_.row(g_.receiver(d)).tail(H) += message_.row(d);
+  L.node.apply(node_in_, &node_out_, &scratch_);
+  flops_ += L.node.flops(N);
+  R_ += node_out_;  // eq. 3
+}
+
+void GraphNetwork::pooled_edges(MatrixF* out) const {
+  const int E = int(g_.edges.size());
+  out->resize(E, w_.latent);
+  tbb::parallel_for(0, E, [&](int e) { out->row(e) = S_.row(2 * e).cwiseMax(S_.row(2 * e + 1)); });
+}
+
+}  // namespace impulse

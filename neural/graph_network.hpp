@@ -1,0 +1,42 @@
+#pragma once
+// Encode-process over a MeshGraph (paper eqs. 1-3), shared by MomentumGNN and
+// MeshGraphNets:
+//   r_i = f_enc_node(node features),  s_ij = f_enc_edge(edge features)
+//   per layer l:  m_ij = f_edge^l(s_ij, r_i, r_j [, geometry_ij])      (eq. 1 / 20)
+//                 s_ij <- s_ij + m_ij                                   (eq. 2)
+//                 r_i  <- r_i + f_vertex^l(r_i, sum_j m_ij)             (eq. 3)
+// with messages aggregated at the receiver i of directed edge (i, j). The
+// first linear map of f_edge is split by input block (W_s s + W_r r_i + W_t r_j
+// + W_g g), which is the same product as on the concatenation, computed with the
+// node terms once per node instead of once per edge.
+#include "neural/mesh_graph.hpp"
+#include "neural/network_weights.hpp"
+
+namespace impulse {
+
+class GraphNetwork {
+ public:
+  GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph);
+
+  /// node_features: #V x n (normalized); edge_features: 2E x e (normalized, directed).
+  void encode(const MatrixF& node_features, const MatrixF& edge_features);
+  /// Runs layer l; geometry: 2E x g extra edge inputs (empty for g = 0).
+  void process(int l, const MatrixF& geometry);
+  /// max(s_ij, s_ji) per undirected edge (E x H), eqs. 15 and 17.
+  void pooled_edges(MatrixF* out) const;
+
+  const MatrixF& nodes() const { return R_; }
+  const MatrixF& edges() const { return S_; }
+  /// Floating-point operations of encode + all layers (matrix products only).
+  double flops() const { return flops_; }
+  void reset_flops() { flops_ = 0; }
+
+ private:
+  const NetworkWeights& w_;
+  const MeshGraph& g_;
+  MatrixF R_, S_;                        // node and directed-edge latents
+  MatrixF hidden_, message_, node_in_, node_out_, scratch_, proj_recv_, proj_send_;
+  double flops_ = 0;
+};
+
+}  // namespace impulse

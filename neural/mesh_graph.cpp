@@ -1,0 +1,55 @@
+#include "neural/mesh_graph.hpp"
+
+#include <map>
+
+#include "sim/dihedral_angle.hpp"
+#include "sim/materials/discrete_shell_bending.hpp"
+
+namespace impulse {
+
+MeshGraph build_mesh_graph(const Model& model) {
+  MeshGraph g;
+  g.nodes = model.vertex_count();
+  g.body_of_node = model.body_of_vertex();
+  std::map<std::pair<int, int>, int> index;
+  auto add_edge = [&](int a, int b) {
+    const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+    const auto [it, inserted] = index.emplace(key, int(g.edges.size()));
+    if (inserted) g.edges.push_back({key.first, key.second});
+    return it->second;
+  };
+  for (const Body& b : model.bodies()) {
+    for (int t = 0; t < b.tets.rows(); ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) add_edge(b.tets(t, i), b.tets(t, j));
+    for (int t = 0; t < b.triangles.rows(); ++t)
+      for (int i = 0; i < 3; ++i) add_edge(b.triangles(t, i), b.triangles(t, (i + 1) % 3));
+  }
+  const Positions& X = model.rest_positions();
+  for (const auto& e : g.edges) g.rest_length.push_back((X.row(e[0]) - X.row(e[1])).norm());
+  g.edge_hinge.assign(g.edges.size(), -1);
+  for (const Body& b : model.bodies()) {
+    if (b.kind != BodyKind::Shell) continue;
+    for (const Hinge& h : find_hinges(b.triangles)) {
+      const auto& v = h.vertices;
+      const int e = index.at({std::min(v[0], v[1]), std::max(v[0], v[1])});
+      g.edge_hinge[e] = int(g.hinges.size());
+      g.hinges.push_back(v);
+      g.hinge_edge.push_back(e);
+      g.rest_angle.push_back(is_degenerate_hinge<double>(X.row(v[0]), X.row(v[1]), X.row(v[2]), X.row(v[3]))
+                                 ? 0.0
+                                 : dihedral_angle<double>(X.row(v[0]), X.row(v[1]), X.row(v[2]), X.row(v[3])));
+    }
+  }
+  std::vector<int> count(g.nodes, 0);
+  g.mean_rest_length.assign(g.nodes, 0.0);
+  for (size_t e = 0; e < g.edges.size(); ++e)
+    for (int v : g.edges[e]) {
+      g.mean_rest_length[v] += g.rest_length[e];
+      count[v]++;
+    }
+  for (int v = 0; v < g.nodes; ++v) g.mean_rest_length[v] /= std::max(count[v], 1);
+  return g;
+}
+
+}  // namespace impulse

@@ -1,0 +1,32 @@
+#pragma once
+// The graph of a model (paper sec. 3): one node per vertex, two directed edges
+// (i -> j and j -> i) per mesh edge, and one hinge per interior edge of a shell
+// (its two triangles). Bodies are disjoint subgraphs. Directed edge 2e is
+// (a, b) of undirected edge e and 2e + 1 is (b, a).
+#include <array>
+#include <vector>
+
+#include "sim/model.hpp"
+
+namespace impulse {
+
+struct MeshGraph {
+  int nodes = 0;
+  std::vector<std::array<int, 2>> edges;   ///< undirected (a, b), a < b
+  std::vector<double> rest_length;         ///< per undirected edge (m)
+  std::vector<std::array<int, 4>> hinges;  ///< (x0, x1, x2, x3) as in sim/dihedral_angle.hpp
+  std::vector<int> hinge_edge;             ///< undirected edge of each hinge
+  std::vector<int> edge_hinge;             ///< hinge of each edge, -1 if none
+  std::vector<double> rest_angle;          ///< per hinge (rad)
+  std::vector<int> body_of_node;
+  std::vector<double> mean_rest_length;    ///< per node: mean rest length of incident edges
+
+  int directed_edge_count() const { return 2 * int(edges.size()); }
+  /// Receiver and sender of directed edge d: receiver(2e) = a, sender(2e) = b.
+  int receiver(int d) const { return edges[d / 2][d % 2]; }
+  int sender(int d) const { return edges[d / 2][1 - d % 2]; }
+};
+
+MeshGraph build_mesh_graph(const Model& model);
+
+}  // namespace impulse

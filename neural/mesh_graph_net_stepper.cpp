@@ -1,0 +1,34 @@
+#include "neural/mesh_graph_net_stepper.hpp"
+
+#include "neural/features.hpp"
+
+namespace impulse {
+
+MeshGraphNetStepper::MeshGraphNetStepper(std::shared_ptr<const NetworkWeights> weights,
+                                         NeuralOptions options)
+    : NeuralStepper(std::move(weights), options) {
+  if (this->weights().kind != NetworkKind::MeshGraphNet)
+    throw std::invalid_argument("the mgn steppers need mgn weights, got " +
+                                to_string(this->weights().kind));
+}
+
+void MeshGraphNetStepper::bind(const Model&) {
+  network_ = std::make_unique<GraphNetwork>(weights(), graph());
+}
+
+void MeshGraphNetStepper::predict(const Model& model, const State& start,
+                                  const std::vector<char>& pinned, Positions* x) {
+  const NetworkWeights& w = weights();
+  const MeshGraph& g = graph();
+  network_->reset_flops();
+  network_->encode(mgn_node_features(model, w, pinned, start.v),
+                   mgn_edge_features(g, w, model.rest_positions(), *x));
+  for (int l = 0; l < w.layer_count(); ++l) network_->process(l, empty_);
+  w.decoder.apply(network_->nodes(), &accel_, &scratch_);
+  for (int i = 0; i < g.nodes; ++i)
+    if (!pinned[i])
+      for (int c = 0; c < 3; ++c) (*x)(i, c) += double(accel_(i, c)) * g.mean_rest_length[i];
+  flops_ = network_->flops() + w.decoder.flops(g.nodes);
+}
+
+}  // namespace impulse

@@ -1,0 +1,45 @@
+#pragma once
+// Float32 multilayer perceptrons with the layout of PyTorch's nn.Linear
+// (weight: out x in, y = x W^T + b), GELU (exact erf form, PyTorch's default)
+// and LayerNorm (eps 1e-5). Activations are (rows x features) row-major, one row
+// per node or edge, so every layer is one matrix product over all of them.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace impulse {
+
+using MatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using VectorF = Eigen::VectorXf;
+
+struct Linear {
+  MatrixF weight;  ///< out x in
+  VectorF bias;    ///< out
+  int in() const { return int(weight.cols()); }
+  int out() const { return int(weight.rows()); }
+  /// y = x W^T + b.
+  void apply(const MatrixF& x, MatrixF* y) const;
+  double flops(long rows) const { return 2.0 * rows * in() * out(); }
+};
+
+struct LayerNorm {
+  VectorF gamma, beta;
+  float eps = 1e-5f;
+  void apply_inplace(MatrixF* x) const;
+};
+
+/// Linear -> GELU -> Linear [-> LayerNorm]: the 2-layer MLP of the paper (sec. 5.1).
+struct Mlp {
+  Linear hidden, output;
+  bool has_norm = false;
+  LayerNorm norm;
+  int in() const { return hidden.in(); }
+  int out() const { return output.out(); }
+  void apply(const MatrixF& x, MatrixF* y, MatrixF* scratch) const;
+  double flops(long rows) const { return hidden.flops(rows) + output.flops(rows); }
+};
+
+void gelu_inplace(MatrixF* x);
+
+}  // namespace impulse

@@ -1,0 +1,38 @@
+#pragma once
+// MomentumGNN [Wang et al. 2026, sec. 4]: after every message-passing layer,
+// per-edge decoders read max(s_ij, s_ji) (eqs. 15, 17) and give a stretch
+// impulse magnitude per edge and a bend magnitude per hinge; the impulses are
+// w grad l and w_b grad theta (eqs. 16, 18), so they sum to zero force and
+// zero torque; a_i = sum / (m_i dt) (eq. 19) moves the free vertices, and the
+// next layer's edge MLP reads the recomputed strain and dihedral angle (eq. 20).
+//
+// Output scaling (so one network serves bodies of different sizes and masses):
+//   w_e = w_hat_e * mbar_e * lrest_e / dt,   w_h = w_hat_h * mbar_h * lrest_h^2 / dt,
+// mbar the mean mass of the stencil's vertices, lrest the rest length of the
+// (hinge) edge: w_hat is the resulting displacement in units of the rest length.
+// Impulse assembly and positions are double precision; the MLPs are float32.
+#include <memory>
+
+#include "neural/graph_network.hpp"
+#include "neural/neural_stepper.hpp"
+
+namespace impulse {
+
+class MomentumGnnStepper final : public NeuralStepper {
+ public:
+  MomentumGnnStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options);
+  std::string name() const override { return "momentum-gnn"; }
+
+ protected:
+  void bind(const Model& model) override;
+  void predict(const Model& model, const State& start, const std::vector<char>& pinned,
+               Positions* x) override;
+
+ private:
+  std::unique_ptr<GraphNetwork> network_;
+  std::vector<double> edge_mass_, hinge_mass_, strain_, dihedral_;
+  MatrixF geometry_, pooled_, hinge_pooled_, w_stretch_, w_bend_, scratch_;
+  Positions impulse_;
+};
+
+}  // namespace impulse

@@ -1,0 +1,74 @@
+#pragma once
+// The parameters of a MomentumGNN or MeshGraphNets network, in memory. The
+// HDF5 file format (docs/file-formats.md) is read and written by
+// scenes/weights_file.hpp; this header is what the steppers consume.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "neural/mlp.hpp"
+
+namespace impulse {
+
+enum class NetworkKind { MomentumGnn, MeshGraphNet };
+enum class NetworkBody { Solid, Shell };
+
+std::string to_string(NetworkKind k);  ///< "momentum-gnn", "mgn"
+std::string to_string(NetworkBody b);  ///< "solid", "shell"
+
+/// A closed range [lo, hi] of a scene quantity the network was trained on.
+struct TrainedRange {
+  double lo = 0.0, hi = 0.0;
+  bool contains(double x, double rel_tol = 1e-9) const {
+    return x >= lo - rel_tol * std::abs(lo) && x <= hi + rel_tol * std::abs(hi);
+  }
+};
+
+struct NetworkLayer {
+  Mlp edge;     ///< f_edge (eqs. 1, 20)
+  Mlp node;     ///< f_vertex (eq. 3)
+  Mlp stretch;  ///< MomentumGNN: per-edge stretch decoder (eq. 15)
+  Mlp bend;     ///< MomentumGNN shells: per-hinge bend decoder (eq. 17)
+};
+
+struct NetworkWeights {
+  static constexpr int kFormatVersion = 1;
+  NetworkKind kind = NetworkKind::MomentumGnn;
+  NetworkBody body = NetworkBody::Solid;
+  int latent = 128;
+  std::vector<std::string> node_features, edge_features;
+  /// Feature normalization: (f - mean) / std (std 0 is treated as 1).
+  VectorF node_mean, node_std, edge_mean, edge_std;
+  Mlp node_encoder, edge_encoder;
+  std::vector<NetworkLayer> layers;
+  Mlp decoder;  ///< MeshGraphNets: per-vertex acceleration decoder
+  /// Ranges of scene quantities seen in training: keys "edge_length" (m),
+  /// "youngs_modulus" (Pa), "poisson_ratio", "density" (kg/m^3), "thickness"
+  /// (m, shells), "dt" (s).
+  std::map<std::string, TrainedRange> ranges;
+  nlohmann::json recipe = nlohmann::json::object();      ///< training recipe
+  nlohmann::json provenance = nlohmann::json::object();  ///< data and code provenance
+
+  int layer_count() const { return int(layers.size()); }
+};
+
+/// The feature names a network of this kind and body expects, in order.
+std::vector<std::string> expected_node_features(NetworkKind k, NetworkBody b);
+std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b);
+/// Extra per-layer edge inputs (eq. 20) of MomentumGNN: recomputed strain (and
+/// dihedral deviation for shells).
+int layer_geometry_inputs(NetworkKind k, NetworkBody b);
+
+/// Checks that every matrix has the shape the kind, body, latent size and layer
+/// count imply; throws std::invalid_argument saying what differs.
+void validate_layout(const NetworkWeights& w);
+
+/// Randomly initialized weights (PyTorch's nn.Linear default: U(-1/sqrt(in),
+/// 1/sqrt(in))), LayerNorm gamma 1, beta 0; `output_scale` multiplies the last
+/// layer of every decoder (large values make large corrections, for tests).
+NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int layers, unsigned seed,
+                              double output_scale);
+
+}  // namespace impulse

@@ -1,0 +1,115 @@
+#include "neural/neural_stepper.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "neural/velocity_projection.hpp"
+#include "sim/contact_system.hpp"
+#include "sim/model.hpp"
+
+namespace impulse {
+namespace {
+
+std::string describe_outside(const std::string& name, double lo, double hi, const TrainedRange& r,
+                             const char* unit) {
+  std::ostringstream os;
+  os << name << ": the scene spans [" << lo << ", " << hi << "] " << unit
+     << ", outside the trained range [" << r.lo << ", " << r.hi << "] " << unit << " (by ";
+  if (lo < r.lo) os << r.lo - lo << " " << unit << " below";
+  if (lo < r.lo && hi > r.hi) os << " and ";
+  if (hi > r.hi) os << hi - r.hi << " " << unit << " above";
+  os << ")";
+  return os.str();
+}
+
+}  // namespace
+
+NeuralStepper::NeuralStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options)
+    : weights_(std::move(weights)), options_(options) {
+  validate_layout(*weights_);
+}
+
+std::vector<std::string> NeuralStepper::check_model(const Model& model) const {
+  const NetworkWeights& w = *weights_;
+  const BodyKind kind = w.body == NetworkBody::Solid ? BodyKind::Solid : BodyKind::Shell;
+  for (const Body& b : model.bodies())
+    if (b.kind != kind)
+      throw std::invalid_argument("body '" + b.name + "' is a " +
+                                  (b.kind == BodyKind::Solid ? "solid" : "shell") + " but the " +
+                                  to_string(w.kind) + " weights are for " + to_string(w.body) + "s");
+  std::vector<std::pair<std::string, std::pair<double, double>>> spans;
+  const MeshGraph g = build_mesh_graph(model);
+  const auto [lmin, lmax] = std::minmax_element(g.rest_length.begin(), g.rest_length.end());
+  spans.push_back({"edge_length", {*lmin, *lmax}});
+  auto span_of = [&](auto get) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Body& b : model.bodies()) {
+      lo = std::min(lo, get(b));
+      hi = std::max(hi, get(b));
+    }
+    return std::make_pair(lo, hi);
+  };
+  const bool shell = kind == BodyKind::Shell;
+  spans.push_back({"youngs_modulus", span_of([&](const Body& b) { return shell ? b.shell.youngs_modulus : b.solid.youngs_modulus; })});
+  spans.push_back({"poisson_ratio", span_of([&](const Body& b) { return shell ? b.shell.poisson_ratio : b.solid.poisson_ratio; })});
+  spans.push_back({"density", span_of([&](const Body& b) { return shell ? b.shell.density : b.solid.density; })});
+  if (shell) spans.push_back({"thickness", span_of([](const Body& b) { return b.shell.thickness; })});
+  spans.push_back({"dt", {model.dt(), model.dt()}});
+  const std::map<std::string, const char*> units{{"edge_length", "m"}, {"youngs_modulus", "Pa"},
+                                                 {"poisson_ratio", ""}, {"density", "kg/m^3"},
+                                                 {"thickness", "m"}, {"dt", "s"}};
+  std::vector<std::string> problems;
+  for (const auto& [name, span] : spans) {
+    const auto it = w.ranges.find(name);
+    if (it == w.ranges.end()) continue;
+    if (!it->second.contains(span.first) || !it->second.contains(span.second))
+      problems.push_back(describe_outside(name, span.first, span.second, it->second, units.at(name)));
+  }
+  if (!problems.empty() && !options_.allow_out_of_range) {
+    std::string msg = "the scene is outside what the " + to_string(w.kind) + " weights were trained on:";
+    for (const auto& p : problems) msg += "\n  " + p;
+    msg += "\n(set the stepper option allow_out_of_range to run anyway)";
+    throw std::invalid_argument(msg);
+  }
+  return problems;
+}
+
+void NeuralStepper::do_prepare(const Model& model) {
+  if (bound_ == &model) return;
+  for (const auto& warning : check_model(model))
+    std::fprintf(stderr, "%s: warning: %s\n", name().c_str(), warning.c_str());
+  graph_ = build_mesh_graph(model);
+  contact_ = model.contact() ? model.contact()->make_momentum_step_contact(model) : nullptr;
+  bind(model);
+  bound_ = &model;
+}
+
+void NeuralStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {
+  do_prepare(model);
+  const double dt = model.dt(), t_end = state.t + dt;
+  const std::vector<char> pinned = model.pinned_mask(t_end);
+  // 1. Momentum step with pins and contact.
+  next->x = state.x + dt * state.v;
+  next->x.rowwise() += (dt * dt * model.gravity()).transpose();
+  model.apply_pin_targets(t_end, &next->x);
+  if (contact_) contact_->project(state, t_end, pinned, &next->x);
+  const Positions x_m = next->x;
+  // 2. Network.
+  predict(model, state, pinned, &next->x);
+  // 3. Velocities.
+  next->v = (next->x - state.x) / dt;
+  next->t = t_end;
+  if (options_.velocity_projection) {
+    const Positions v_m = (x_m - state.x) / dt;
+    for (size_t b = 0; b < model.bodies().size(); ++b) {
+      if (model.body_is_pinned(int(b), t_end)) continue;
+      const Body& body = model.bodies()[b];
+      const int begin = body.first_vertex, end = begin + body.vertex_count;
+      const MomentumTarget target = momentum_about_origin(model.masses(), x_m, v_m, begin, end);
+      project_velocities(model.masses(), next->x, begin, end, target, &next->v);
+    }
+  }
+  stats->iterations = weights_->layer_count();
+}
+
+}  // namespace impulse

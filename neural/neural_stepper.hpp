@@ -1,0 +1,63 @@
+#pragma once
+// What the neural steppers share (DESIGN.md, Neural steppers):
+//   1. the momentum step x_m = x_n + dt v_n + dt^2 g, pinned vertices at their
+//      prescribed positions, and contact resolved per vertex in it (the only
+//      momentum-changing impulses besides gravity and pins);
+//   2. the network's prediction x_{n+1} from x_m (derived classes);
+//   3. v_{n+1} = (x_{n+1} - x_n) / dt, and, when enabled, the velocity projection
+//      (eqs. 21-26) of every free body onto the momentum of its momentum step.
+//
+// Projection rule with pins: a body with active pins exchanges momentum with
+// them, so it is not projected (and its pinned vertices keep their prescribed
+// velocities); every body without pins is projected onto its own targets
+// P = sum m (x_m - x_n)/dt and L = sum m x_m x (x_m - x_n)/dt, which include
+// gravity and contact impulses of the momentum step.
+//
+// A scene outside the ranges the weights were trained on is refused, saying
+// which quantity is outside and by how much, unless allow_out_of_range is set
+// (then a warning is printed once).
+#include <memory>
+
+#include "neural/mesh_graph.hpp"
+#include "neural/network_weights.hpp"
+#include "sim/stepper.hpp"
+
+namespace impulse {
+
+struct NeuralOptions {
+  bool velocity_projection = true;
+  bool allow_out_of_range = false;
+};
+
+class NeuralStepper : public Stepper {
+ public:
+  NeuralStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options);
+  const NetworkWeights& weights() const { return *weights_; }
+  const NeuralOptions& options() const { return options_; }
+  /// Floating-point operations of the network in the last step.
+  double last_flops() const { return flops_; }
+
+  /// Throws std::invalid_argument when the model is outside the trained ranges
+  /// (or has bodies of the other kind); returns the warnings otherwise.
+  std::vector<std::string> check_model(const Model& model) const;
+
+ protected:
+  void do_step(const Model& model, const State& state, State* next, StepStats* stats) final;
+  void do_prepare(const Model& model) final;
+  /// Predicts end-of-step positions into *x (holding x_m on entry); pinned
+  /// vertices must be left unchanged.
+  virtual void predict(const Model& model, const State& start, const std::vector<char>& pinned,
+                       Positions* x) = 0;
+  virtual void bind(const Model& model) = 0;
+  const MeshGraph& graph() const { return graph_; }
+  double flops_ = 0;
+
+ private:
+  std::shared_ptr<const NetworkWeights> weights_;
+  NeuralOptions options_;
+  const Model* bound_ = nullptr;
+  MeshGraph graph_;
+  std::unique_ptr<class MomentumStepContact> contact_;
+};
+
+}  // namespace impulse

@@ -1,0 +1,150 @@
+// Equivariance of MomentumGNN, the dihedral-angle gradient, the rank of the
+// stretch basis, and the velocity projection.
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "neural/mesh_graph.hpp"
+#include "neural/momentum_gnn_stepper.hpp"
+#include "neural/velocity_projection.hpp"
+#include "sim/dihedral_angle.hpp"
+#include "tests/support/test_meshes.hpp"
+
+namespace impulse::testing {
+namespace {
+
+TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
+  for (NetworkBody body : {NetworkBody::Solid, NetworkBody::Shell}) {
+    SCOPED_TRACE(to_string(body));
+    Model m;
+    if (body == NetworkBody::Solid) {
+      m = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
+    } else {
+      const TriMesh s = grid_sheet(4, 4, 0.4, 0.4);
+      ModelBuilder b;
+      b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+      b.set_time_step(0.01);
+      m = b.build();
+    }
+    auto w = std::make_shared<const NetworkWeights>(random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3));
+    MomentumGnnStepper a(w, {}), b(w, {});
+    State s = m.rest_state(), out1, out2;
+    flat(s.x) += random_vector(s.x.size(), 5, 0.01);
+    flat(s.v) = random_vector(s.v.size(), 6, 0.5);
+    a.step(m, s, &out1);
+    const Mat3 R = random_rotation(9);
+    const Vec3 t(1.0, -2.0, 0.5);
+    State r = s;
+    for (int i = 0; i < s.x.rows(); ++i) {
+      r.x.row(i) = (R * s.x.row(i).transpose() + t).transpose();
+      r.v.row(i) = (R * s.v.row(i).transpose()).transpose();
+    }
+    b.step(m, r, &out2);
+    const double moved = (out1.x - (s.x + m.dt() * s.v)).norm();
+    ASSERT_GT(moved, 1e-4) << "the network must correct the momentum step";
+    double err = 0;
+    for (int i = 0; i < s.x.rows(); ++i)
+      err = std::max(err, (out2.x.row(i).transpose() - (R * out1.x.row(i).transpose() + t)).norm());
+    EXPECT_LT(err, 1e-5 * moved) << "float32 tolerance relative to the correction";
+    // A uniform velocity u shifts the step by dt u.
+    State u = s;
+    const Vec3 du(0.7, 0.1, -0.4);
+    u.v.rowwise() += du.transpose();
+    MomentumGnnStepper c(w, {});
+    State out3;
+    c.step(m, u, &out3);
+    Positions shifted = out1.x;
+    shifted.rowwise() += (m.dt() * du).transpose();
+    EXPECT_LT((out3.x - shifted).cwiseAbs().maxCoeff(), 1e-5 * moved);
+  }
+}
+
+TEST(DihedralAngle, GradientMatchesFiniteDifferencesAndIsMomentumFree) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Eigen::VectorXd r = random_vector(12, seed, 1.0);
+    Vec3 p[4] = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.3, 0.8, 0.1), Vec3(0.6, -0.7, 0.2)};
+    for (int k = 0; k < 4; ++k) p[k] += 0.2 * r.segment<3>(3 * k);
+    const Eigen::Matrix<double, 12, 1> g = dihedral_angle_gradient<double>(p[0], p[1], p[2], p[3]);
+    ASSERT_GT(g.norm(), 0.0);
+    const double h = 1e-7;
+    for (int k = 0; k < 12; ++k) {
+      Vec3 q[4] = {p[0], p[1], p[2], p[3]}, s[4] = {p[0], p[1], p[2], p[3]};
+      q[k / 3][k % 3] += h;
+      s[k / 3][k % 3] -= h;
+      const double fd = (dihedral_angle<double>(q[0], q[1], q[2], q[3]) -
+                         dihedral_angle<double>(s[0], s[1], s[2], s[3])) / (2 * h);
+      EXPECT_NEAR(g[k], fd, 1e-6 * g.norm());
+    }
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    for (int k = 0; k < 4; ++k) {
+      force += g.segment<3>(3 * k);
+      torque += p[k].cross(g.segment<3>(3 * k));
+    }
+    EXPECT_LT(force.norm(), 1e-12 * g.norm());
+    EXPECT_LT(torque.norm(), 1e-12 * g.norm());
+  }
+}
+
+TEST(StretchBasis, SpansAllMomentumConservingImpulses) {
+  // Paper appendix A: B (3|V| x |E|, columns grad l_e) has rank 3|V| - 6.
+  const Model m = cube_model(2, 0.2, {}, 0.01, Vec3::Zero());
+  Positions x = m.rest_positions();
+  flat(x) += random_vector(x.size(), 4, 0.01);
+  const MeshGraph g = build_mesh_graph(m);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(3 * g.nodes, g.edges.size());
+  for (size_t e = 0; e < g.edges.size(); ++e) {
+    const int a = g.edges[e][0], b = g.edges[e][1];
+    const Vec3 d = (x.row(a) - x.row(b)).transpose().normalized();
+    B.block<3, 1>(3 * a, e) = d;
+    B.block<3, 1>(3 * b, e) = -d;
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(B);
+  lu.setThreshold(1e-10);
+  EXPECT_EQ(lu.rank(), 3 * g.nodes - 6);
+  // Every column conserves momentum: zero force and zero torque.
+  for (int e = 0; e < B.cols(); ++e) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (int i = 0; i < g.nodes; ++i) {
+      f += B.block<3, 1>(3 * i, e);
+      t += x.row(i).transpose().cross(B.block<3, 1>(3 * i, e));
+    }
+    EXPECT_LT(f.norm() + t.norm(), 1e-12);
+  }
+}
+
+TEST(VelocityProjection, RestoresTargetsWithTheMinimalMassWeightedChange) {
+  const int n = 12;
+  const Eigen::VectorXd m = (random_vector(n, 1).array() + 1.5).matrix();
+  Positions x(n, 3), v(n, 3);
+  flat(x) = random_vector(3 * n, 2, 1.0);
+  flat(v) = random_vector(3 * n, 3, 2.0);
+  MomentumTarget target{Vec3(0.5, -1.0, 2.0), Vec3(-0.3, 0.8, 1.1)};
+  Positions projected = v;
+  project_velocities(m, x, 0, n, target, &projected);
+  const MomentumTarget got = momentum_about_origin(m, x, projected, 0, n);
+  EXPECT_LT((got.linear - target.linear).norm(), 1e-12 * target.linear.norm());
+  EXPECT_LT((got.angular - target.angular).norm(), 1e-12 * target.angular.norm());
+  // Dense reference: minimize 1/2 dv^T M dv subject to C (v + dv) = target.
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(6, 3 * n);
+  for (int i = 0; i < n; ++i) {
+    C.block<3, 3>(0, 3 * i) = m[i] * Mat3::Identity();
+    const Vec3 p = x.row(i).transpose();
+    Mat3 X;
+    X << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+    C.block<3, 3>(3, 3 * i) = m[i] * X;
+  }
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(3 * n + 6, 3 * n + 6);
+  for (int i = 0; i < n; ++i) K.block<3, 3>(3 * i, 3 * i) = m[i] * Mat3::Identity();
+  K.block(0, 3 * n, 3 * n, 6) = C.transpose();
+  K.block(3 * n, 0, 6, 3 * n) = C;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(3 * n + 6);
+  Eigen::Matrix<double, 6, 1> t6;
+  t6 << target.linear, target.angular;
+  rhs.tail(6) = t6 - C * flat(v);
+  const Eigen::VectorXd sol = K.fullPivLu().solve(rhs);
+  const Eigen::VectorXd dv = flat(projected) - flat(v);
+  ASSERT_GT(dv.norm(), 0.1);
+  EXPECT_LT((dv - sol.head(3 * n)).norm(), 1e-10 * dv.norm());
+}
+
+}  // namespace
+}  // namespace impulse::testing

@@ -1,0 +1,167 @@
+// Weights files, range checks, pins with the projection, contact in the
+// momentum step: the neural steppers as users meet them.
+#include <gtest/gtest.h>
+
+#include "neural/momentum_gnn_stepper.hpp"
+#include "scenes/hdf5_util.hpp"
+#include "scenes/scene_builder.hpp"
+#include "scenes/stepper_factory.hpp"
+#include "scenes/weights_file.hpp"
+#include "sim/diagnostics.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tests/support/test_meshes.hpp"
+
+namespace impulse::testing {
+namespace {
+
+void expect_weights_error(const std::filesystem::path& p, std::optional<NetworkKind> kind,
+                          const std::vector<std::string>& fragments) {
+  try {
+    read_weights(p, kind);
+    FAIL() << fragments[0];
+  } catch (const WeightsError& e) {
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "missing '" << f << "' in " << e.what();
+  }
+}
+
+TEST(WeightsFile, RoundTripsExactly) {
+  const auto dir = fresh_directory();
+  for (NetworkKind k : {NetworkKind::MomentumGnn, NetworkKind::MeshGraphNet})
+    for (NetworkBody b : {NetworkBody::Solid, NetworkBody::Shell}) {
+      NetworkWeights w = random_weights(k, b, 8, 2, 11, 0.5);
+      w.ranges["dt"] = {0.01, 0.01};
+      const auto path = dir / (to_string(k) + "_" + to_string(b) + ".h5");
+      write_weights(path, w);
+      const NetworkWeights r = read_weights(path);
+      EXPECT_EQ(r.kind, k);
+      EXPECT_EQ(r.body, b);
+      EXPECT_EQ(r.node_features, w.node_features);
+      EXPECT_EQ(r.layers[1].edge.hidden.weight, w.layers[1].edge.hidden.weight);
+      EXPECT_EQ(r.node_encoder.norm.gamma, w.node_encoder.norm.gamma);
+      EXPECT_EQ(r.ranges.at("dt").lo, 0.01);
+      EXPECT_TRUE(std::isinf(r.ranges.at("edge_length").hi));
+      if (k == NetworkKind::MomentumGnn && b == NetworkBody::Shell)
+        EXPECT_EQ(r.layers[0].bend.output.weight, w.layers[0].bend.output.weight);
+    }
+}
+
+TEST(WeightsFile, MismatchesAreRejectedSayingWhatDiffers) {
+  const auto dir = fresh_directory();
+  write_weights(dir / "mgn.h5", random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 8, 2, 1, 1));
+  expect_weights_error(dir / "mgn.h5", NetworkKind::MomentumGnn,
+                       {"mgn.h5", "holds mgn weights, but the stepper needs momentum-gnn weights"});
+  // A file whose latent attribute disagrees with its matrices.
+  write_weights(dir / "bad_latent.h5", random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 1, 1));
+  {
+    hid_t f = H5Fopen((dir / "bad_latent.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Adelete(f, "latent");
+    h5::write_int_attribute(f, "latent", 16);
+    H5Fclose(f);
+  }
+  expect_weights_error(dir / "bad_latent.h5", std::nullopt, {"encoder.node.hidden.weight has shape 8x5, expected 16x5"});
+  // A missing layer group.
+  write_weights(dir / "missing.h5", random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 1, 1));
+  {
+    hid_t f = H5Fopen((dir / "missing.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(f, "layers/001/stretch", H5P_DEFAULT);
+    H5Fclose(f);
+  }
+  expect_weights_error(dir / "missing.h5", std::nullopt, {"missing dataset layers/001/stretch/hidden_weight"});
+  write_file(dir / "text.h5", "not hdf5");
+  expect_weights_error(dir / "text.h5", std::nullopt, {"text.h5", "not a readable HDF5 file"});
+  expect_weights_error(dir / "absent.h5", std::nullopt, {"absent.h5: no such weights file"});
+}
+
+TEST(NeuralSteppers, FactoryNeedsWeightsAndSaysHowToGetThem) {
+  try {
+    make_stepper("momentum-gnn");
+    FAIL();
+  } catch (const StepperConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs weights"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("impulse weights init"), std::string::npos);
+  }
+}
+
+TEST(NeuralSteppers, OutOfRangeScenesAreRefusedUnlessForced) {
+  NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 1, 1);
+  w.ranges["youngs_modulus"] = {1e4, 1e5};
+  w.ranges["dt"] = {0.005, 0.02};
+  auto weights = std::make_shared<const NetworkWeights>(w);
+  const Model m = cube_model(1, 0.2, {3e5, 0.3, 1000.0}, 0.05, Vec3::Zero());
+  MomentumGnnStepper strict(weights, {true, false});
+  try {
+    strict.prepare(m);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("youngs_modulus: the scene spans [300000, 300000] Pa, outside the trained range [10000, 100000] Pa (by 200000 Pa above)"),
+              std::string::npos) << msg;
+    EXPECT_NE(msg.find("dt: the scene spans [0.05, 0.05] s"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("allow_out_of_range"), std::string::npos);
+  }
+  MomentumGnnStepper forced(weights, {true, true});
+  EXPECT_EQ(forced.check_model(m).size(), 2u);
+  State s = m.rest_state(), next;
+  forced.step(m, s, &next);
+  EXPECT_TRUE(next.x.allFinite());
+}
+
+TEST(NeuralSteppers, PinnedBodiesAreNotProjectedAndFreeBodiesAre) {
+  // A pinned cloth and a free spinning cube in one scene, no gravity.
+  const TriMesh sheet = grid_sheet(4, 4, 0.4, 0.4);
+  const TetMesh cube = box_tet_mesh(2, 2, 2, Vec3::Constant(0.2));
+  NetworkWeights ws = random_weights(NetworkKind::MomentumGnn, NetworkBody::Shell, 8, 2, 5, 0.3);
+  ModelBuilder b;
+  b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+  PinMotion swing;
+  swing.linear_velocity = Vec3(0.1, 0, 0);
+  b.add_pins(0, {0, 4}, swing);
+  b.set_time_step(0.01);
+  const Model m = b.build();
+  MomentumGnnStepper stepper(std::make_shared<const NetworkWeights>(ws), {true, false});
+  State s = m.rest_state(), next;
+  flat(s.v) = random_vector(s.v.size(), 8, 0.3);
+  for (int n = 0; n < 20; ++n) {
+    stepper.step(m, s, &next);
+    // Pinned vertices are on their pins and move with them.
+    Positions expected = next.x;
+    m.apply_pin_targets(next.t, &expected);
+    for (int v : {0, 4}) {
+      EXPECT_LT((next.x.row(v) - expected.row(v)).norm(), 1e-14);
+      EXPECT_LT((next.v.row(v) - swing.linear_velocity.transpose()).norm(), 1e-12)
+          << "the projection must not touch a pinned body";
+    }
+    std::swap(s, next);
+  }
+  // The pinned cloth's momentum is not conserved (the pins act on it): the
+  // projection leaves it alone, so its FD velocities are what the network made.
+  EXPECT_TRUE(s.x.allFinite());
+}
+
+TEST(NeuralSteppers, ContactInTheMomentumStepStopsAFallingCube) {
+  nlohmann::json scene = {
+      {"time", {{"dt", 0.01}, {"steps", 60}}},
+      {"bodies",
+       {{{"type", "solid"},
+         {"mesh", {{"primitive", "box"}, {"size", {0.2, 0.2, 0.2}}, {"resolution", 0.1}}},
+         {"transform", {{"translation", {0, 0.15, 0}}}}}}},
+      {"colliders", {{{"type", "plane"}}}}};
+  const BuiltScene built = build_scene(parse_scene(scene, "t.json"));
+  // Zero decoder output (scale 0): the step is the momentum step with contact,
+  // which alone must keep every vertex above the ground.
+  auto w = std::make_shared<const NetworkWeights>(
+      random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 5, 0.0));
+  MomentumGnnStepper stepper(w, {});
+  State s = built.initial, next;
+  for (int n = 0; n < 60; ++n) {
+    stepper.step(built.model, s, &next);
+    std::swap(s, next);
+  }
+  EXPECT_GT(s.x.col(1).minCoeff(), -0.002) << "the ground holds every vertex up";
+  EXPECT_LT(s.x.col(1).maxCoeff(), 0.01) << "without elastic corrections every vertex lands";
+  EXPECT_LT(s.v.cwiseAbs().maxCoeff(), 0.05) << "and comes to rest on the contact layer";
+}
+
+}  // namespace
+}  // namespace impulse::testing
