@@ -2,6 +2,7 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(BLAS REQUIRED)  # OpenBLAS through Debian's alternatives (libopenblas0-pthread)
 
 # CHOLMOD (SuiteSparse 5.x in Debian 12 ships no CMake config).
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

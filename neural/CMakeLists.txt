@@ -11,4 +11,6 @@ add_library(impulse_neural
 )
 add_library(impulse::neural ALIAS impulse_neural)
 target_include_directories(impulse_neural PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json)
+target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE ${BLAS_LIBRARIES})
+# Float32 products go to the system BLAS's sgemm (OpenBLAS, with run-time CPU
+# dispatch: about 4x Eigen's portable SSE kernels here, docs/performance.md).

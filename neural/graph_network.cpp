@@ -19,10 +19,14 @@ void GraphNetwork::process(int l, const MatrixF& geometry) {
   const int gdim = L.edge.in() - 3 * H;
   const MatrixF& W = L.edge.hidden.weight;  // H x (3H + g)
   // Node blocks of the first edge-MLP layer, once per node.
-  proj_recv_.noalias() = R_ * W.middleCols(H, H).transpose();
-  proj_send_.noalias() = R_ * W.middleCols(2 * H, H).transpose();
-  hidden_.noalias() = S_ * W.leftCols(H).transpose();
-  if (gdim > 0) hidden_.noalias() += geometry * W.rightCols(gdim).transpose();
+  const long ld = W.cols();
+  proj_recv_.resize(N, H);
+  proj_send_.resize(N, H);
+  hidden_.resize(D, H);
+  gemm_xwt(R_.data(), N, H, H, W.data() + H, H, ld, 0.0f, proj_recv_.data(), H);
+  gemm_xwt(R_.data(), N, H, H, W.data() + 2 * H, H, ld, 0.0f, proj_send_.data(), H);
+  gemm_xwt(S_.data(), D, H, H, W.data(), H, ld, 0.0f, hidden_.data(), H);
+  if (gdim > 0) gemm_xwt(geometry.data(), D, gdim, gdim, W.data() + 3 * H, H, ld, 1.0f, hidden_.data(), H);
   flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim);
   const VectorF& b = L.edge.hidden.bias;
   tbb::parallel_for(tbb::blocked_range<int>(0, D, 512), [&](const tbb::blocked_range<int>& r) {

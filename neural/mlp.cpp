@@ -4,10 +4,25 @@
 
 #include <tbb/parallel_for.h>
 
+extern "C" void sgemm_(const char* transa, const char* transb, const int* m, const int* n,
+                       const int* k, const float* alpha, const float* a, const int* lda,
+                       const float* b, const int* ldb, const float* beta, float* c, const int* ldc);
+
 namespace impulse {
 
+void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw,
+              float beta, float* Y, long ldy) {
+  if (rows == 0 || out == 0) return;
+  // Column-major view: Y^T (out x rows) = W (out x k) X^T; row-major W is W^T
+  // column-major, hence transa = 'T'.
+  const int m = int(out), n = int(rows), kk = int(k), lda = int(ldw), ldb = int(ldx), ldc = int(ldy);
+  const float one = 1.0f;
+  sgemm_("T", "N", &m, &n, &kk, &one, W, &lda, X, &ldb, &beta, Y, &ldc);
+}
+
 void Linear::apply(const MatrixF& x, MatrixF* y) const {
-  y->noalias() = x * weight.transpose();
+  y->resize(x.rows(), out());
+  gemm_xwt(x.data(), x.rows(), in(), x.cols(), weight.data(), out(), weight.cols(), 0.0f, y->data(), out());
   y->rowwise() += bias.transpose();
 }
 

@@ -42,4 +42,11 @@ struct Mlp {
 
 void gelu_inplace(MatrixF* x);
 
+/// Y = beta Y + X W^T, with X (rows x k, leading dimension ldx), W (out x k,
+/// leading dimension ldw; a column block of a wider weight matrix is allowed) and
+/// Y (rows x out, leading dimension ldy), all row-major float32. Runs on the
+/// system BLAS's sgemm (OpenBLAS).
+void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw,
+              float beta, float* Y, long ldy);
+
 }  // namespace impulse
