@@ -106,8 +106,35 @@ TEST(Cli, ValidatePrintsWhatItWouldBuild) {
   EXPECT_NE(r.output.find("5 steps"), std::string::npos);
 }
 
+TEST(Cli, WeightsInitInfoAndNeuralRuns) {
+  const auto dir = fresh_directory();
+  const auto w = dir / "gnn.h5";
+  Result r = run("weights init --model momentum-gnn --body solid --latent 8 --layers 2 --seed 3 --scale 0.1 --out " + w.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(run("weights init --model momentum-gnn --body solid --out " + w.string()).code, 2) << "no overwrite without --force";
+  r = run("weights info " + w.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("momentum-gnn network for solids"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("latent 8, 2 layers"), std::string::npos);
+  const auto scene = write_file(dir / "cube.json", cube_scene(5));
+  r = run("run " + scene.string() + " --stepper momentum-gnn --weights " + w.string() + " --out " +
+          (dir / "gnn").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Trajectory t = read_trajectory(dir / "gnn/trajectory.h5");
+  EXPECT_EQ(t.positions.size(), 6u);
+  EXPECT_EQ(t.attributes.at("stepper"), "momentum-gnn");
+  // Missing weights, and weights of the wrong kind, are clear input errors.
+  r = run("run " + scene.string() + " --stepper momentum-gnn --out " + (dir / "x").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("needs weights"), std::string::npos) << r.output;
+  r = run("run " + scene.string() + " --stepper mgn --weights " + w.string() + " --out " + (dir / "y").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("holds momentum-gnn weights, but the stepper needs mgn weights"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "y"));
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const std::string sub : {"", "run ", "validate ", "info "}) {
+  for (const std::string sub : {"", "run ", "validate ", "info ", "weights ", "weights init ", "weights info "}) {
     const Result r = run(sub + "--help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << r.output;
