@@ -1,4 +1,5 @@
 add_executable(impulse
+  dataset_command.cpp
   info_command.cpp
   main.cpp
   progress.cpp

@@ -39,6 +39,16 @@ struct WeightsArgs {
 void add_weights_command(CLI::App& app, WeightsArgs* args);
 int weights_command(const CLI::App& app, const WeightsArgs& args);
 
+struct DatasetArgs {
+  std::string config, out, shard, merge_out;
+  std::vector<std::string> merge_inputs;
+  std::optional<int> trajectories;
+  std::optional<unsigned long> seed;
+  bool resume = false, force = false, quiet = false;
+};
+void add_dataset_command(CLI::App& app, DatasetArgs* args);
+int dataset_command(const CLI::App& app, const DatasetArgs& args);
+
 void add_info_command(CLI::App& app, std::string* file);
 int info_command(const std::string& file);
 

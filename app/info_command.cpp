@@ -4,16 +4,46 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "scenes/dataset_file.hpp"
 #include "scenes/trajectory_file.hpp"
 
 namespace impulse::app {
 
 void add_info_command(CLI::App& app, std::string* file) {
-  CLI::App* i = app.add_subcommand("info", "Summarize a trajectory file");
+  CLI::App* i = app.add_subcommand("info", "Summarize a trajectory or dataset file");
   i->add_option("file", *file, "trajectory.h5")->required();
 }
 
+namespace {
+
+int dataset_info(const std::string& file) {
+  Dataset d;
+  try {
+    d = read_dataset(file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impulse info: %s\n", e.what());
+    return kInvalidInput;
+  }
+  long frames = 0, vmin = std::numeric_limits<long>::max(), vmax = 0;
+  double emin = 1e300, emax = 0;
+  for (const auto& t : d.trajectories) {
+    frames += long(t.times.size());
+    vmin = std::min<long>(vmin, t.rest.rows());
+    vmax = std::max<long>(vmax, t.rest.rows());
+    emin = std::min(emin, t.youngs_modulus);
+    emax = std::max(emax, t.youngs_modulus);
+  }
+  std::printf("%s: impulse dataset (%s), generator %s, seed %lu, shard %s\n", file.c_str(), d.header.kind.c_str(),
+              d.header.generator.c_str(), d.header.seed, d.header.shard.c_str());
+  std::printf("trajectories %zu of %d in the config, %ld frames, %ld to %ld vertices, E %g to %g Pa\n",
+              d.trajectories.size(), d.header.total, frames, vmin, vmax, emin, emax);
+  return kOk;
+}
+
+}  // namespace
+
 int info_command(const std::string& file) {
+  if (is_dataset_file(file)) return dataset_info(file);
   Trajectory t;
   try {
     t = read_trajectory(file);

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   add_info_command(app, &info_file);
   WeightsArgs weights;
   add_weights_command(app, &weights);
+  DatasetArgs dataset;
+  add_dataset_command(app, &dataset);
 
   try {
     app.parse(argc, argv);
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("validate")) return validate_command(validate_scene);
     if (app.got_subcommand("info")) return info_command(info_file);
     if (app.got_subcommand("weights")) return weights_command(app, weights);
+    if (app.got_subcommand("dataset")) return dataset_command(app, dataset);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse: internal error: %s\n", e.what());
     return kFailure;

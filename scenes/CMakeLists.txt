@@ -1,5 +1,8 @@
 add_library(impulse_scenes
   collider_builder.cpp
+  dataset_config.cpp
+  dataset_file.cpp
+  dataset_generator.cpp
   frame_export.cpp
   gmsh_session.cpp
   hdf5_util.cpp

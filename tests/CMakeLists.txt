@@ -21,13 +21,16 @@ target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(test_scenes
+  scenes/test_datasets.cpp
   scenes/test_meshes.cpp
   scenes/test_scene_validation.cpp
   scenes/test_stepper_factory.cpp
   scenes/test_trajectory_file.cpp
 )
 target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main hdf5::hdf5)
-target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
+target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}"
+                                               IMPULSE_BIN="$<TARGET_FILE:impulse>")
+add_dependencies(test_scenes impulse)
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 

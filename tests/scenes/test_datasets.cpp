@@ -1,0 +1,181 @@
+// Dataset generation: determinism, shards, resume after a kill, frames that
+// are implicit-Euler solutions, and bad configs.
+#include <csignal>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "scenes/dataset_file.hpp"
+#include "scenes/json_reader.hpp"
+#include "sim/implicit_euler_stepper.hpp"
+#include "tests/support/temp_files.hpp"
+
+namespace impulse::testing {
+namespace {
+
+const std::string kImpulse = IMPULSE_BIN;
+
+nlohmann::json tiny(const std::string& kind, int trajectories, int steps) {
+  nlohmann::json c = {{"kind", kind},        {"trajectories", trajectories}, {"seed", 5},
+                      {"dt", 0.02},          {"steps", steps},               {"record_every", 1},
+                      {"size_x", {0.1, 0.2}}, {"size_z", {0.1, 0.2}},        {"resolution", {0.05, 0.08}},
+                      {"ie_tolerance", 1e-8}};
+  if (kind == "solid") c["size_y"] = {0.1, 0.2};
+  return c;
+}
+
+int run(const std::string& args) {
+  const int status = std::system((kImpulse + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void expect_same(const Dataset& a, const Dataset& b) {
+  ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
+  for (size_t k = 0; k < a.trajectories.size(); ++k) {
+    const auto &p = a.trajectories[k], &q = b.trajectories[k];
+    EXPECT_EQ(p.index, q.index);
+    EXPECT_EQ(p.rest, q.rest);
+    EXPECT_EQ(p.tets, q.tets);
+    EXPECT_EQ(p.triangles, q.triangles);
+    EXPECT_EQ(p.pins, q.pins);
+    ASSERT_EQ(p.x.size(), q.x.size());
+    for (size_t f = 0; f < p.x.size(); ++f) {
+      EXPECT_EQ(p.x[f], q.x[f]) << "trajectory " << p.index << " frame " << f;
+      EXPECT_EQ(p.v[f], q.v[f]);
+    }
+  }
+}
+
+TEST(Datasets, SameConfigAndSeedGiveIdenticalArrays) {
+  for (const char* kind : {"solid", "cloth", "pinned_cloth"}) {
+    SCOPED_TRACE(kind);
+    const DatasetConfig c = parse_dataset_config(tiny(kind, 2, 4), "tiny.json");
+    const DatasetTrajectory a = generate_trajectory(c, 1), b = generate_trajectory(c, 1);
+    EXPECT_EQ(a.rest, b.rest);
+    ASSERT_EQ(a.x.size(), 5u);
+    for (size_t f = 0; f < a.x.size(); ++f) EXPECT_EQ(a.x[f], b.x[f]);
+    EXPECT_GT((a.x.back() - a.x.front()).norm(), 0.0) << "the body moves";
+    const DatasetTrajectory other = generate_trajectory(c, 0);
+    EXPECT_TRUE(other.rest.rows() != a.rest.rows() || other.rest != a.rest) << "trajectories differ";
+    if (std::string(kind) == "pinned_cloth") {
+      EXPECT_FALSE(a.pins.empty());
+      EXPECT_LE(a.gravity.norm(), 20.0);
+      for (int p : a.pins) EXPECT_EQ((a.x.back().row(p) - a.rest.row(p)).norm(), 0.0);
+    }
+  }
+}
+
+TEST(Datasets, RecordedFramesAreImplicitEulerSolutions) {
+  for (const char* kind : {"solid", "cloth", "pinned_cloth"}) {
+    SCOPED_TRACE(kind);
+    const DatasetConfig c = parse_dataset_config(tiny(kind, 1, 5), "tiny.json");
+    const DatasetTrajectory t = generate_trajectory(c, 0);
+    const Model m = model_of(t);
+    const size_t f = 3;  // any frame with a successor (record_every = 1)
+    State s{t.times[f], t.x[f], t.v[f]}, next;
+    NewtonOptions o;
+    o.tolerance = 1e-10;
+    ImplicitEulerStepper ie(o);
+    ie.step(m, s, &next);
+    const double motion = (t.x[f + 1] - t.x[f]).norm();
+    ASSERT_GT(motion, 0.0);
+    EXPECT_LT((next.x - t.x[f + 1]).norm(), 1e-4 * motion);
+    EXPECT_NEAR(next.t, t.times[f + 1], 1e-12);
+  }
+}
+
+TEST(Datasets, ShardsMergeIntoTheUnshardedDataset) {
+  const auto dir = fresh_directory();
+  const auto cfg = write_file(dir / "solid.json", tiny("solid", 3, 3).dump());
+  ASSERT_EQ(run("dataset " + cfg.string() + " --out " + (dir / "all.h5").string() + " --quiet"), 0);
+  ASSERT_EQ(run("dataset " + cfg.string() + " --shard 0/2 --out " + (dir / "s0.h5").string() + " --quiet"), 0);
+  ASSERT_EQ(run("dataset " + cfg.string() + " --shard 1/2 --out " + (dir / "s1.h5").string() + " --quiet"), 0);
+  EXPECT_EQ(read_dataset(dir / "s0.h5").trajectories.size(), 2u);
+  EXPECT_EQ(read_dataset(dir / "s1.h5").trajectories.size(), 1u);
+  ASSERT_EQ(run("dataset merge --out " + (dir / "merged.h5").string() + " " + (dir / "s1.h5").string() + " " +
+                (dir / "s0.h5").string()),
+            0);
+  expect_same(read_dataset(dir / "all.h5"), read_dataset(dir / "merged.h5"));
+  // Merging a shard twice is an error.
+  EXPECT_EQ(run("dataset merge --out " + (dir / "twice.h5").string() + " " + (dir / "s0.h5").string() + " " +
+                (dir / "s0.h5").string()),
+            2);
+  // The output is never overwritten without --force.
+  EXPECT_EQ(run("dataset " + cfg.string() + " --out " + (dir / "all.h5").string() + " --quiet"), 2);
+}
+
+TEST(Datasets, ResumeAfterAKillLosesAndDuplicatesNothing) {
+  const auto dir = fresh_directory();
+  const auto cfg = write_file(dir / "cloth.json", tiny("cloth", 4, 25).dump());
+  ASSERT_EQ(run("dataset " + cfg.string() + " --out " + (dir / "reference.h5").string() + " --quiet"), 0);
+  const auto out = dir / "killed.h5";
+  const std::filesystem::path parts = out.string() + ".parts";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(kImpulse.c_str(), kImpulse.c_str(), "dataset", cfg.c_str(), "--out", out.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it once at least one trajectory is finished and the next is under way.
+  bool killed = false;
+  for (int i = 0; i < 1200 && !killed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    int finished = 0;
+    std::error_code ec;
+    if (std::filesystem::exists(parts, ec))
+      for (const auto& e : std::filesystem::directory_iterator(parts, ec))
+        finished += e.path().extension() == ".h5";
+    if (finished >= 1 && finished < 4) {
+      kill(pid, SIGKILL);
+      killed = true;
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(killed) << "the run finished before it could be killed";
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Every finished trajectory reads back intact.
+  for (const auto& e : std::filesystem::directory_iterator(parts))
+    if (e.path().extension() == ".h5") EXPECT_NO_THROW(read_dataset(e.path())) << e.path();
+  // Without --resume the leftover run is not silently discarded.
+  EXPECT_EQ(run("dataset " + cfg.string() + " --out " + out.string() + " --quiet"), 2);
+  ASSERT_EQ(run("dataset " + cfg.string() + " --out " + out.string() + " --resume --quiet"), 0);
+  EXPECT_FALSE(std::filesystem::exists(parts));
+  expect_same(read_dataset(dir / "reference.h5"), read_dataset(out));
+}
+
+TEST(Datasets, BadConfigsAreClearErrors) {
+  auto expect_error = [](nlohmann::json c, const std::string& fragment) {
+    try {
+      parse_dataset_config(c, "bad.json");
+      FAIL() << fragment;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  auto c = tiny("solid", 2, 2);
+  c["youngs_modulus"] = {1e6, 1e4};
+  expect_error(c, "bad.json: youngs_modulus: the range is inverted");
+  c = tiny("solid", 2, 2);
+  c["trajectories"] = 0;
+  expect_error(c, "trajectories: expected an integer in [1");
+  c = tiny("solid", 2, 2);
+  c["stiffness"] = 3;
+  expect_error(c, "stiffness: unknown key");
+  c = tiny("solid", 2, 2);
+  c["kind"] = "fluid";
+  expect_error(c, "kind: expected one of");
+  c = tiny("solid", 2, 2);
+  c["poisson_ratio"] = {0.3, 0.6};
+  expect_error(c, "poisson_ratio: must lie in");
+  EXPECT_EQ(run("dataset /nonexistent.json --out /tmp/x.h5"), 2);
+}
+
+}  // namespace
+}  // namespace impulse::testing
