@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "scenes/trajectory_file.hpp"
 #include "tests/support/temp_files.hpp"
 
@@ -131,6 +133,31 @@ TEST(Cli, WeightsInitInfoAndNeuralRuns) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("holds momentum-gnn weights, but the stepper needs mgn weights"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "y"));
+}
+
+TEST(Cli, PerFrameObjAndPlyExport) {
+  const auto dir = fresh_directory();
+  nlohmann::json scene = nlohmann::json::parse(cube_scene(3));
+  scene["output"] = {{"obj", true}, {"ply", true}, {"every", 3}};
+  const auto file = write_file(dir / "cube.json", scene.dump());
+  ASSERT_EQ(run("run " + file.string() + " --out " + (dir / "o").string() + " --quiet").code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "o/frames/frame_000001.obj"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "o/frames/frame_000002.obj")) << "every 3rd step: frames 0 and 1";
+  const std::string obj = read_text(dir / "o/frames/frame_000001.obj");
+  EXPECT_NE(obj.find("\nv "), std::string::npos);
+  EXPECT_NE(obj.find("\nf "), std::string::npos);
+  EXPECT_EQ(read_text(dir / "o/frames/frame_000000.ply").rfind("ply\nformat ascii 1.0", 0), 0u);
+}
+
+TEST(Cli, EveryExampleSceneValidates) {
+  int scenes = 0;
+  for (const auto& e : std::filesystem::directory_iterator(IMPULSE_SCENES_DIR)) {
+    if (e.path().extension() != ".json") continue;
+    const Result r = run("validate " + e.path().string());
+    EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.output;
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 10);
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
