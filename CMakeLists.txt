@@ -38,6 +38,11 @@ add_subdirectory(neural)
 add_subdirectory(scenes)
 add_subdirectory(app)
 
+option(IMPULSE_BUILD_PYTHON "Build the _impulse Python module" ON)
+if(IMPULSE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(IMPULSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

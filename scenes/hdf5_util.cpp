@@ -73,6 +73,7 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
   if (H5Tis_variable_str(type) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem, H5T_VARIABLE);
+    H5Tset_cset(mem, H5Tget_cset(type));  // h5py writes UTF-8
     char* s = nullptr;
     check(H5Aread(attr, mem, &s), "read attribute " + name);
     std::string out = s ? s : "";

@@ -1,0 +1,234 @@
+// _impulse: Python bindings of impulse (docs/python.md). Physics has one
+// implementation: the trainer evaluates the eq. 9 potential and its gradient
+// here, on the same C++ energies the reference stepper uses.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "python/bindings/step_problem.hpp"
+#include "scenes/dataset_file.hpp"
+#include "scenes/json_reader.hpp"
+#include "scenes/scene_builder.hpp"
+#include "scenes/stepper_factory.hpp"
+#include "scenes/trajectory_file.hpp"
+#include "scenes/weights_file.hpp"
+#include "sim/diagnostics.hpp"
+
+namespace py = pybind11;
+using namespace impulse;
+
+namespace {
+
+using RowMatrixI = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct PyScene {
+  std::shared_ptr<BuiltScene> scene;
+  std::shared_ptr<const Model> model;  // aliasing scene->model
+};
+
+PyScene load(const std::string& path) {
+  auto s = std::make_shared<BuiltScene>(load_scene(path));
+  return {s, std::shared_ptr<const Model>(s, &s->model)};
+}
+
+py::dict graph_dict(const MeshGraph& g) {
+  RowMatrixI edges(g.edges.size(), 2), hinges(g.hinges.size(), 4);
+  for (size_t e = 0; e < g.edges.size(); ++e) edges.row(e) << g.edges[e][0], g.edges[e][1];
+  for (size_t h = 0; h < g.hinges.size(); ++h)
+    hinges.row(h) << g.hinges[h][0], g.hinges[h][1], g.hinges[h][2], g.hinges[h][3];
+  py::dict d;
+  d["edges"] = edges;
+  d["rest_length"] = g.rest_length;
+  d["hinges"] = hinges;
+  d["hinge_edge"] = g.hinge_edge;
+  d["edge_hinge"] = g.edge_hinge;
+  d["rest_angle"] = g.rest_angle;
+  d["mean_rest_length"] = g.mean_rest_length;
+  return d;
+}
+
+py::dict model_dict(const Model& m) {
+  py::dict d;
+  d["vertex_count"] = m.vertex_count();
+  d["dt"] = m.dt();
+  d["gravity"] = Eigen::Vector3d(m.gravity());
+  d["masses"] = m.masses();
+  d["rest_positions"] = m.rest_positions();
+  py::list bodies;
+  for (const Body& b : m.bodies()) {
+    py::dict bd;
+    bd["name"] = b.name;
+    bd["kind"] = b.kind == BodyKind::Solid ? "solid" : "shell";
+    bd["first_vertex"] = b.first_vertex;
+    bd["vertex_count"] = b.vertex_count;
+    const bool shell = b.kind == BodyKind::Shell;
+    bd["youngs_modulus"] = shell ? b.shell.youngs_modulus : b.solid.youngs_modulus;
+    bd["poisson_ratio"] = shell ? b.shell.poisson_ratio : b.solid.poisson_ratio;
+    bd["density"] = shell ? b.shell.density : b.solid.density;
+    bd["thickness"] = shell ? b.shell.thickness : 1.0;
+    bd["tets"] = RowMatrixI(b.tets.cast<int>());
+    bd["triangles"] = RowMatrixI(b.triangles.cast<int>());
+    bodies.append(bd);
+  }
+  d["bodies"] = bodies;
+  return d;
+}
+
+py::dict trajectory_dict(const DatasetTrajectory& t) {
+  py::dict d;
+  d["index"] = t.index;
+  d["body"] = t.shell ? "shell" : "solid";
+  d["rest_positions"] = t.rest;
+  d["masses"] = t.masses;
+  d["tets"] = RowMatrixI(t.tets.cast<int>());
+  d["triangles"] = RowMatrixI(t.triangles.cast<int>());
+  d["youngs_modulus"] = t.youngs_modulus;
+  d["poisson_ratio"] = t.poisson_ratio;
+  d["density"] = t.density;
+  d["thickness"] = t.thickness;
+  d["pins"] = t.pins;
+  d["external_acceleration"] = Eigen::Vector3d(t.gravity);
+  d["dt"] = t.dt;
+  d["times"] = t.times;
+  d["x"] = t.x;
+  d["v"] = t.v;
+  return d;
+}
+
+State make_state(double t, const Positions& x, const Positions& v) { return State{t, x, v}; }
+
+}  // namespace
+
+PYBIND11_MODULE(_impulse, m) {
+  m.doc() = "impulse: deformable-body simulation with implicit-Euler and neural steppers";
+
+  py::register_exception<SceneError>(m, "SceneError", PyExc_ValueError);
+  py::register_exception<WeightsError>(m, "WeightsError", PyExc_ValueError);
+  py::register_exception<DatasetError>(m, "DatasetError", PyExc_ValueError);
+  py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+
+  py::class_<PyScene>(m, "Scene", "A scene file built into a model and an initial state")
+      .def_property_readonly("model", [](const PyScene& s) { return model_dict(*s.model); })
+      .def_property_readonly("x0", [](const PyScene& s) { return s.scene->initial.x; })
+      .def_property_readonly("v0", [](const PyScene& s) { return s.scene->initial.v; })
+      .def_property_readonly("steps", [](const PyScene& s) { return s.scene->spec.steps; })
+      .def_property_readonly("name", [](const PyScene& s) { return s.scene->spec.name; });
+  m.def("load_scene", &load, py::arg("path"), "Parse, validate and build a scene file");
+
+  py::class_<Stepper>(m, "Stepper")
+      .def_property_readonly("name", &Stepper::name)
+      .def(
+          "step",
+          [](Stepper& st, const PyScene& s, double t, const Positions& x, const Positions& v) {
+            State next;
+            st.step(*s.model, make_state(t, x, v), &next);
+            return py::make_tuple(next.t, next.x, next.v);
+          },
+          py::arg("scene"), py::arg("t"), py::arg("x"), py::arg("v"),
+          "One step: returns (t, x, v) after it")
+      .def_property_readonly("last_stats", [](const Stepper& st) {
+        const StepStats& s = st.last_stats();
+        py::dict d;
+        d["iterations"] = s.iterations;
+        d["residual"] = s.residual;
+        d["converged"] = s.converged;
+        d["ms"] = s.total_ms;
+        return d;
+      });
+  m.def(
+      "make_stepper",
+      [](const std::string& name, const std::string& options_json) {
+        return make_stepper(name, nlohmann::json::parse(options_json), "options");
+      },
+      py::arg("name"), py::arg("options_json") = "{}",
+      "Create a stepper by name ('ie', 'momentum-gnn', 'mgn', 'mgn-vp') with JSON options");
+  m.def("stepper_names", &stepper_names);
+
+  py::class_<StepProblem, std::shared_ptr<StepProblem>>(m, "StepProblem",
+                                                        "The eq. 9 step problem of a model")
+      .def_static("from_scene", [](const PyScene& s) { return std::make_shared<StepProblem>(s.model); })
+      .def_static(
+          "from_dataset",
+          [](const std::string& path, int index) {
+            const Dataset d = read_dataset(path);
+            for (const auto& t : d.trajectories)
+              if (t.index == index) return std::make_shared<StepProblem>(std::make_shared<const Model>(model_of(t)));
+            throw DatasetError(path + ": no trajectory with index " + std::to_string(index));
+          },
+          py::arg("path"), py::arg("index"))
+      .def_property_readonly("model", [](const StepProblem& p) { return model_dict(p.model()); })
+      .def_property_readonly("graph", [](const StepProblem& p) { return graph_dict(p.graph()); })
+      .def("pinned_mask",
+           [](const StepProblem& p, double t_end) {
+             const auto m = p.pinned_mask(t_end);
+             return std::vector<bool>(m.begin(), m.end());
+           })
+      .def(
+          "momentum_step",
+          [](const StepProblem& p, double t, const Positions& x, const Positions& v) {
+            return p.momentum_step(make_state(t, x, v));
+          },
+          py::arg("t"), py::arg("x"), py::arg("v"))
+      .def(
+          "potential",
+          [](StepProblem& p, double t, const Positions& x, const Positions& v, const Positions& y) {
+            return p.potential(make_state(t, x, v), y);
+          },
+          py::arg("t"), py::arg("x"), py::arg("v"), py::arg("candidate"),
+          "Phi(candidate) for the step from (t, x, v)")
+      .def(
+          "potential_and_gradient",
+          [](StepProblem& p, double t, const Positions& x, const Positions& v, const Positions& y) {
+            Eigen::VectorXd g;
+            const double value = p.potential_and_gradient(make_state(t, x, v), y, &g);
+            return py::make_tuple(value, Positions(Eigen::Map<const Positions>(g.data(), y.rows(), 3)));
+          },
+          py::arg("t"), py::arg("x"), py::arg("v"), py::arg("candidate"),
+          "Phi(candidate) and dPhi/dx (zero on pinned vertices)")
+      .def(
+          "solve",
+          [](StepProblem& p, double t, const Positions& x, const Positions& v, double tol) {
+            const State n = p.solve(make_state(t, x, v), tol);
+            return py::make_tuple(n.t, n.x, n.v);
+          },
+          py::arg("t"), py::arg("x"), py::arg("v"), py::arg("tolerance") = 1e-8,
+          "The implicit-Euler step (reference)");
+
+  m.def("read_dataset", [](const std::string& path) {
+    const Dataset d = read_dataset(path);
+    py::dict out;
+    out["kind"] = d.header.kind;
+    out["config"] = d.header.config;
+    out["seed"] = d.header.seed;
+    py::list ts;
+    for (const auto& t : d.trajectories) ts.append(trajectory_dict(t));
+    out["trajectories"] = ts;
+    return out;
+  });
+  m.def("read_trajectory", [](const std::string& path) {
+    const Trajectory t = read_trajectory(path);
+    py::dict d;
+    d["attributes"] = t.attributes;
+    d["rest_positions"] = t.rest_positions;
+    d["masses"] = t.masses;
+    d["times"] = t.times;
+    d["steps"] = t.steps;
+    d["positions"] = t.positions;
+    d["velocities"] = t.velocities;
+    d["diagnostics"] = t.diagnostics;
+    return d;
+  });
+  m.def(
+      "write_random_weights",
+      [](const std::string& path, const std::string& model, const std::string& body, int latent,
+         int layers, unsigned seed, double scale) {
+        write_weights(path, random_weights(model == "mgn" ? NetworkKind::MeshGraphNet : NetworkKind::MomentumGnn,
+                                           body == "shell" ? NetworkBody::Shell : NetworkBody::Solid, latent,
+                                           layers, seed, scale));
+      },
+      py::arg("path"), py::arg("model"), py::arg("body"), py::arg("latent"), py::arg("layers"),
+      py::arg("seed") = 0, py::arg("scale") = 1.0);
+  m.def("validate_weights", [](const std::string& path) { read_weights(path); },
+        "Read a weights file with the C++ loader (raises WeightsError saying what differs)");
+}

@@ -1,0 +1,62 @@
+#include "python/bindings/step_problem.hpp"
+
+#include <numeric>
+
+namespace impulse {
+
+StepProblem::StepProblem(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), graph_(build_mesh_graph(*model_)) {
+  inertia_ = std::make_unique<InertiaEnergy>(model_->masses(), model_->dt());
+  std::vector<const Energy*> terms{inertia_.get()};
+  for (const EnergyPtr& e : model_->internal_energies()) terms.push_back(e.get());
+  if (model_->contact()) {
+    step_terms_ = model_->contact()->make_step_terms(*model_);
+    contact_ = model_->contact()->make_momentum_step_contact(*model_);
+  }
+  for (const auto& t : step_terms_) terms.push_back(&t->energy());
+  potential_ = std::make_unique<Potential>(terms, model_->vertex_count());
+}
+
+Positions StepProblem::momentum_step(const State& s) const {
+  const double dt = model_->dt(), t_end = s.t + dt;
+  Positions x = ImplicitEulerStepper::momentum_step(*model_, s);
+  model_->apply_pin_targets(t_end, &x);
+  if (contact_) contact_->project(s, t_end, model_->pinned_mask(t_end), &x);
+  return x;
+}
+
+void StepProblem::begin(const State& s) {
+  // The inertia term is centred on the collision-free momentum step (eq. 9);
+  // contact enters through its own terms.
+  inertia_->set_target(ImplicitEulerStepper::momentum_step(*model_, s));
+  for (const auto& t : step_terms_) t->begin_step(s, s.t + model_->dt());
+  const auto pinned = model_->pinned_mask(s.t + model_->dt());
+  if (pinned != potential_->pinned()) potential_->set_pinned(pinned);
+}
+
+double StepProblem::potential(const State& s, const Positions& x) {
+  begin(s);
+  return potential_->value(x);
+}
+
+double StepProblem::potential_and_gradient(const State& s, const Positions& x, Eigen::VectorXd* g) {
+  begin(s);
+  const double value = potential_->value(x);
+  g->setZero(x.size());
+  for (const Energy* e : potential_->terms()) *g += e->gradient(x);
+  const auto& pinned = potential_->pinned();
+  for (int v = 0; v < model_->vertex_count(); ++v)
+    if (pinned[v]) g->segment<3>(3 * v).setZero();
+  return value;
+}
+
+State StepProblem::solve(const State& s, double tolerance) {
+  NewtonOptions o;
+  o.tolerance = tolerance;
+  ImplicitEulerStepper ie(o);
+  State next;
+  ie.step(*model_, s, &next);
+  return next;
+}
+
+}  // namespace impulse

@@ -1,0 +1,43 @@
+#pragma once
+// One time-step problem for training and evaluation from Python: a Model (from
+// a scene or a dataset trajectory) with the eq. 9 potential
+//   Phi(x) = 1/(2 dt^2) ||x - x_m||_M^2 + E_int(x) [+ E_contact(x) + D_friction(x)]
+// of a start state, its gradient, the momentum step, and the IE solution.
+#include <memory>
+
+#include "neural/mesh_graph.hpp"
+#include "sim/implicit_euler_stepper.hpp"
+#include "sim/inertia_energy.hpp"
+#include "sim/potential.hpp"
+
+namespace impulse {
+
+class StepProblem {
+ public:
+  explicit StepProblem(std::shared_ptr<const Model> model);
+  const Model& model() const { return *model_; }
+  const MeshGraph& graph() const { return graph_; }
+
+  /// x_m = x + dt v + dt^2 g with pins at t + dt (and contact resolved per vertex when the model has colliders).
+  Positions momentum_step(const State& start) const;
+  /// Phi at x for the step from `start` (pinned vertices must sit on their pins).
+  double potential(const State& start, const Positions& x);
+  /// Phi and its gradient (3V, zero on pinned vertices).
+  double potential_and_gradient(const State& start, const Positions& x, Eigen::VectorXd* gradient);
+  /// The IE step from `start` at a tolerance.
+  State solve(const State& start, double tolerance);
+  std::vector<char> pinned_mask(double t_end) const { return model_->pinned_mask(t_end); }
+
+ private:
+  void begin(const State& start);
+
+  std::shared_ptr<const Model> model_;
+  MeshGraph graph_;
+  std::unique_ptr<InertiaEnergy> inertia_;
+  std::vector<std::unique_ptr<StepTerm>> step_terms_;
+  std::unique_ptr<Potential> potential_;
+  std::unique_ptr<MomentumStepContact> contact_;
+  State begun_;
+};
+
+}  // namespace impulse

@@ -1,0 +1,255 @@
+"""PyTorch MomentumGNN and MeshGraphNets that mirror the C++ steppers
+(neural/*.cpp) exactly: the same features, normalization, MLPs, layer-by-layer
+impulses, output scaling and velocity projection. docs/neural.md documents them;
+tests/python/test_parity.py checks the two agree to float rounding.
+
+Shapes: V vertices, E undirected edges (directed edge 2e is (a <- b), 2e + 1 is
+(b <- a) of edge e = (a, b)), H hinges. Positions and impulses are float64; the
+MLPs run in float32.
+"""
+import math
+
+import torch
+from torch import nn
+
+from . import geometry
+
+SOLID, SHELL = "solid", "shell"
+
+
+def expected_node_features(kind, body):
+    f = ["velocity_dt_x", "velocity_dt_y", "velocity_dt_z"] if kind == "mgn" else []
+    f += ["pinned", "log10_youngs_modulus", "poisson_ratio", "log10_density"]
+    if body == SHELL:
+        f.append("log10_thickness")
+    return f + ["log10_dt"]
+
+
+def expected_edge_features(kind, body):
+    if kind == "mgn":
+        return ["dx_x", "dx_y", "dx_z", "dx_norm", "rest_dx_x", "rest_dx_y", "rest_dx_z", "rest_dx_norm"]
+    f = ["log10_rest_length", "strain_momentum_step", "strain_start"]
+    if body == SHELL:
+        f += ["dihedral_momentum_step", "rest_dihedral", "is_hinge"]
+    return f
+
+
+class Mlp(nn.Module):
+    """Linear -> GELU -> Linear [-> LayerNorm] (paper sec. 5.1)."""
+
+    def __init__(self, n_in, hidden, n_out, norm):
+        super().__init__()
+        self.hidden = nn.Linear(n_in, hidden)
+        self.output = nn.Linear(hidden, n_out)
+        self.norm = nn.LayerNorm(n_out, eps=1e-5) if norm else None
+
+    def forward(self, x):
+        y = self.output(nn.functional.gelu(self.hidden(x)))
+        return self.norm(y) if self.norm is not None else y
+
+
+class Layer(nn.Module):
+    def __init__(self, kind, body, H, g):
+        super().__init__()
+        self.edge = Mlp(3 * H + g, H, H, True)
+        self.node = Mlp(2 * H, H, H, True)
+        if kind == "momentum-gnn":
+            self.stretch = Mlp(H, H, 1, False)
+            if body == SHELL:
+                self.bend = Mlp(H, H, 1, False)
+
+
+class GraphNet(nn.Module):
+    """Common parameters and the encode-process of eqs. 1-3."""
+
+    def __init__(self, kind, body, latent=128, layers=10):
+        super().__init__()
+        self.kind, self.body, self.latent = kind, body, latent
+        self.node_features = expected_node_features(kind, body)
+        self.edge_features = expected_edge_features(kind, body)
+        n, e = len(self.node_features), len(self.edge_features)
+        g = 0 if kind == "mgn" else (2 if body == SHELL else 1)
+        self.geometry_inputs = g
+        self.node_encoder = Mlp(n, latent, latent, True)
+        self.edge_encoder = Mlp(e, latent, latent, True)
+        self.layers = nn.ModuleList([Layer(kind, body, latent, g) for _ in range(layers)])
+        if kind == "mgn":
+            self.decoder = Mlp(latent, latent, 3, False)
+        for name in ("node_mean", "node_std", "edge_mean", "edge_std"):
+            size = n if name.startswith("node") else e
+            self.register_buffer(name, torch.zeros(size) if name.endswith("mean") else torch.ones(size))
+        self.ranges = {}
+        self.recipe = {}
+        self.provenance = {}
+
+    # ---- normalization, as in neural/features.cpp
+    @staticmethod
+    def _normalize(f, mean, std):
+        s = torch.where(std > 0, std, torch.ones_like(std))
+        return (f - mean) / s
+
+    def process(self, graph, R, S, l, geometry_f32):
+        """One message-passing layer; returns the new (R, S)."""
+        layer = self.layers[l]
+        recv, send = graph["receiver"], graph["sender"]
+        inputs = [S, R[recv], R[send]]
+        if geometry_f32 is not None:
+            inputs.append(geometry_f32)
+        m = layer.edge(torch.cat(inputs, dim=1))
+        S = S + m
+        agg = torch.zeros_like(R).index_add_(0, recv, m)
+        R = R + layer.node(torch.cat([R, agg], dim=1))
+        return R, S
+
+
+def prepare_graph(graph, device="cpu"):
+    """Tensors of a C++ mesh graph (StepProblem.graph)."""
+    edges = torch.as_tensor(graph["edges"], dtype=torch.long, device=device).reshape(-1, 2)
+    E = edges.shape[0]
+    receiver = torch.stack([edges[:, 0], edges[:, 1]], dim=1).reshape(-1)
+    sender = torch.stack([edges[:, 1], edges[:, 0]], dim=1).reshape(-1)
+    hinges = torch.as_tensor(graph["hinges"], dtype=torch.long, device=device).reshape(-1, 4)
+    return {
+        "edges": edges,
+        "receiver": receiver,
+        "sender": sender,
+        "rest_length": torch.as_tensor(graph["rest_length"], dtype=torch.float64, device=device).reshape(E),
+        "hinges": hinges,
+        "hinge_edge": torch.as_tensor(graph["hinge_edge"], dtype=torch.long, device=device).reshape(-1),
+        "edge_hinge": torch.as_tensor(graph["edge_hinge"], dtype=torch.long, device=device).reshape(E),
+        "rest_angle": torch.as_tensor(graph["rest_angle"], dtype=torch.float64, device=device).reshape(-1),
+        "mean_rest_length": torch.as_tensor(graph["mean_rest_length"], dtype=torch.float64, device=device),
+    }
+
+
+def material_columns(model, body, device="cpu"):
+    """Per-vertex log10 E, nu, log10 rho, [log10 h], log10 dt (raw), from a model dict."""
+    V = model["vertex_count"]
+    cols = 5 if body == SHELL else 4
+    f = torch.zeros(V, cols, dtype=torch.float64, device=device)
+    for b in model["bodies"]:
+        s = slice(b["first_vertex"], b["first_vertex"] + b["vertex_count"])
+        f[s, 0] = math.log10(b["youngs_modulus"])
+        f[s, 1] = b["poisson_ratio"]
+        f[s, 2] = math.log10(b["density"])
+        if body == SHELL:
+            f[s, 3] = math.log10(b["thickness"] if b["kind"] == "shell" else 1.0)
+        f[s, cols - 1] = math.log10(model["dt"])
+    return f
+
+
+class MomentumGNN(GraphNet):
+    def __init__(self, body, latent=128, layers=10):
+        super().__init__("momentum-gnn", body, latent, layers)
+
+    def edge_features_raw(self, graph, x_start, x_m):
+        shell = self.body == SHELL
+        sm = geometry.strain(x_m, graph["edges"], graph["rest_length"])
+        sn = geometry.strain(x_start, graph["edges"], graph["rest_length"])
+        cols = [torch.log10(graph["rest_length"]), sm, sn]
+        if shell:
+            dev, rest, is_hinge = self._hinge_columns(graph, x_m)
+            cols += [dev, rest, is_hinge]
+        f = torch.stack(cols, dim=1)
+        return f.repeat_interleave(2, dim=0)  # both directions of an edge are equal
+
+    def _hinge_columns(self, graph, x):
+        E = graph["edges"].shape[0]
+        dev = torch.zeros(E, dtype=torch.float64, device=x.device)
+        rest = torch.zeros_like(dev)
+        is_hinge = torch.zeros_like(dev)
+        if graph["hinges"].shape[0]:
+            theta = geometry.dihedral_angle(x, graph["hinges"], graph["rest_angle"])
+            he = graph["hinge_edge"]
+            dev = dev.index_put((he,), geometry.wrap_angle(theta - graph["rest_angle"]))
+            rest = rest.index_put((he,), graph["rest_angle"])
+            is_hinge = is_hinge.index_put((he,), torch.ones_like(theta))
+        return dev, rest, is_hinge
+
+    def forward(self, graph, model_tensors, x_start, x_m, pinned):
+        """End-of-step positions (V, 3) float64 from the momentum step x_m.
+
+        model_tensors: dict with masses (V,), materials (V, c) raw, dt (float).
+        pinned: (V,) bool. Differentiable with respect to the parameters.
+        """
+        dt = model_tensors["dt"]
+        masses = model_tensors["masses"]
+        node = torch.cat([pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
+        node = self._normalize(node.float(), self.node_mean, self.node_std)
+        edge = self._normalize(self.edge_features_raw(graph, x_start, x_m).float(), self.edge_mean, self.edge_std)
+        R, S = self.node_encoder(node), self.edge_encoder(edge)
+        edges, E = graph["edges"], graph["edges"].shape[0]
+        shell = self.body == SHELL
+        edge_mass = 0.5 * (masses[edges[:, 0]] + masses[edges[:, 1]])
+        hinges = graph["hinges"]
+        hinge_mass = masses[hinges].mean(dim=1) if hinges.shape[0] else None
+        free = (~pinned).to(torch.float64)[:, None]
+        x = x_m
+        s_std = self.edge_std[1] if self.edge_std[1] > 0 else torch.ones_like(self.edge_std[1])
+        for l, layer in enumerate(self.layers):
+            st = geometry.strain(x, edges, graph["rest_length"])
+            g = [((st.float() - self.edge_mean[1]) / s_std)]
+            if shell:
+                t_std = self.edge_std[3] if self.edge_std[3] > 0 else torch.ones_like(self.edge_std[3])
+                dev, _, _ = self._hinge_columns(graph, x)
+                g.append((dev.float() - self.edge_mean[3]) / t_std)
+            geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
+            R, S = self.process(graph, R, S, l, geom)
+            pooled = torch.maximum(S[0::2], S[1::2])
+            w = layer.stretch(pooled)[:, 0].double() * edge_mass * graph["rest_length"] / dt
+            d = geometry.edge_vectors(x, edges)
+            p = (w / d.norm(dim=1))[:, None] * d
+            impulse = torch.zeros_like(x).index_add(0, edges[:, 0], p).index_add(0, edges[:, 1], -p)
+            if shell and hinges.shape[0]:
+                wb = layer.bend(pooled[graph["hinge_edge"]])[:, 0].double()
+                l0 = graph["rest_length"][graph["hinge_edge"]]
+                wb = wb * hinge_mass * l0 * l0 / dt
+                grad = geometry.dihedral_angle_gradient(x, hinges)  # (H, 4, 3)
+                contrib = (wb[:, None, None] * grad).reshape(-1, 3)
+                impulse = impulse.index_add(0, hinges.reshape(-1), contrib)
+            x = x + free * (dt / masses)[:, None] * impulse
+        return x
+
+
+class MeshGraphNet(GraphNet):
+    def __init__(self, body, latent=128, layers=10):
+        super().__init__("mgn", body, latent, layers)
+
+    def forward(self, graph, model_tensors, x_start, x_m, pinned, v_start, rest):
+        dt = model_tensors["dt"]
+        node = torch.cat([v_start * dt, pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
+        node = self._normalize(node.float(), self.node_mean, self.node_std)
+        recv, send = graph["receiver"], graph["sender"]
+        dx = x_m[send] - x_m[recv]
+        dX = rest[send] - rest[recv]
+        edge = torch.cat([dx, dx.norm(dim=1, keepdim=True), dX, dX.norm(dim=1, keepdim=True)], dim=1)
+        edge = self._normalize(edge.float(), self.edge_mean, self.edge_std)
+        R, S = self.node_encoder(node), self.edge_encoder(edge)
+        for l in range(len(self.layers)):
+            R, S = self.process(graph, R, S, l, None)
+        a = self.decoder(R).double()
+        free = (~pinned).to(torch.float64)[:, None]
+        return x_m + free * a * graph["mean_rest_length"][:, None]
+
+
+def project_velocities(masses, x, v, x_m, v_m):
+    """Velocity projection (eqs. 21-26) of one body, as neural/velocity_projection.cpp."""
+    M = masses.sum()
+    c = (masses[:, None] * x).sum(0) / M
+    q = x - c
+    P_t = (masses[:, None] * v_m).sum(0)
+    L_t = torch.cross(x_m, masses[:, None] * v_m, dim=1).sum(0)
+    A = torch.zeros(6, 6, dtype=x.dtype)
+    eye = torch.eye(3, dtype=x.dtype)
+    X = torch.zeros(q.shape[0], 3, 3, dtype=x.dtype)
+    X[:, 0, 1], X[:, 0, 2], X[:, 1, 0] = -q[:, 2], q[:, 1], q[:, 2]
+    X[:, 1, 2], X[:, 2, 0], X[:, 2, 1] = -q[:, 0], -q[:, 1], q[:, 0]
+    m = masses[:, None, None]
+    A[:3, :3] = M * eye
+    A[:3, 3:] = (m * X.transpose(1, 2)).sum(0)
+    A[3:, :3] = (m * X).sum(0)
+    A[3:, 3:] = (m * X @ X.transpose(1, 2)).sum(0)
+    p = masses[:, None] * v
+    r = torch.cat([p.sum(0) - P_t, torch.cross(q, p, dim=1).sum(0) - (L_t - torch.cross(c, P_t, dim=0))])
+    lam = torch.linalg.solve(A, r)
+    return v - (lam[:3] - torch.cross(q, lam[3:].expand_as(q), dim=1))

@@ -1,0 +1,49 @@
+"""One step of a PyTorch network on a StepProblem, exactly as the C++ neural
+steppers do it (neural/neural_stepper.cpp): momentum step (pins, contact) from
+C++, the network, finite-difference velocities and the velocity projection of
+every body without pins."""
+import numpy as np
+import torch
+
+from .model import MeshGraphNet, material_columns, prepare_graph, project_velocities
+
+
+class TorchStepper:
+    def __init__(self, net, problem, velocity_projection=True, device="cpu"):
+        self.net, self.problem, self.vp = net, problem, velocity_projection
+        self.model = problem.model
+        self.graph = prepare_graph(problem.graph, device)
+        self.tensors = {
+            "dt": self.model["dt"],
+            "masses": torch.as_tensor(np.asarray(self.model["masses"]), dtype=torch.float64),
+            "materials": material_columns(self.model, net.body),
+        }
+        self.rest = torch.as_tensor(np.asarray(self.model["rest_positions"]), dtype=torch.float64)
+
+    def predict(self, t, x, v, x_m=None):
+        """End-of-step positions (torch, differentiable in the parameters)."""
+        dt = self.model["dt"]
+        if x_m is None:
+            x_m = self.problem.momentum_step(t, x, v)
+        pinned = torch.as_tensor(self.problem.pinned_mask(t + dt))
+        xs, xm = torch.as_tensor(x), torch.as_tensor(x_m)
+        if isinstance(self.net, MeshGraphNet):
+            return self.net(self.graph, self.tensors, xs, xm, pinned, torch.as_tensor(v), self.rest)
+        return self.net(self.graph, self.tensors, xs, xm, pinned)
+
+    @torch.no_grad()
+    def step(self, t, x, v):
+        dt = self.model["dt"]
+        x_m = self.problem.momentum_step(t, x, v)
+        x_next = self.predict(t, x, v, x_m)
+        xs, xm = torch.as_tensor(x), torch.as_tensor(x_m)
+        v_next = (x_next - xs) / dt
+        if self.vp:
+            pinned = self.problem.pinned_mask(t + dt)
+            for b in self.model["bodies"]:
+                s = slice(b["first_vertex"], b["first_vertex"] + b["vertex_count"])
+                if any(pinned[s]):
+                    continue
+                v_m = (xm[s] - xs[s]) / dt
+                v_next[s] = project_velocities(self.tensors["masses"][s], x_next[s], v_next[s], xm[s], v_m)
+        return t + dt, x_next.numpy(), v_next.numpy()

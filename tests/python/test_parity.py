@@ -1,0 +1,65 @@
+"""The PyTorch models and the C++ steppers agree to float rounding on the same
+weights and inputs, for tets and shells, with and without velocity projection."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import impulse
+from impulse.stepping import TorchStepper
+from impulse.weights import load_weights, save_weights
+import _impulse
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def scene_file(tmp_path, body):
+    if body == "solid":
+        mesh = {"primitive": "box", "size": [0.2, 0.2, 0.2], "resolution": 0.07}
+    else:
+        mesh = {"primitive": "sheet", "size": [0.4, 0.4], "resolution": 0.08}
+    scene = {"time": {"dt": 0.01, "steps": 2}, "gravity": [0, -9.81, 0],
+             "bodies": [{"type": body, "mesh": mesh,
+                         "initial_velocity": {"linear": [0.3, 0.1, -0.2], "angular": [0.5, 1.5, -1.0]},
+                         "initial_deformation": {"type": "twist", "rate": 1.0}}]}
+    p = tmp_path / f"{body}.json"
+    p.write_text(json.dumps(scene))
+    return str(p)
+
+
+@pytest.mark.parametrize("kind", ["momentum-gnn", "mgn"])
+@pytest.mark.parametrize("body", ["solid", "shell"])
+@pytest.mark.parametrize("projection", [True, False])
+def test_torch_matches_cpp(tmp_path, kind, body, projection):
+    weights = str(tmp_path / "w.h5")
+    _impulse.write_random_weights(weights, kind, body, 16, 3, seed=4, scale=0.3)
+    scene = impulse.load_scene(scene_file(tmp_path, body))
+    cpp = impulse.make_stepper(kind, json.dumps({"weights": weights, "velocity_projection": projection}))
+    problem = impulse.StepProblem.from_scene(scene)
+    torch_stepper = TorchStepper(load_weights(weights), problem, velocity_projection=projection)
+    t, x, v = 0.0, scene.x0, scene.v0
+    t1, x1, v1 = cpp.step(scene, t, x, v)
+    t2, x2, v2 = torch_stepper.step(t, x, v)
+    x_m = problem.momentum_step(t, x, v)
+    correction = np.abs(x1 - x_m).max()
+    assert correction > 1e-4, "the network must change the momentum step"
+    assert np.abs(x1 - x2).max() <= 1e-5 * correction
+    dv = np.abs(v1 - (x_m - x) / 0.01).max()
+    assert np.abs(v1 - v2).max() <= 1e-5 * dv
+
+
+def test_export_and_reload_round_trip(tmp_path):
+    src = str(tmp_path / "src.h5")
+    _impulse.write_random_weights(src, "momentum-gnn", "shell", 8, 2, seed=1, scale=1.0)
+    net = load_weights(src)
+    net.ranges = {"dt": [0.01, 0.01], "edge_length": [0.01, 0.2]}
+    net.recipe = {"trained": True, "steps": 3}
+    out = str(tmp_path / "out.h5")
+    save_weights(out, net)  # validated by the C++ loader
+    again = load_weights(out)
+    for (n1, p1), (n2, p2) in zip(net.state_dict().items(), again.state_dict().items()):
+        assert n1 == n2
+        assert np.array_equal(p1.numpy(), p2.numpy()), n1
+    assert again.ranges["dt"] == [0.01, 0.01]
+    assert again.recipe["steps"] == 3
