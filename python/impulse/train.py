@@ -1,0 +1,276 @@
+"""Self-supervised training of MomentumGNN and MeshGraphNets (paper sec. 5.1).
+
+    python3 -m impulse.train --config python/configs/momentum_gnn_solid.json [--resume]
+        [--iterations N] [--device cpu|cuda] [--output DIR]
+    torchrun --nproc_per_node=2 -m impulse.train --config ...     # data parallel (gloo on CPU)
+
+Loss: the eq. 9 potential at the network's output, from the C++ energies
+(impulse.loss), minus its value at the momentum step and divided by
+sum(m) lbar^2 / dt^2 per sample, averaged over the batch. Adam. The paper's two
+noises on the start positions; random rotations for MeshGraphNets only.
+Checkpoints (atomic) every `checkpoint_every` iterations and --resume; a CSV log
+and a loss-curve PNG; validation on held-out trajectories reports the optimality
+gap (median, 90th percentile) against the dataset's IE solutions; the weights
+file is exported at every validation and at the end.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+import torch
+import torch.distributed as dist
+
+from . import data
+from .loss import optimality_gap, step_potential
+from .model import MeshGraphNet, MomentumGNN
+from .weights import save_weights
+
+DEFAULTS = {
+    "model": "momentum-gnn", "body": "solid", "latent": 128, "layers": 10,
+    "datasets": [], "validation_fraction": 0.1, "batch_size": 8, "learning_rate": 1e-4,
+    "iterations": 1000, "seed": 0, "checkpoint_every": 100, "validate_every": 200,
+    "validation_samples": 64, "gradient_clip": 1.0,
+    "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05},
+    "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
+}
+
+
+def load_config(path, overrides):
+    with open(path) as f:
+        user = json.load(f)
+    unknown = set(user) - set(DEFAULTS)
+    if unknown:
+        raise SystemExit(f"{path}: unknown keys {sorted(unknown)} (valid: {sorted(DEFAULTS)})")
+    c = json.loads(json.dumps(DEFAULTS))
+    for k, v in user.items():
+        if k == "noise":
+            c["noise"].update(v)
+        else:
+            c[k] = v
+    c.update({k: v for k, v in overrides.items() if v is not None})
+    shell = c["body"] == "shell"
+    if c["noise"]["sigma"] is None:
+        c["noise"]["sigma"] = 1e-3 if shell else 6e-4
+    if c["noise"]["local_fraction"] is None:
+        c["noise"]["local_fraction"] = 0.25 if shell else 0.5
+    if c["rotations"] is None:
+        c["rotations"] = c["model"] == "mgn"
+    base = os.path.dirname(os.path.abspath(path))
+    c["datasets"] = [d if os.path.isabs(d) else os.path.normpath(os.path.join(base, d)) for d in c["datasets"]]
+    if c["output"] is None:
+        c["output"] = os.path.join("runs", os.path.splitext(os.path.basename(path))[0])
+    if not c["datasets"]:
+        raise SystemExit(f"{path}: no datasets")
+    return c
+
+
+def make_net(c):
+    """A fresh network whose decoders start near zero output (x ~ x_m, gap ~ 1)."""
+    cls = MomentumGNN if c["model"] == "momentum-gnn" else MeshGraphNet
+    net = cls(c["body"], c["latent"], c["layers"])
+    with torch.no_grad():
+        decoders = [net.decoder] if c["model"] == "mgn" else \
+            [m for layer in net.layers for m in (layer.stretch, getattr(layer, "bend", None)) if m is not None]
+        for d in decoders:
+            d.output.weight.mul_(c.get("decoder_init_scale", 0.01))
+            d.output.bias.zero_()
+    return net
+
+
+def predict(net, traj, t, x, v, x_m, rotation=None):
+    """Network prediction of the end-of-step positions (float64 torch)."""
+    module = net.module if hasattr(net, "module") else net
+    dev = next(module.parameters()).device
+    graph, tensors = traj.on(dev)
+    pinned = torch.as_tensor(traj.problem.pinned_mask(t + traj.model["dt"]), device=dev)
+    xs, xm = torch.as_tensor(x, device=dev), torch.as_tensor(x_m, device=dev)
+    if isinstance(module, MeshGraphNet):
+        rest, vs = torch.as_tensor(traj.rest, device=dev), torch.as_tensor(v, device=dev)
+        if rotation is not None:  # feed rotated inputs, rotate the prediction back
+            R = torch.as_tensor(rotation, device=dev)
+            out = net(graph, tensors, xs @ R.T, xm @ R.T, pinned, vs @ R.T, rest @ R.T)
+            return out @ R
+        return net(graph, tensors, xs, xm, pinned, vs, rest)
+    return net(graph, tensors, xs, xm, pinned)
+
+
+def batch_indices(c, iteration, trajectories, world):
+    """The whole iteration's samples (same on every rank): (trajectory, frame, noise seed)."""
+    rng = np.random.default_rng([c["seed"], iteration])
+    out = []
+    for k in range(c["batch_size"] * world):
+        i = int(rng.integers(len(trajectories)))
+        f = int(rng.integers(trajectories[i].frames() - 1))
+        out.append((i, f, int(rng.integers(2 ** 31))))
+    return out
+
+
+def sample_loss(net, c, traj, frame, noise_seed):
+    rng = np.random.default_rng(noise_seed)
+    n = c["noise"]
+    t = traj.times[frame]
+    x = data.add_noise(traj.x[frame], traj, rng, n["sigma"], n["local_fraction"], n["local_magnitude"])
+    v = traj.v[frame]
+    x_m = traj.problem.momentum_step(t, x, v)
+    rotation = data.random_rotation(rng) if c["rotations"] else None
+    x_pred = predict(net, traj, t, x, v, x_m, rotation)
+    phi_m = traj.problem.potential(t, x, v, x_m)
+    return (step_potential(x_pred, traj.problem, t, x, v) - phi_m) / traj.scale
+
+
+@torch.no_grad()
+def validate(net, trajectories, samples, seed=1):
+    """Optimality gaps on held-out frames (no noise) against the dataset's IE steps."""
+    rng = np.random.default_rng(seed)
+    gaps = []
+    for _ in range(samples):
+        traj = trajectories[int(rng.integers(len(trajectories)))]
+        f = int(rng.integers(traj.frames() - 1))
+        t, x, v = traj.times[f], traj.x[f], traj.v[f]
+        x_m = traj.problem.momentum_step(t, x, v)
+        phi_m = traj.problem.potential(t, x, v, x_m)
+        phi_ie = traj.problem.potential(t, x, v, traj.x[f + 1])
+        if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
+            continue  # the momentum step is already optimal here
+        phi = traj.problem.potential(t, x, v, predict(net, traj, t, x, v, x_m).cpu().numpy())
+        gaps.append(optimality_gap(phi, phi_ie, phi_m))
+    g = np.asarray(gaps)
+    return (float(np.median(g)), float(np.percentile(g, 90)), len(g)) if len(g) else (math.nan, math.nan, 0)
+
+
+def plot_log(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    it = [r["iteration"] for r in rows]
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.5))
+    ax[0].plot(it, [r["loss"] for r in rows], lw=0.8)
+    ax[0].set_xlabel("iteration")
+    ax[0].set_ylabel("loss (Phi(x) - Phi(x_m)) / (M lbar^2 / dt^2)")
+    val = [r for r in rows if r["gap_median"] == r["gap_median"] and r["gap_median"] != ""]
+    if val:
+        ax[1].plot([r["iteration"] for r in val], [r["gap_median"] for r in val], "o-", label="median")
+        ax[1].plot([r["iteration"] for r in val], [r["gap_p90"] for r in val], "s--", label="90th percentile")
+        ax[1].set_yscale("log")
+        ax[1].legend()
+    ax[1].set_xlabel("iteration")
+    ax[1].set_ylabel("validation optimality gap")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def save_atomic(obj, path):
+    torch.save(obj, path + ".tmp")
+    os.replace(path + ".tmp", path)
+
+
+def export(net, c, ranges, out, iteration, gap):
+    module = net.module if hasattr(net, "module") else net
+    module.ranges = ranges
+    module.recipe = {"trained": True, "iterations": iteration, "config": c, "loss": "eq. 9 potential",
+                     "optimizer": "Adam", "validation_gap_median": gap[0], "validation_gap_p90": gap[1]}
+    module.provenance = {"datasets": c["datasets"], "generator": "impulse dataset (ie stepper)",
+                         "trainer": "python3 -m impulse.train"}
+    save_weights(os.path.join(out, "weights.h5"), module)
+
+
+def train(c, resume=False, device="cpu", log=print):
+    world = int(os.environ.get("WORLD_SIZE", "1"))
+    rank = int(os.environ.get("RANK", "0"))
+    if world > 1 and not dist.is_initialized():
+        dist.init_process_group("gloo")
+    torch.manual_seed(c["seed"])
+    os.makedirs(c["output"], exist_ok=True)
+    trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
+    held_out = max(1, int(round(c["validation_fraction"] * len(trajectories)))) if len(trajectories) > 1 else 0
+    train_set, val_set = trajectories[: len(trajectories) - held_out], trajectories[len(trajectories) - held_out:]
+    if not val_set:
+        val_set = train_set
+    net = make_net(c)
+    if c["init_from"]:
+        from .weights import load_weights
+        net.load_state_dict(load_weights(c["init_from"]).state_dict())
+    else:
+        stats = data.feature_statistics(net, train_set)
+        for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"), stats):
+            getattr(net, name).copy_(value)
+    ranges = data.trained_ranges(train_set)
+    net.to(device)
+    opt = torch.optim.Adam(net.parameters(), lr=c["learning_rate"])
+    start, rows = 0, []
+    ckpt = os.path.join(c["output"], "checkpoint.pt")
+    if resume and os.path.exists(ckpt):
+        state = torch.load(ckpt)
+        net.load_state_dict(state["net"])
+        opt.load_state_dict(state["optimizer"])
+        start, rows = state["iteration"], state["log"]
+        log(f"resumed from {ckpt} at iteration {start}")
+    # Data parallel: every rank runs its share of the batch; gradients are
+    # averaged with an all-reduce (gloo), which is what DistributedDataParallel
+    # does, without its one-forward-per-backward restriction.
+    model = net
+    t0 = time.time()
+    gap = (math.nan, math.nan, 0)
+    for it in range(start, c["iterations"]):
+        samples = batch_indices(c, it, train_set, world)
+        mine = samples[rank * c["batch_size"]:(rank + 1) * c["batch_size"]]
+        opt.zero_grad()
+        loss = sum(sample_loss(model, c, train_set[i], f, s) for i, f, s in mine) / len(mine)
+        loss.backward()
+        if world > 1:
+            for p in net.parameters():
+                if p.grad is None:
+                    p.grad = torch.zeros_like(p)
+                dist.all_reduce(p.grad)
+                p.grad /= world
+        if c["gradient_clip"]:
+            torch.nn.utils.clip_grad_norm_(net.parameters(), c["gradient_clip"])
+        opt.step()
+        value = float(loss)
+        if world > 1:
+            t = torch.tensor([value])
+            dist.all_reduce(t)
+            value = float(t) / world
+        row = {"iteration": it + 1, "loss": value, "gap_median": "", "gap_p90": "", "seconds": time.time() - t0}
+        done = it + 1 == c["iterations"]
+        if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
+            gap = validate(net, val_set, c["validation_samples"])
+            row["gap_median"], row["gap_p90"] = gap[0], gap[1]
+            export(net, c, ranges, c["output"], it + 1, gap)
+            log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "
+                f"p90 {gap[1]:.3f} ({gap[2]} states), {row['seconds']:.0f} s")
+        rows.append(row)
+        if rank == 0 and ((it + 1) % c["checkpoint_every"] == 0 or done):
+            save_atomic({"net": net.state_dict(), "optimizer": opt.state_dict(), "iteration": it + 1,
+                         "log": rows, "config": c}, ckpt)
+            with open(os.path.join(c["output"], "log.csv"), "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+                w.writeheader()
+                w.writerows(rows)
+            plot_log(rows, os.path.join(c["output"], "loss.png"))
+    return net, rows, gap
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python3 -m impulse.train", description=__doc__.split("\n\n")[0])
+    p.add_argument("--config", required=True)
+    p.add_argument("--resume", action="store_true", help="continue from OUTPUT/checkpoint.pt")
+    p.add_argument("--iterations", type=int)
+    p.add_argument("--output")
+    p.add_argument("--device", default="cpu", help="cpu or cuda")
+    a = p.parse_args(argv)
+    if a.device.startswith("cuda") and not torch.cuda.is_available():
+        raise SystemExit("--device cuda: no CUDA device is available to this PyTorch")
+    c = load_config(a.config, {"iterations": a.iterations, "output": a.output})
+    train(c, resume=a.resume, device=a.device)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,117 @@
+"""The trainer's pieces: the potential's gradient from the bindings, a few
+iterations lowering the loss, and data-parallel training equal to one process
+with the doubled batch."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+import _impulse
+from impulse import data, train
+from impulse.weights import load_weights
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+IMPULSE = os.path.join(ROOT, "build", "bin", "impulse")
+
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory):
+    d = tmp_path_factory.mktemp("data")
+    cfg = {"kind": "solid", "trajectories": 3, "seed": 5, "dt": 0.02, "steps": 5, "record_every": 1,
+           "size_x": [0.1, 0.2], "size_y": [0.1, 0.2], "size_z": [0.1, 0.2],
+           "resolution": [0.06, 0.08], "ie_tolerance": 1e-8, "max_speed": 0.5, "max_spin": 2.0}
+    (d / "tiny.json").write_text(json.dumps(cfg))
+    subprocess.run([IMPULSE, "dataset", str(d / "tiny.json"), "--out", str(d / "tiny.h5"), "--quiet"], check=True)
+    return str(d / "tiny.h5")
+
+
+def test_potential_gradient_matches_finite_differences(dataset):
+    p = _impulse.StepProblem.from_dataset(dataset, 0)
+    d = _impulse.read_dataset(dataset)["trajectories"][0]
+    t, x, v = d["times"][1], np.asarray(d["x"][1]), np.asarray(d["v"][1])
+    y = p.momentum_step(t, x, v) + 1e-3 * np.random.default_rng(0).normal(size=x.shape)
+    value, grad = p.potential_and_gradient(t, x, v, y)
+    assert np.abs(grad).max() > 0
+    h = 1e-6
+    rng = np.random.default_rng(1)
+    for _ in range(10):
+        i, c = int(rng.integers(x.shape[0])), int(rng.integers(3))
+        yp, ym = y.copy(), y.copy()
+        yp[i, c] += h
+        ym[i, c] -= h
+        fp, fm = p.potential(t, x, v, yp), p.potential(t, x, v, ym)
+        assert fp != fm
+        assert abs((fp - fm) / (2 * h) - grad[i, c]) <= 1e-5 * np.abs(grad).max()
+    # The IE solution is the potential's minimizer: below the momentum step.
+    _, x_ie, _ = p.solve(t, x, v, 1e-10)
+    assert p.potential(t, x, v, x_ie) < p.potential(t, x, v, p.momentum_step(t, x, v))
+
+
+def config(dataset, out, **kw):
+    c = {"model": "momentum-gnn", "body": "solid", "latent": 8, "layers": 2, "datasets": [dataset],
+         "batch_size": 2, "learning_rate": 3e-3, "iterations": 8, "validate_every": 1000,
+         "checkpoint_every": 1000, "validation_samples": 4, "output": str(out), "seed": 3}
+    c.update(kw)
+    path = out.parent / (out.name + ".json")
+    path.write_text(json.dumps(c))
+    return str(path)
+
+
+def test_a_few_iterations_lower_the_loss(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=30, batch_size=4), {})
+    c["seed"] = 3
+    net = train.make_net(c)
+    trajectories = data.load_trajectories(dataset)
+    stats = data.feature_statistics(net, trajectories)
+    for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"), stats):
+        getattr(net, name).copy_(value)
+    batch = train.batch_indices(c, 0, trajectories, 1)  # a fixed tiny batch
+    loss_of = lambda: float(sum(train.sample_loss(net, c, trajectories[i], f, s) for i, f, s in batch))
+    before = loss_of()
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    for _ in range(30):
+        opt.zero_grad()
+        loss = sum(train.sample_loss(net, c, trajectories[i], f, s) for i, f, s in batch)
+        loss.backward()
+        opt.step()
+    after = loss_of()
+    assert after < before - 1e-3 * abs(before), (before, after)
+
+
+def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset, tmp_path):
+    cfg = config(dataset, tmp_path / "run", iterations=4, checkpoint_every=2, validate_every=4)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, "python"), os.path.join(ROOT, "build", "python")]))
+    subprocess.run([sys.executable, "-m", "impulse.train", "--config", cfg], check=True, env=env)
+    out = tmp_path / "run"
+    for name in ("checkpoint.pt", "log.csv", "loss.png", "weights.h5"):
+        assert (out / name).exists(), name
+    assert open(out / "loss.png", "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+    _impulse.validate_weights(str(out / "weights.h5"))
+    w = load_weights(str(out / "weights.h5"))
+    assert w.recipe["trained"] and w.ranges["dt"] == [0.02, 0.02]
+    r = subprocess.run([sys.executable, "-m", "impulse.train", "--config", cfg, "--resume", "--iterations", "6"],
+                       check=True, env=env, capture_output=True, text=True)
+    assert "resumed" in r.stdout + r.stderr
+    rows = open(out / "log.csv").read().strip().splitlines()
+    assert len(rows) == 1 + 6
+
+
+def test_two_process_training_matches_one_process_with_the_doubled_batch(dataset, tmp_path):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, "python"), os.path.join(ROOT, "build", "python")]),
+               OMP_NUM_THREADS="1")
+    single = config(dataset, tmp_path / "single", batch_size=4, iterations=3, validate_every=3)
+    subprocess.run([sys.executable, "-m", "impulse.train", "--config", single], check=True, env=env)
+    double = config(dataset, tmp_path / "ddp", batch_size=2, iterations=3, validate_every=3)
+    subprocess.run([sys.executable, "-m", "impulse.launch", "--nproc_per_node=2", "--config", double],
+                   check=True, env=env)
+    a = load_weights(str(tmp_path / "single" / "weights.h5")).state_dict()
+    b = load_weights(str(tmp_path / "ddp" / "weights.h5")).state_dict()
+    moved = 0.0
+    for k in a:
+        assert torch.allclose(a[k], b[k], rtol=1e-4, atol=1e-6), k
+    init = train.make_net(train.load_config(single, {}))
+    assert any(not torch.allclose(a[k], v) for k, v in init.state_dict().items() if "mean" not in k and "std" not in k)
