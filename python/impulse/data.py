@@ -2,7 +2,9 @@
 a global Gaussian on every vertex (sigma 1e-3 for cloth, 6e-4 for solids) and a
 local offset: one random direction for all vertices within a radius (1/4 of the
 sheet's or 1/2 of the cuboid's longest edge) of a random centre, each with a
-magnitude drawn from U(0, 0.05) m."""
+magnitude drawn from U(0, 0.05 L), L the longest edge. (The paper's U(0, 0.05)
+is in the units of its unit-sized bodies; impulse's bodies are 0.15-1.2 m, so
+the offset is taken relative to the body's size. docs/training.md.)"""
 import math
 
 import numpy as np
@@ -64,7 +66,7 @@ def add_noise(x, trajectory, rng, sigma, local_fraction, local_magnitude):
     direction = rng.normal(size=3)
     direction /= np.linalg.norm(direction)
     near = np.linalg.norm(x - centre, axis=1) < radius
-    y[near] += rng.uniform(0.0, local_magnitude, size=(near.sum(), 1)) * direction
+    y[near] += rng.uniform(0.0, local_magnitude * trajectory.longest_edge, size=(near.sum(), 1)) * direction
     if trajectory.pins.size:
         y[trajectory.pins] = x[trajectory.pins]
     return y
