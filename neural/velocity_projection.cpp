@@ -3,16 +3,6 @@
 #include <Eigen/Dense>
 
 namespace impulse {
-namespace {
-
-Mat3 cross_matrix(const Vec3& a) {
-  Mat3 m;
-  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return m;
-}
-
-}  // namespace
-
 MomentumTarget momentum_about_origin(const Eigen::VectorXd& masses, const Positions& x,
                                      const Positions& v, int begin, int end) {
   MomentumTarget t;

@@ -16,6 +16,13 @@ using TetList = Eigen::Matrix<int, Eigen::Dynamic, 4, Eigen::RowMajor>;
 /// #F by 3 triangles (vertex indices).
 using TriList = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
+/// The cross-product matrix [a]_x, with [a]_x b = a x b.
+inline Mat3 cross_matrix(const Vec3& a) {
+  Mat3 m;
+  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return m;
+}
+
 /// Flat 3#V view of a #V by 3 row-major array.
 inline Eigen::Map<Eigen::VectorXd> flat(Positions& x) {
   return Eigen::Map<Eigen::VectorXd>(x.data(), x.size());

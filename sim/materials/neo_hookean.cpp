@@ -7,12 +7,6 @@
 namespace impulse {
 namespace {
 
-Mat3 cross_matrix(const Vec3& a) {
-  Mat3 m;
-  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return m;
-}
-
 /// dJ/dF = cof(F): columns f1 x f2, f2 x f0, f0 x f1.
 Mat3 det_gradient(const Mat3& F) {
   Mat3 g;

@@ -127,7 +127,9 @@ TEST(ContactDerivatives, FrictionForceIsBoundedByCoulomb) {
                    slide * c.normal.unitOrthogonal();
     const double f = friction.local_gradient(0, x).norm();
     EXPECT_LE(f, 0.4 * lambda * (1 + 1e-6));
-    if (slide >= 1e-3) EXPECT_NEAR(f, 0.4 * lambda, 1e-3 * lambda);  // sliding: mu lambda
+    if (slide >= 1e-3) {
+      EXPECT_NEAR(f, 0.4 * lambda, 1e-3 * lambda);  // sliding: mu lambda
+    }
   }
 }
 

@@ -142,7 +142,9 @@ TEST(Datasets, ResumeAfterAKillLosesAndDuplicatesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
   // Every finished trajectory reads back intact.
   for (const auto& e : std::filesystem::directory_iterator(parts))
-    if (e.path().extension() == ".h5") EXPECT_NO_THROW(read_dataset(e.path())) << e.path();
+    if (e.path().extension() == ".h5") {
+      EXPECT_NO_THROW(read_dataset(e.path())) << e.path();
+    }
   // Without --resume the leftover run is not silently discarded.
   EXPECT_EQ(run("dataset " + cfg.string() + " --out " + out.string() + " --quiet"), 2);
   ASSERT_EQ(run("dataset " + cfg.string() + " --out " + out.string() + " --resume --quiet"), 0);
