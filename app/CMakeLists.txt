@@ -1,4 +1,5 @@
 add_executable(impulse
+  compare_command.cpp
   dataset_command.cpp
   info_command.cpp
   main.cpp
@@ -9,3 +10,5 @@ add_executable(impulse
 )
 target_include_directories(impulse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse PRIVATE impulse::scenes impulse::sim CLI11::CLI11)
+target_compile_definitions(impulse PRIVATE IMPULSE_PYTHON="/usr/bin/python3"
+                                          IMPULSE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

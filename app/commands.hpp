@@ -49,6 +49,15 @@ struct DatasetArgs {
 void add_dataset_command(CLI::App& app, DatasetArgs* args);
 int dataset_command(const CLI::App& app, const DatasetArgs& args);
 
+struct CompareArgs {
+  std::string scene, steppers = "ie,momentum-gnn,mgn,mgn-vp", reference = "ie", weights, out;
+  std::optional<int> steps;
+  int gap_samples = 20;
+  bool force = false, no_sweep = false;
+};
+void add_compare_command(CLI::App& app, CompareArgs* args);
+int compare_command(const CompareArgs& args);
+
 void add_info_command(CLI::App& app, std::string* file);
 int info_command(const std::string& file);
 

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   add_weights_command(app, &weights);
   DatasetArgs dataset;
   add_dataset_command(app, &dataset);
+  CompareArgs compare;
+  add_compare_command(app, &compare);
 
   try {
     app.parse(argc, argv);
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("info")) return info_command(info_file);
     if (app.got_subcommand("weights")) return weights_command(app, weights);
     if (app.got_subcommand("dataset")) return dataset_command(app, dataset);
+    if (app.got_subcommand("compare")) return compare_command(compare);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse: internal error: %s\n", e.what());
     return kFailure;

@@ -93,6 +93,18 @@ int run_command(const RunArgs& a) {
     if (stepper_name == "ie") return invalid("--weights: the ie stepper takes no weights");
     options["weights"] = a.weights;
   }
+  BuiltScene scene;
+  try {
+    scene = build_scene(spec);
+  } catch (const SceneError& e) {
+    return invalid(e.what());
+  } catch (const std::invalid_argument& e) {
+    return invalid(spec.file.string() + ": " + e.what());
+  }
+  if (!options.contains("weights")) {
+    const std::string shipped = default_weights(stepper_name, scene.model);
+    if (!shipped.empty()) options["weights"] = shipped;
+  }
   std::unique_ptr<Stepper> stepper;
   try {
     stepper = make_stepper(stepper_name, options, "steppers." + stepper_name);
@@ -108,15 +120,6 @@ int run_command(const RunArgs& a) {
   if (std::filesystem::exists(dir / "trajectory.h5", ec) && !a.force)
     return invalid((dir / "trajectory.h5").string() +
                    " exists; pass --force to overwrite it or --out to choose another directory");
-
-  BuiltScene scene;
-  try {
-    scene = build_scene(spec);
-  } catch (const SceneError& e) {
-    return invalid(e.what());
-  } catch (const std::invalid_argument& e) {
-    return invalid(spec.file.string() + ": " + e.what());
-  }
 
   try {
     stepper->prepare(scene.model);

@@ -3,7 +3,7 @@
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with torch")
 find_package(Python3 COMPONENTS Interpreter Development REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(_impulse bindings/module.cpp bindings/step_problem.cpp)
+pybind11_add_module(_impulse bindings/module.cpp)
 target_include_directories(_impulse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(_impulse PRIVATE impulse::scenes impulse::neural impulse::contact impulse::sim)
 set_target_properties(_impulse PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

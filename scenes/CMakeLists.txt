@@ -1,5 +1,6 @@
 add_library(impulse_scenes
   collider_builder.cpp
+  comparison.cpp
   dataset_config.cpp
   dataset_file.cpp
   dataset_generator.cpp
@@ -11,6 +12,7 @@ add_library(impulse_scenes
   recorder.cpp
   scene_builder.cpp
   scene_parser.cpp
+  step_problem.cpp
   stepper_factory.cpp
   surface_mesh_io.cpp
   tet_mesh_io.cpp
@@ -21,3 +23,4 @@ add_library(impulse_scenes
 add_library(impulse::scenes ALIAS impulse_scenes)
 target_include_directories(impulse_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse_scenes PUBLIC impulse::sim impulse::contact impulse::neural nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)
+target_compile_definitions(impulse_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")

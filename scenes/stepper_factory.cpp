@@ -1,5 +1,7 @@
 #include "scenes/stepper_factory.hpp"
 
+#include <filesystem>
+
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
 #include "scenes/weights_file.hpp"
@@ -86,6 +88,15 @@ std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann:
 }
 
 }  // namespace
+
+std::string default_weights(const std::string& stepper, const Model& model) {
+  if (stepper == "ie" || model.bodies().empty()) return "";
+  const std::string net = stepper == "momentum-gnn" ? "momentum_gnn" : "mgn";
+  const std::string body = model.bodies()[0].kind == BodyKind::Solid ? "solid" : "cloth";
+  const std::filesystem::path p = std::filesystem::path(IMPULSE_ASSETS_DIR) / "weights" / (net + "_" + body + ".h5");
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec) ? p.string() : "";
+}
 
 std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp"}; }
 

@@ -19,6 +19,10 @@ class StepperConfigError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The shipped weights a network stepper uses by default for a model's bodies
+/// (assets/weights/{momentum_gnn,mgn}_{solid,cloth}.h5), or "" when none ship.
+std::string default_weights(const std::string& stepper, const Model& model);
+
 /// Names of the steppers this build provides.
 std::vector<std::string> stepper_names();
 

@@ -1,9 +1,29 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and run the default scene. Until the neural
-# steppers land (issue 5), it runs the reference stepper only and prints its
-# summary (momentum drift, ms per step).
+# The main job: set up, build, and compare the reference stepper with the neural
+# steppers on the default scene (a free-flying, spinning soft cube), printing the
+# comparison table (momentum drift, error against a tight IE reference, speed)
+# and writing out/default/{summary.json, report.md, *.png}.
+#
+# The networks use the shipped weights in assets/weights/ when they exist;
+# otherwise this script makes untrained ones (impulse weights init), and the
+# comparison then shows momentum conservation, not accuracy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 bash tools/build.sh
-exec ./build/bin/impulse run scenes/examples/spinning_cube.json --out out/default --force
+out=out/default
+mkdir -p "$out"
+weights=""
+for net in momentum-gnn mgn; do
+  file="assets/weights/${net//-/_}_solid.h5"
+  if [ ! -f "$file" ]; then
+    file="$out/untrained_${net}_solid.h5"
+    echo "no shipped $net weights for solids: using untrained ones ($file)"
+    ./build/bin/impulse weights init --model "$net" --body solid --latent 32 --layers 4 --seed 0 --scale 0.05 \
+      --out "$file" --force >/dev/null
+  fi
+  weights="$weights,$net=$file"
+  [ "$net" = mgn ] && weights="$weights,mgn-vp=$file"
+done
+exec ./build/bin/impulse compare scenes/examples/spinning_cube.json --steppers ie,momentum-gnn,mgn,mgn-vp \
+  --steps 60 --weights "${weights#,}" --out "$out" --force

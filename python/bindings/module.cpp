@@ -6,7 +6,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "python/bindings/step_problem.hpp"
+#include "neural/mesh_graph.hpp"
+#include "scenes/step_problem.hpp"
 #include "scenes/dataset_file.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/scene_builder.hpp"
@@ -158,7 +159,7 @@ PYBIND11_MODULE(_impulse, m) {
           },
           py::arg("path"), py::arg("index"))
       .def_property_readonly("model", [](const StepProblem& p) { return model_dict(p.model()); })
-      .def_property_readonly("graph", [](const StepProblem& p) { return graph_dict(p.graph()); })
+      .def_property_readonly("graph", [](const StepProblem& p) { return graph_dict(build_mesh_graph(p.model())); })
       .def("pinned_mask",
            [](const StepProblem& p, double t_end) {
              const auto m = p.pinned_mask(t_end);
@@ -189,7 +190,7 @@ PYBIND11_MODULE(_impulse, m) {
       .def(
           "solve",
           [](StepProblem& p, double t, const Positions& x, const Positions& v, double tol) {
-            const State n = p.solve(make_state(t, x, v), tol);
+            const State n = p.solve(make_state(t, x, v), tol, nullptr);
             return py::make_tuple(n.t, n.x, n.v);
           },
           py::arg("t"), py::arg("x"), py::arg("v"), py::arg("tolerance") = 1e-8,

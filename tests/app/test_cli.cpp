@@ -160,8 +160,51 @@ TEST(Cli, EveryExampleSceneValidates) {
   EXPECT_GE(scenes, 10);
 }
 
+TEST(Cli, CompareWritesSummaryFiguresAndReport) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(12));
+  for (const char* kind : {"momentum-gnn", "mgn"})
+    ASSERT_EQ(run(std::string("weights init --model ") + kind + " --body solid --latent 8 --layers 2 --scale 0.05 --out " +
+                  (dir / (std::string(kind) + ".h5")).string()).code, 0);
+  const std::string weights = "momentum-gnn=" + (dir / "momentum-gnn.h5").string() + ",mgn=" +
+                              (dir / "mgn.h5").string() + ",mgn-vp=" + (dir / "mgn.h5").string();
+  const Result r = run("compare " + scene.string() + " --steppers ie,momentum-gnn,mgn,mgn-vp --gap-samples 4 --weights " +
+                       weights + " --out " + (dir / "cmp").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(read_text(dir / "cmp/summary.json"));
+  for (const char* key : {"scene", "steps", "dt", "reference"}) EXPECT_TRUE(s.contains(key)) << key;
+  for (const char* name : {"ie", "momentum-gnn", "mgn", "mgn-vp"}) {
+    SCOPED_TRACE(name);
+    const auto& e = s["steppers"][name];
+    for (const char* group : {"ms_per_step", "linear_momentum_drift", "angular_momentum_drift", "rmse_vs_reference",
+                              "optimality_gap"})
+      ASSERT_TRUE(e.contains(group)) << group;
+    for (const auto& [group, keys] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"ms_per_step", {"median", "min", "max"}}, {"linear_momentum_drift", {"max_abs", "max_rel"}},
+             {"angular_momentum_drift", {"max_abs", "max_rel"}}, {"rmse_vs_reference", {"h1", "h50", "all"}},
+             {"optimality_gap", {"median", "p90"}}})
+      for (const auto& k : keys) EXPECT_TRUE(e[group][k].is_number()) << group << "." << k;
+    for (const char* k : {"fps", "com_drift_max", "penetration_max"}) EXPECT_TRUE(e[k].is_number()) << k;
+    EXPECT_TRUE(e["finite"].get<bool>());
+  }
+  // Force-free scene: MomentumGNN conserves momentum, MeshGraphNets does not.
+  EXPECT_LT(s["steppers"]["momentum-gnn"]["linear_momentum_drift"]["max_rel"].get<double>(), 1e-9);
+  EXPECT_LT(s["steppers"]["momentum-gnn"]["angular_momentum_drift"]["max_rel"].get<double>(), 1e-9);
+  EXPECT_GT(s["steppers"]["mgn"]["linear_momentum_drift"]["max_rel"].get<double>(), 1e-9);
+  for (const char* png : {"momentum.png", "com_drift.png", "error.png", "speed_error.png"}) {
+    const std::string bytes = read_text(dir / "cmp" / png);
+    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
+    EXPECT_GT(bytes.size(), 1000u) << png;
+  }
+  EXPECT_NE(read_text(dir / "cmp/report.md").find("| momentum-gnn |"), std::string::npos);
+  const Result bad = run("compare " + scene.string() + " --steppers ie,verlet --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("unknown stepper 'verlet' (valid: ie, momentum-gnn, mgn, mgn-vp"), std::string::npos)
+      << bad.output;
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const std::string sub : {"", "run ", "validate ", "info ", "weights ", "weights init ", "weights info "}) {
+  for (const std::string sub : {"", "run ", "validate ", "info ", "weights ", "weights init ", "weights info ", "dataset ", "dataset merge ", "compare "}) {
     const Result r = run(sub + "--help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << r.output;

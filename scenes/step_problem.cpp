@@ -1,11 +1,11 @@
-#include "python/bindings/step_problem.hpp"
+#include "scenes/step_problem.hpp"
 
 #include <numeric>
 
 namespace impulse {
 
 StepProblem::StepProblem(std::shared_ptr<const Model> model)
-    : model_(std::move(model)), graph_(build_mesh_graph(*model_)) {
+    : model_(std::move(model)) {
   inertia_ = std::make_unique<InertiaEnergy>(model_->masses(), model_->dt());
   std::vector<const Energy*> terms{inertia_.get()};
   for (const EnergyPtr& e : model_->internal_energies()) terms.push_back(e.get());
@@ -50,12 +50,14 @@ double StepProblem::potential_and_gradient(const State& s, const Positions& x, E
   return value;
 }
 
-State StepProblem::solve(const State& s, double tolerance) {
+State StepProblem::solve(const State& s, double tolerance, bool* converged) {
   NewtonOptions o;
   o.tolerance = tolerance;
+  o.max_iterations = 200;
   ImplicitEulerStepper ie(o);
   State next;
   ie.step(*model_, s, &next);
+  if (converged) *converged = ie.last_stats().converged;
   return next;
 }
 

@@ -1,11 +1,11 @@
 #pragma once
-// One time-step problem for training and evaluation from Python: a Model (from
-// a scene or a dataset trajectory) with the eq. 9 potential
+// One time-step problem, for training (through the Python bindings), the
+// optimality gap of `impulse compare`, and tests: a Model (from a scene or a
+// dataset trajectory) with the eq. 9 potential
 //   Phi(x) = 1/(2 dt^2) ||x - x_m||_M^2 + E_int(x) [+ E_contact(x) + D_friction(x)]
 // of a start state, its gradient, the momentum step, and the IE solution.
 #include <memory>
 
-#include "neural/mesh_graph.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "sim/inertia_energy.hpp"
 #include "sim/potential.hpp"
@@ -16,7 +16,6 @@ class StepProblem {
  public:
   explicit StepProblem(std::shared_ptr<const Model> model);
   const Model& model() const { return *model_; }
-  const MeshGraph& graph() const { return graph_; }
 
   /// x_m = x + dt v + dt^2 g with pins at t + dt (and contact resolved per vertex when the model has colliders).
   Positions momentum_step(const State& start) const;
@@ -24,15 +23,15 @@ class StepProblem {
   double potential(const State& start, const Positions& x);
   /// Phi and its gradient (3V, zero on pinned vertices).
   double potential_and_gradient(const State& start, const Positions& x, Eigen::VectorXd* gradient);
-  /// The IE step from `start` at a tolerance.
-  State solve(const State& start, double tolerance);
+  /// The IE step from `start` at a tolerance; *converged (if given) says
+  /// whether Newton met it within 200 iterations.
+  State solve(const State& start, double tolerance, bool* converged = nullptr);
   std::vector<char> pinned_mask(double t_end) const { return model_->pinned_mask(t_end); }
 
  private:
   void begin(const State& start);
 
   std::shared_ptr<const Model> model_;
-  MeshGraph graph_;
   std::unique_ptr<InertiaEnergy> inertia_;
   std::vector<std::unique_ptr<StepTerm>> step_terms_;
   std::unique_ptr<Potential> potential_;

@@ -1,0 +1,162 @@
+// `impulse compare SCENE --steppers ie,momentum-gnn,mgn,mgn-vp --out DIR`: runs
+// every stepper (and a tight-tolerance IE reference) on a scene and writes
+// summary.json, series.csv, report.md and the figures (python/impulse/report.py).
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "scenes/comparison.hpp"
+#include "scenes/json_reader.hpp"
+#include "scenes/stepper_factory.hpp"
+
+#ifndef IMPULSE_PYTHON
+#define IMPULSE_PYTHON "/usr/bin/python3"
+#endif
+#ifndef IMPULSE_PYTHON_DIR
+#define IMPULSE_PYTHON_DIR "python"
+#endif
+
+namespace impulse::app {
+namespace {
+
+int invalid(const std::string& m) {
+  std::fprintf(stderr, "impulse compare: %s\n", m.c_str());
+  return kInvalidInput;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+void write_series(const std::filesystem::path& path, const Rollout& ref, const std::vector<Rollout>& rollouts) {
+  std::ofstream f(path);
+  f.precision(17);
+  f << "label,step,t,px,py,pz,Lx,Ly,Lz,com_drift,rmse,penetration,ms\n";
+  auto rows = [&](const Rollout& r) {
+    for (size_t k = 0; k < r.t.size(); ++k)
+      f << '"' << r.label << '"' << ',' << k << ',' << r.t[k] << ',' << r.P[k].x() << ',' << r.P[k].y() << ','
+        << r.P[k].z() << ',' << r.L[k].x() << ',' << r.L[k].y() << ',' << r.L[k].z() << ',' << r.com_drift[k]
+        << ',' << r.rmse[k] << ',' << r.penetration[k] << ',' << (k > 0 && k - 1 < r.ms.size() ? r.ms[k - 1] : 0.0)
+        << '\n';
+  };
+  (void)ref;
+  for (const Rollout& r : rollouts) rows(r);
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, CompareArgs* a) {
+  CLI::App* c = app.add_subcommand("compare", "Run several steppers on a scene and compare momentum, error and speed");
+  c->add_option("scene", a->scene, "Scene file (JSON)")->required();
+  c->add_option("--steppers", a->steppers, "Comma-separated steppers (default ie,momentum-gnn,mgn,mgn-vp)");
+  c->add_option("--steps", a->steps, "Steps (default: the scene's)");
+  c->add_option("--reference", a->reference, "Reference stepper (only ie)");
+  c->add_option("--weights", a->weights, "NAME=FILE[,NAME=FILE...]: weights per network stepper");
+  c->add_option("--gap-samples", a->gap_samples, "Steps at which the optimality gap is measured (default 20)");
+  c->add_flag("--no-speed-sweep", a->no_sweep, "Skip the extra IE tolerance settings of the speed-error plot");
+  c->add_option("--out", a->out, "Output directory")->required();
+  c->add_flag("--force", a->force, "Overwrite an existing comparison in the output directory");
+}
+
+int compare_command(const CompareArgs& a) {
+  if (a.reference != "ie") return invalid("--reference: only ie is a reference stepper");
+  SceneSpec spec;
+  BuiltScene scene;
+  try {
+    spec = parse_scene_file(a.scene);
+    scene = build_scene(spec);
+  } catch (const std::invalid_argument& e) {
+    return invalid(e.what());
+  }
+  std::map<std::string, std::string> weights;
+  for (const auto& kv : split(a.weights, ',')) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) return invalid("--weights: expected NAME=FILE, got '" + kv + "'");
+    weights[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  const auto valid = stepper_names();
+  std::vector<StepperSetting> settings;
+  for (const auto& name : split(a.steppers, ',')) {
+    if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
+      std::string list;
+      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+      return invalid("unknown stepper '" + name + "' (valid: " + list + ")");
+    }
+    nlohmann::json options = spec.stepper_options.value(name, nlohmann::json::object());
+    if (weights.count(name)) options["weights"] = weights[name];
+    if (!options.contains("weights") && name != "ie") {
+      const std::string shipped = default_weights(name, scene.model);
+      if (!shipped.empty()) options["weights"] = shipped;
+    }
+    try {
+      make_stepper(name, options, "steppers." + name)->prepare(scene.model);
+    } catch (const std::invalid_argument& e) {
+      return invalid(name + ": " + e.what());
+    }
+    settings.push_back({name, name, options, false});
+    if (name == "ie" && !a.no_sweep) {
+      for (double tol : {1e-2, 1e-3, 1e-4}) {
+        std::ostringstream label;
+        label << "ie (tol " << tol << ")";
+        nlohmann::json o = options;
+        o["tolerance"] = tol;
+        settings.push_back({label.str(), "ie", o, true});
+      }
+      nlohmann::json o = options;
+      o["max_iterations"] = 2;
+      settings.push_back({"ie (2 iterations)", "ie", o, true});
+    }
+  }
+  const std::filesystem::path dir = a.out;
+  if (std::filesystem::exists(dir / "summary.json") && !a.force)
+    return invalid((dir / "summary.json").string() + " exists; pass --force to overwrite it");
+  std::filesystem::create_directories(dir);
+
+  ComparisonOptions opt;
+  opt.steps = a.steps.value_or(0);
+  opt.gap_samples = a.gap_samples;
+  Rollout reference;
+  std::vector<Rollout> rollouts;
+  try {
+    rollouts = compare_steppers(scene, settings, opt, &reference,
+                                [](const std::string& what) { std::fprintf(stderr, "running %s\n", what.c_str()); });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impulse compare: %s\n", e.what());
+    return kSimulationFailed;
+  }
+  nlohmann::json summary = {{"scene", spec.file.string()},
+                            {"steps", opt.steps > 0 ? opt.steps : spec.steps},
+                            {"dt", spec.dt},
+                            {"reference", {{"stepper", "ie"}, {"tolerance", opt.reference_tolerance}}},
+                            {"steppers", nlohmann::json::object()}};
+  for (const Rollout& r : rollouts) summary["steppers"][r.label] = r.summary;
+  std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
+  write_series(dir / "series.csv", reference, rollouts);
+
+  std::printf("%-22s %10s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
+              "rmse all", "gap median", "finite");
+  for (const Rollout& r : rollouts) {
+    const auto& s = r.summary;
+    auto show = [](const nlohmann::json& v) { return v.is_null() ? std::nan("") : v.get<double>(); };
+    std::printf("%-22s %10.3f %12.3e %12.3e %12.3e %12.3e %10s\n", r.label.c_str(), show(s["ms_per_step"]["median"]),
+                show(s["linear_momentum_drift"]["max_rel"]), show(s["angular_momentum_drift"]["max_rel"]),
+                show(s["rmse_vs_reference"]["all"]), show(s["optimality_gap"]["median"]),
+                r.finite ? "yes" : "NO");
+  }
+  const std::string cmd = "PYTHONPATH=\"" + std::string(IMPULSE_PYTHON_DIR) + "\" " + IMPULSE_PYTHON +
+                          " -m impulse.report \"" + dir.string() + "\"";
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "impulse compare: making the figures and report.md failed (%s)\n", cmd.c_str());
+    return kFailure;
+  }
+  std::printf("wrote %s/{summary.json, series.csv, report.md, *.png}\n", dir.c_str());
+  return kOk;
+}
+
+}  // namespace impulse::app

@@ -1,0 +1,123 @@
+"""Figures and report.md of an `impulse compare` directory (summary.json,
+series.csv): momentum over time (the paper's Figure 5), centre-of-mass drift,
+error against the reference over time, and speed against error.
+
+    python3 -m impulse.report DIR
+"""
+import csv
+import json
+import math
+import os
+import sys
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load(directory):
+    with open(os.path.join(directory, "summary.json")) as f:
+        summary = json.load(f)
+    series = defaultdict(lambda: defaultdict(list))
+    with open(os.path.join(directory, "series.csv")) as f:
+        for row in csv.DictReader(f):
+            s = series[row["label"]]
+            for k, v in row.items():
+                if k != "label":
+                    s[k].append(float(v))
+    return summary, series
+
+
+def norm3(s, a, b, c):
+    return [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(s[a], s[b], s[c])]
+
+
+def main_labels(summary):
+    return [k for k, v in summary["steppers"].items() if not v.get("speed_error_only")]
+
+
+def figures(directory, summary, series):
+    labels = main_labels(summary)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    for lab in labels:
+        s = series[lab]
+        ax[0].plot(s["t"], norm3(s, "px", "py", "pz"), label=lab)
+        ax[1].plot(s["t"], norm3(s, "Lx", "Ly", "Lz"), label=lab)
+    ax[0].set(xlabel="t (s)", ylabel="|P| (kg m/s)", title="linear momentum")
+    ax[1].set(xlabel="t (s)", ylabel="|L| about the centre of mass (kg m^2/s)", title="angular momentum")
+    ax[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "momentum.png"), dpi=100)
+    plt.close(fig)
+
+    for name, key, ylabel in (("com_drift.png", "com_drift", "centre-of-mass drift (m)"),
+                              ("error.png", "rmse", "position RMSE / bounding-box diagonal")):
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        for lab in labels:
+            s = series[lab]
+            ys = [max(y, 1e-18) for y in s[key]]
+            ax.plot(s["t"][1:], ys[1:], label=lab)
+        ax.set_yscale("log")
+        ax.set(xlabel="t (s)", ylabel=ylabel)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(directory, name), dpi=100)
+        plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for lab, v in summary["steppers"].items():
+        ms, err = v["ms_per_step"]["median"], v["rmse_vs_reference"]["all"]
+        if ms is None or err is None:
+            continue
+        ax.scatter([ms], [max(err, 1e-18)], marker="o" if not v.get("speed_error_only") else "s")
+        ax.annotate(lab, (ms, max(err, 1e-18)), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel="ms per step (median)", ylabel="RMSE vs reference (all steps)", title="speed against error")
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "speed_error.png"), dpi=100)
+    plt.close(fig)
+
+
+def fmt(x, spec=".3g"):
+    return "n/a" if x is None else format(x, spec)
+
+
+def report(directory, summary):
+    lines = [f"# Comparison: {summary['scene']}", "",
+             f"{summary['steps']} steps of {summary['dt']:.6g} s; reference: IE at tolerance "
+             f"{summary['reference']['tolerance']:g}.", "",
+             "| stepper | ms/step (median) | fps | P drift (rel) | L drift (rel) | COM drift (m) | RMSE h1 | RMSE h50 | RMSE all | gap median | gap p90 | max penetration (m) | finite |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for lab, v in summary["steppers"].items():
+        applicable = v.get("momentum_drift_applicable", True)
+        drift = lambda d: fmt(d["max_rel"], ".2e") if applicable else "n/a"
+        lines.append("| " + " | ".join([
+            lab, fmt(v["ms_per_step"]["median"]), fmt(v["fps"]), drift(v["linear_momentum_drift"]),
+            drift(v["angular_momentum_drift"]), fmt(v["com_drift_max"], ".2e"),
+            fmt(v["rmse_vs_reference"]["h1"], ".2e"), fmt(v["rmse_vs_reference"]["h50"], ".2e"),
+            fmt(v["rmse_vs_reference"]["all"], ".2e"), fmt(v["optimality_gap"]["median"]),
+            fmt(v["optimality_gap"]["p90"]), fmt(v["penetration_max"], ".2e"), "yes" if v["finite"] else "NO"]) + " |")
+    lines += ["", "Drift is relative to M R/dt (linear) and M R^2/dt (angular); n/a where pins or "
+              "contact exchange momentum. Optimality gap: (Phi(x) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)).", "",
+              "![momentum](momentum.png)", "", "![centre-of-mass drift](com_drift.png)", "",
+              "![error](error.png)", "", "![speed against error](speed_error.png)", ""]
+    with open(os.path.join(directory, "report.md"), "w") as f:
+        f.write("\n".join(lines))
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 1:
+        print(__doc__)
+        return 2
+    summary, series = load(argv[0])
+    figures(argv[0], summary, series)
+    report(argv[0], summary)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,162 @@
+#include "scenes/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scenes/step_problem.hpp"
+#include "scenes/stepper_factory.hpp"
+#include "sim/diagnostics.hpp"
+#include "sim/momentum_drift.hpp"
+
+namespace impulse {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = size_t(std::floor(pos)), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+double rmse(const Positions& a, const Positions& b) {
+  return std::sqrt((a - b).rowwise().squaredNorm().mean());
+}
+
+/// Runs one stepper for `steps` steps, recording states and series.
+Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vector<State>* states,
+                 std::vector<State>* starts) {
+  const Model& m = scene.model;
+  Rollout r;
+  State s = scene.initial, next;
+  states->push_back(s);
+  for (int n = 1; n <= steps; ++n) {
+    try {
+      stepper->step(m, s, &next);
+    } catch (const std::exception& e) {
+      r.finite = false;
+      r.failure = "step " + std::to_string(n) + ": " + e.what();
+      break;
+    }
+    starts->push_back(s);
+    std::swap(s, next);
+    states->push_back(s);
+    r.ms.push_back(stepper->last_stats().total_ms);
+  }
+  return r;
+}
+
+}  // namespace
+
+std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector<StepperSetting>& settings,
+                                      const ComparisonOptions& options, Rollout* reference,
+                                      const std::function<void(const std::string&)>& progress) {
+  const Model& m = scene.model;
+  const int n = m.vertex_count();
+  const int steps = options.steps > 0 ? options.steps : scene.spec.steps;
+  const Positions& rest = m.rest_positions();
+  const double diag = (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).norm();
+  const bool exchanges = !m.pin_groups().empty() || m.contact() != nullptr;
+
+  // Reference: IE at a tight tolerance.
+  if (progress) progress("reference (ie, tolerance " + std::to_string(options.reference_tolerance) + ")");
+  auto ref_stepper = make_stepper("ie", {{"tolerance", options.reference_tolerance}, {"max_iterations", 200}});
+  std::vector<State> ref_states, ref_starts;
+  *reference = roll_out(scene, ref_stepper.get(), steps, &ref_states, &ref_starts);
+  reference->label = "reference";
+
+  StepProblem problem(std::shared_ptr<const Model>(&m, [](const Model*) {}));
+  std::vector<Rollout> out;
+  for (const StepperSetting& setting : settings) {
+    if (progress) progress(setting.label);
+    auto stepper = make_stepper(setting.name, setting.options, "steppers." + setting.name);
+    stepper->prepare(m);
+    std::vector<State> states, starts;
+    Rollout r = roll_out(scene, stepper.get(), steps, &states, &starts);
+    r.label = setting.label;
+    MomentumDriftTracker drift(m, states.front(), exchanges);
+    const Vec3 c0 = center_of_mass(m.masses(), states[0].x, 0, n);
+    const Vec3 p0 = linear_momentum(m.masses(), states[0].v, 0, n);
+    double worst_com = 0;
+    for (size_t k = 0; k < states.size(); ++k) {
+      const State& s = states[k];
+      const Vec3 c = center_of_mass(m.masses(), s.x, 0, n);
+      r.t.push_back(s.t);
+      r.P.push_back(linear_momentum(m.masses(), s.v, 0, n));
+      r.L.push_back(angular_momentum(m.masses(), s.x, s.v, c, 0, n));
+      // Free bodies: ballistic centre of mass; otherwise: the reference's.
+      const Vec3 expected = !exchanges ? Vec3(c0 + s.t * p0 / m.total_mass() + 0.5 * s.t * s.t * m.gravity())
+                            : k < ref_states.size() ? center_of_mass(m.masses(), ref_states[k].x, 0, n)
+                                                    : c;
+      r.com_drift.push_back((c - expected).norm());
+      worst_com = std::max(worst_com, r.com_drift.back());
+      r.rmse.push_back(k < ref_states.size() ? rmse(s.x, ref_states[k].x) / diag : std::nan(""));
+      r.penetration.push_back(m.contact() ? m.contact()->statistics(s.x, s.t).max_penetration : 0.0);
+      r.finite = r.finite && s.x.allFinite() && s.v.allFinite();
+      if (k > 0) drift.add(s);
+    }
+    // Optimality gap at evenly spaced steps, from the stepper's own start states.
+    const int samples = std::min<int>(options.gap_samples, int(starts.size()));
+    for (int j = 0; j < samples; ++j) {
+      const size_t k = samples == 1 ? 0 : size_t(std::lround(j * (starts.size() - 1.0) / (samples - 1)));
+      const State& s0 = starts[k];
+      const double phi = problem.potential(s0, states[k + 1].x);
+      const Positions xm = problem.momentum_step(s0);
+      const double phi_m = problem.potential(s0, xm);
+      bool converged = false;
+      State ie;
+      try {
+        ie = problem.solve(s0, options.gap_tolerance, &converged);
+      } catch (const std::exception&) {
+        converged = false;
+      }
+      if (!converged) {
+        ++r.gap_skipped;  // no trustworthy optimum from this start state
+        continue;
+      }
+      const double phi_ie = problem.potential(s0, ie.x);
+      if (phi_m - phi_ie > 1e-14 * std::max(1.0, std::abs(phi_m))) r.gap.push_back((phi - phi_ie) / (phi_m - phi_ie));
+    }
+    const double med = percentile(r.ms, 0.5);
+    const auto series_max = [](const std::vector<double>& v) {
+      double x = 0;
+      for (double y : v) x = std::max(x, std::isfinite(y) ? y : x);
+      return x;
+    };
+    const auto at = [&](size_t k) { return k < r.rmse.size() ? r.rmse[k] : std::nan(""); };
+    double rmse_all = 0;
+    int counted = 0;
+    for (size_t k = 1; k < r.rmse.size(); ++k)
+      if (std::isfinite(r.rmse[k])) {
+        rmse_all += r.rmse[k];
+        ++counted;
+      }
+    const MomentumDrift& d = drift.drift();
+    r.summary = {
+        {"name", setting.name},
+        {"options", setting.options},
+        {"steps_completed", int(r.ms.size())},
+        {"ms_per_step", {{"median", number(med)}, {"min", number(r.ms.empty() ? NAN : *std::min_element(r.ms.begin(), r.ms.end()))},
+                         {"max", number(r.ms.empty() ? NAN : *std::max_element(r.ms.begin(), r.ms.end()))}}},
+        {"fps", number(med > 0 ? 1000.0 / med : NAN)},
+        {"linear_momentum_drift", {{"max_abs", number(d.max_linear_abs)}, {"max_rel", number(d.max_linear_rel())}}},
+        {"angular_momentum_drift", {{"max_abs", number(d.max_angular_abs)}, {"max_rel", number(d.max_angular_rel())}}},
+        {"momentum_drift_applicable", d.applicable},
+        {"com_drift_max", number(worst_com)},
+        {"rmse_vs_reference", {{"h1", number(at(1))}, {"h50", number(at(std::min<size_t>(50, r.rmse.size() - 1)))},
+                               {"all", number(counted ? rmse_all / counted : NAN)}}},
+        {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
+                            {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped}}},
+        {"penetration_max", number(series_max(r.penetration))},
+        {"finite", r.finite},
+    };
+    if (!r.failure.empty()) r.summary["failure"] = r.failure;
+    if (setting.speed_only) r.summary["speed_error_only"] = true;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace impulse

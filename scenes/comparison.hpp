@@ -1,0 +1,46 @@
+#pragma once
+// `impulse compare`: every stepper on one scene, measured the same way
+// (DESIGN.md, Metrics), against a reference rollout (IE at a tight tolerance).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scenes/scene_builder.hpp"
+#include "sim/stepper.hpp"
+
+namespace impulse {
+
+struct StepperSetting {
+  std::string label;    ///< e.g. "ie", "ie (tol 1e-3)", "momentum-gnn"
+  std::string name;     ///< stepper name for the factory
+  nlohmann::json options;
+  bool speed_only = false;  ///< extra settings for the speed-error plot
+};
+
+/// Per-step series of one rollout.
+struct Rollout {
+  std::string label;
+  std::vector<double> t, ms, rmse, com_drift, penetration;
+  std::vector<Vec3> P, L;       ///< linear momentum, angular momentum about the centre of mass
+  std::vector<double> gap;      ///< optimality gap of sampled steps
+  int gap_skipped = 0;          ///< samples whose IE optimum did not converge
+  bool finite = true;
+  std::string failure;
+  nlohmann::json summary;       ///< the summary.json entry
+};
+
+struct ComparisonOptions {
+  int steps = 0;                ///< 0: the scene's
+  double reference_tolerance = 1e-8;
+  int gap_samples = 20;         ///< steps at which the optimality gap is measured
+  double gap_tolerance = 1e-6;  ///< IE tolerance of each gap's optimum
+};
+
+/// Runs the reference and every setting; fills each Rollout's series and summary.
+std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector<StepperSetting>& settings,
+                                      const ComparisonOptions& options, Rollout* reference,
+                                      const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace impulse
