@@ -90,7 +90,7 @@ int compare_command(const CompareArgs& a) {
     }
     nlohmann::json options = spec.stepper_options.value(name, nlohmann::json::object());
     if (weights.count(name)) options["weights"] = weights[name];
-    if (!options.contains("weights") && name != "ie") {
+    if (!options.contains("weights") && name != "ie" && name != "ie-constrained") {
       const std::string shipped = default_weights(name, scene.model);
       if (!shipped.empty()) options["weights"] = shipped;
     }

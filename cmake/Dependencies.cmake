@@ -12,6 +12,11 @@ add_library(impulse_cholmod INTERFACE)
 target_include_directories(impulse_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(impulse_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 
+# Ipopt (EPL) with MUMPS, for the ie-constrained stepper.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+add_library(impulse_ipopt INTERFACE)
+target_link_libraries(impulse_ipopt INTERFACE PkgConfig::IPOPT)
+
 # Gmsh (GPL): MSH reading and primitive generation.
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)

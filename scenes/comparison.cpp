@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scenes/step_problem.hpp"
+#include "sim/constrained_implicit_euler_stepper.hpp"
 #include "scenes/stepper_factory.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/momentum_drift.hpp"
@@ -68,6 +69,11 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
   reference->label = "reference";
 
   StepProblem problem(std::shared_ptr<const Model>(&m, [](const Model*) {}));
+  ConstrainedOptions constrained_options;
+  constrained_options.tolerance = 1e-9;
+  ConstrainedImplicitEulerStepper constrained(constrained_options);
+  bool has_free_body = false;
+  for (size_t b = 0; b < m.bodies().size(); ++b) has_free_body = has_free_body || !m.body_is_pinned(int(b), 0.0);
   std::vector<Rollout> out;
   for (const StepperSetting& setting : settings) {
     if (progress) progress(setting.label);
@@ -118,6 +124,17 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
       }
       const double phi_ie = problem.potential(s0, ie.x);
       if (phi_m - phi_ie > 1e-14 * std::max(1.0, std::abs(phi_m))) r.gap.push_back((phi - phi_ie) / (phi_m - phi_ie));
+      // Against the best momentum-conserving step (ie-constrained), where a body is free.
+      if (has_free_body) {
+        try {
+          State c;
+          constrained.step(m, s0, &c);
+          const double phi_c = problem.potential(s0, c.x);
+          if (phi_m - phi_c > 1e-14 * std::max(1.0, std::abs(phi_m)))
+            r.gap_constrained.push_back((phi - phi_c) / (phi_m - phi_c));
+        } catch (const std::exception&) {
+        }
+      }
     }
     const double med = percentile(r.ms, 0.5);
     const auto series_max = [](const std::vector<double>& v) {
@@ -149,6 +166,9 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
                                {"all", number(counted ? rmse_all / counted : NAN)}}},
         {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
                             {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped}}},
+        {"optimality_gap_constrained",
+         {{"median", number(percentile(r.gap_constrained, 0.5))}, {"p90", number(percentile(r.gap_constrained, 0.9))},
+          {"samples", int(r.gap_constrained.size())}}},
         {"penetration_max", number(series_max(r.penetration))},
         {"finite", r.finite},
     };

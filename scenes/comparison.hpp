@@ -26,6 +26,7 @@ struct Rollout {
   std::vector<Vec3> P, L;       ///< linear momentum, angular momentum about the centre of mass
   std::vector<double> gap;      ///< optimality gap of sampled steps
   int gap_skipped = 0;          ///< samples whose IE optimum did not converge
+  std::vector<double> gap_constrained;  ///< the same against ie-constrained (free bodies only)
   bool finite = true;
   std::string failure;
   nlohmann::json summary;       ///< the summary.json entry

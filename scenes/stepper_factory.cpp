@@ -5,6 +5,7 @@
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
 #include "scenes/weights_file.hpp"
+#include "sim/constrained_implicit_euler_stepper.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 
 namespace impulse {
@@ -52,6 +53,31 @@ NewtonOptions newton_options(const nlohmann::json& options, const std::string& p
   return o;
 }
 
+ConstrainedOptions constrained_options(const nlohmann::json& options, const std::string& path) {
+  ConstrainedOptions o;
+  for (const auto& [key, value] : options.items()) {
+    const std::string where = at(path, key);
+    if (key == "tolerance") {
+      o.tolerance = positive_number(value, where);
+    } else if (key == "max_iterations" || key == "print_level") {
+      if (!value.is_number_integer() || value.get<int>() < (key == "print_level" ? 0 : 1))
+        throw StepperConfigError(where + ": expected a " + (key == "print_level" ? "non-negative" : "positive") +
+                                 " integer, got " + value.dump());
+      (key == "print_level" ? o.print_level : o.max_iterations) = value.get<int>();
+    } else if (key == "linear_solver") {
+      if (!value.is_string()) throw StepperConfigError(where + ": expected a string (Debian's Ipopt has \"mumps\")");
+      o.linear_solver = value.get<std::string>();
+    } else if (key == "ie") {
+      if (!value.is_object()) throw StepperConfigError(where + ": expected the warm-start ie options");
+      o.warm_start = newton_options(value, where);
+    } else {
+      throw StepperConfigError(where + ": unknown option for the ie-constrained stepper (valid: tolerance, "
+                               "max_iterations, linear_solver, print_level, ie)");
+    }
+  }
+  return o;
+}
+
 std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann::json& options,
                                         const std::string& path) {
   NeuralOptions o;
@@ -90,7 +116,7 @@ std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann:
 }  // namespace
 
 std::string default_weights(const std::string& stepper, const Model& model) {
-  if (stepper == "ie" || model.bodies().empty()) return "";
+  if (stepper == "ie" || stepper == "ie-constrained" || model.bodies().empty()) return "";
   const std::string net = stepper == "momentum-gnn" ? "momentum_gnn" : "mgn";
   const std::string body = model.bodies()[0].kind == BodyKind::Solid ? "solid" : "cloth";
   const std::filesystem::path p = std::filesystem::path(IMPULSE_ASSETS_DIR) / "weights" / (net + "_" + body + ".h5");
@@ -98,7 +124,7 @@ std::string default_weights(const std::string& stepper, const Model& model) {
   return std::filesystem::is_regular_file(p, ec) ? p.string() : "";
 }
 
-std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp"}; }
+std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,
                                       const std::string& json_path) {
@@ -106,6 +132,8 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::j
     throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) +
                              ": expected an object, got " + options.dump());
   if (name == "ie") return std::make_unique<ImplicitEulerStepper>(newton_options(options, json_path));
+  if (name == "ie-constrained")
+    return std::make_unique<ConstrainedImplicitEulerStepper>(constrained_options(options, json_path));
   if (name == "momentum-gnn" || name == "mgn" || name == "mgn-vp")
     return neural_stepper(name, options, json_path);
   throw StepperConfigError("unknown stepper '" + name + "' (valid: " + joined(stepper_names()) +

@@ -1,5 +1,6 @@
 add_library(impulse_sim
   cholmod_solver.cpp
+  constrained_implicit_euler_stepper.cpp
   diagnostics.cpp
   dihedral_angle.cpp
   energy.cpp
@@ -19,4 +20,4 @@ add_library(impulse_sim
 )
 add_library(impulse::sim ALIAS impulse_sim)
 target_include_directories(impulse_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod)
+target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod impulse_ipopt)

@@ -57,6 +57,7 @@ add_executable(test_neural
   neural/test_momentum_conservation.cpp
   neural/test_neural_geometry.cpp
   neural/test_neural_steppers.cpp
+  sim/test_constrained_implicit_euler.cpp
 )
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)
 gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

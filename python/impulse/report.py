@@ -89,8 +89,8 @@ def report(directory, summary):
     lines = [f"# Comparison: {summary['scene']}", "",
              f"{summary['steps']} steps of {summary['dt']:.6g} s; reference: IE at tolerance "
              f"{summary['reference']['tolerance']:g}.", "",
-             "| stepper | ms/step (median) | fps | P drift (rel) | L drift (rel) | COM drift (m) | RMSE h1 | RMSE h50 | RMSE all | gap median | gap p90 | max penetration (m) | finite |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+             "| stepper | ms/step (median) | fps | P drift (rel) | L drift (rel) | COM drift (m) | RMSE h1 | RMSE h50 | RMSE all | gap median | gap p90 | gap vs ie-constrained (median) | max penetration (m) | finite |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for lab, v in summary["steppers"].items():
         applicable = v.get("momentum_drift_applicable", True)
         drift = lambda d: fmt(d["max_rel"], ".2e") if applicable else "n/a"
@@ -99,7 +99,8 @@ def report(directory, summary):
             drift(v["angular_momentum_drift"]), fmt(v["com_drift_max"], ".2e"),
             fmt(v["rmse_vs_reference"]["h1"], ".2e"), fmt(v["rmse_vs_reference"]["h50"], ".2e"),
             fmt(v["rmse_vs_reference"]["all"], ".2e"), fmt(v["optimality_gap"]["median"]),
-            fmt(v["optimality_gap"]["p90"]), fmt(v["penetration_max"], ".2e"), "yes" if v["finite"] else "NO"]) + " |")
+            fmt(v["optimality_gap"]["p90"]), fmt(v.get("optimality_gap_constrained", {}).get("median")),
+            fmt(v["penetration_max"], ".2e"), "yes" if v["finite"] else "NO"]) + " |")
     lines += ["", "Drift is relative to M R/dt (linear) and M R^2/dt (angular); n/a where pins or "
               "contact exchange momentum. Optimality gap: (Phi(x) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)).", "",
               "![momentum](momentum.png)", "", "![centre-of-mass drift](com_drift.png)", "",
