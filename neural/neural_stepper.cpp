@@ -5,6 +5,7 @@
 
 #include "neural/velocity_projection.hpp"
 #include "sim/contact_system.hpp"
+#include "sim/momentum_step.hpp"
 #include "sim/model.hpp"
 
 namespace impulse {
@@ -89,10 +90,7 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   const double dt = model.dt(), t_end = state.t + dt;
   const std::vector<char> pinned = model.pinned_mask(t_end);
   // 1. Momentum step with pins and contact.
-  next->x = state.x + dt * state.v;
-  next->x.rowwise() += (dt * dt * model.gravity()).transpose();
-  model.apply_pin_targets(t_end, &next->x);
-  if (contact_) contact_->project(state, t_end, pinned, &next->x);
+  next->x = momentum_step(model, state, contact_.get());
   const Positions x_m = next->x;
   // 2. Network.
   predict(model, state, pinned, &next->x);

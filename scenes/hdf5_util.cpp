@@ -88,20 +88,23 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
   return out;
 }
 
-double read_double_attribute(hid_t object, const std::string& name) {
+namespace {
+template <typename T>
+T read_scalar_attribute(hid_t object, const std::string& name, hid_t memory_type) {
   Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name),
               H5Aclose);
-  double v = 0;
-  check(H5Aread(attr, H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  T v = 0;
+  check(H5Aread(attr, memory_type, &v), "read attribute " + name);
   return v;
+}
+}  // namespace
+
+double read_double_attribute(hid_t object, const std::string& name) {
+  return read_scalar_attribute<double>(object, name, H5T_NATIVE_DOUBLE);
 }
 
 long read_int_attribute(hid_t object, const std::string& name) {
-  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name),
-              H5Aclose);
-  long v = 0;
-  check(H5Aread(attr, H5T_NATIVE_LONG, &v), "read attribute " + name);
-  return v;
+  return read_scalar_attribute<long>(object, name, H5T_NATIVE_LONG);
 }
 
 std::vector<std::string> attribute_names(hid_t object) {

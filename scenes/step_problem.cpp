@@ -1,5 +1,7 @@
 #include "scenes/step_problem.hpp"
 
+#include "sim/momentum_step.hpp"
+
 #include <numeric>
 
 namespace impulse {
@@ -18,11 +20,7 @@ StepProblem::StepProblem(std::shared_ptr<const Model> model)
 }
 
 Positions StepProblem::momentum_step(const State& s) const {
-  const double dt = model_->dt(), t_end = s.t + dt;
-  Positions x = ImplicitEulerStepper::momentum_step(*model_, s);
-  model_->apply_pin_targets(t_end, &x);
-  if (contact_) contact_->project(s, t_end, model_->pinned_mask(t_end), &x);
-  return x;
+  return impulse::momentum_step(*model_, s, contact_.get());
 }
 
 void StepProblem::begin(const State& s) {

@@ -13,6 +13,7 @@ add_library(impulse_sim
   mesh_topology.cpp
   model.cpp
   model_builder.cpp
+  momentum_step.cpp
   momentum_drift.cpp
   newton_solver.cpp
   potential.cpp

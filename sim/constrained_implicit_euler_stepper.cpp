@@ -8,6 +8,7 @@
 #include <IpTNLP.hpp>
 
 #include "sim/contact_system.hpp"
+#include "sim/momentum_step.hpp"
 #include "sim/inertia_energy.hpp"
 #include "sim/potential.hpp"
 
@@ -279,9 +280,7 @@ void ConstrainedImplicitEulerStepper::do_step(const Model& model, const State& s
 
   // 2. Targets: the momentum of each free body's momentum step (pins, contact).
   const std::vector<char> pinned = model.pinned_mask(t_end);
-  Positions x_m = ImplicitEulerStepper::momentum_step(model, state);
-  model.apply_pin_targets(t_end, &x_m);
-  if (problem_->contact) problem_->contact->project(state, t_end, pinned, &x_m);
+  const Positions x_m = momentum_step(model, state, problem_->contact.get());
   std::vector<double> targets;
   for (int b : bodies) {
     const Body& body = model.bodies()[b];

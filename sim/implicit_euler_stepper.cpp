@@ -1,14 +1,13 @@
 #include "sim/implicit_euler_stepper.hpp"
 
+#include "sim/momentum_step.hpp"
+
 namespace impulse {
 
 ImplicitEulerStepper::ImplicitEulerStepper(NewtonOptions options) : newton_(options) {}
 
 Positions ImplicitEulerStepper::momentum_step(const Model& model, const State& state) {
-  const double dt = model.dt();
-  Positions xm = state.x + dt * state.v;
-  xm.rowwise() += (dt * dt * model.gravity()).transpose();
-  return xm;
+  return free_momentum_step(model, state);
 }
 
 void ImplicitEulerStepper::bind(const Model& model) {
