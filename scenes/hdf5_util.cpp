@@ -42,22 +42,24 @@ void write_string_attribute(hid_t object, const std::string& name, const std::st
   check(H5Awrite(attr, type, padded.data()), "write attribute " + name);
 }
 
-void write_double_attribute(hid_t object, const std::string& name, double value) {
+namespace {
+/// A scalar attribute stored as `file_type`, written from `memory_type`.
+void write_scalar_attribute(hid_t object, const std::string& name, hid_t file_type, hid_t memory_type,
+                            const void* value) {
   Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
-  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT,
-                               H5P_DEFAULT),
+  Handle attr(check(H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT),
                     "create attribute " + name),
               H5Aclose);
-  check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+  check(H5Awrite(attr, memory_type, value), "write attribute " + name);
+}
+}  // namespace
+
+void write_double_attribute(hid_t object, const std::string& name, double value) {
+  write_scalar_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 
 void write_int_attribute(hid_t object, const std::string& name, long value) {
-  Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
-  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT,
-                               H5P_DEFAULT),
-                    "create attribute " + name),
-              H5Aclose);
-  check(H5Awrite(attr, H5T_NATIVE_LONG, &value), "write attribute " + name);
+  write_scalar_attribute(object, name, H5T_STD_I64LE, H5T_NATIVE_LONG, &value);
 }
 
 bool has_attribute(hid_t object, const std::string& name) {
