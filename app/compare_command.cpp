@@ -34,7 +34,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-void write_series(const std::filesystem::path& path, const Rollout& ref, const std::vector<Rollout>& rollouts) {
+void write_series(const std::filesystem::path& path, const std::vector<Rollout>& rollouts) {
   std::ofstream f(path);
   f.precision(17);
   f << "label,step,t,px,py,pz,Lx,Ly,Lz,com_drift,rmse,penetration,ms\n";
@@ -45,7 +45,6 @@ void write_series(const std::filesystem::path& path, const Rollout& ref, const s
         << ',' << r.rmse[k] << ',' << r.penetration[k] << ',' << (k > 0 && k - 1 < r.ms.size() ? r.ms[k - 1] : 0.0)
         << '\n';
   };
-  (void)ref;
   for (const Rollout& r : rollouts) rows(r);
 }
 
@@ -137,7 +136,7 @@ int compare_command(const CompareArgs& a) {
                             {"steppers", nlohmann::json::object()}};
   for (const Rollout& r : rollouts) summary["steppers"][r.label] = r.summary;
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
-  write_series(dir / "series.csv", reference, rollouts);
+  write_series(dir / "series.csv", rollouts);
 
   std::printf("%-22s %10s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
               "rmse all", "gap median", "finite");
