@@ -87,12 +87,8 @@ int compare_command(const CompareArgs& a) {
       for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
       return invalid("unknown stepper '" + name + "' (valid: " + list + ")");
     }
-    nlohmann::json options = spec.stepper_options.value(name, nlohmann::json::object());
-    if (weights.count(name)) options["weights"] = weights[name];
-    if (!options.contains("weights") && name != "ie" && name != "ie-constrained") {
-      const std::string shipped = default_weights(name, scene.model);
-      if (!shipped.empty()) options["weights"] = shipped;
-    }
+    const nlohmann::json options =
+        scene_stepper_options(spec.stepper_options, scene.model, name, weights.count(name) ? weights[name] : "");
     try {
       make_stepper(name, options, "steppers." + name)->prepare(scene.model);
     } catch (const std::invalid_argument& e) {

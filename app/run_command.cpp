@@ -88,11 +88,7 @@ int run_command(const RunArgs& a) {
     spec.steps = std::max(1, int(std::lround(*a.duration / spec.dt)));
   }
   const std::string stepper_name = a.stepper.empty() ? spec.default_stepper : a.stepper;
-  nlohmann::json options = spec.stepper_options.value(stepper_name, nlohmann::json::object());
-  if (!a.weights.empty()) {
-    if (stepper_name == "ie") return invalid("--weights: the ie stepper takes no weights");
-    options["weights"] = a.weights;
-  }
+  if (!a.weights.empty() && stepper_name == "ie") return invalid("--weights: the ie stepper takes no weights");
   BuiltScene scene;
   try {
     scene = build_scene(spec);
@@ -101,10 +97,7 @@ int run_command(const RunArgs& a) {
   } catch (const std::invalid_argument& e) {
     return invalid(spec.file.string() + ": " + e.what());
   }
-  if (!options.contains("weights")) {
-    const std::string shipped = default_weights(stepper_name, scene.model);
-    if (!shipped.empty()) options["weights"] = shipped;
-  }
+  const nlohmann::json options = scene_stepper_options(spec.stepper_options, scene.model, stepper_name, a.weights);
   std::unique_ptr<Stepper> stepper;
   try {
     stepper = make_stepper(stepper_name, options, "steppers." + stepper_name);

@@ -92,7 +92,7 @@ PrimitiveSpec parse_primitive(JsonObject& m, BodyKind kind) {
   }
   const bool has_res = m.has("resolution"), has_count = m.has("vertex_count");
   if (has_res == has_count) m.fail("", "give exactly one of resolution (m) and vertex_count");
-  p.resolution = m.number_in("resolution", 0.0, 0.0, kInf, !has_res, true);
+  p.resolution = m.number_in("resolution", 0.0, 0.0, kInf, /*open_lo=*/has_res, true);
   p.vertex_count = m.integer("vertex_count", 0, has_count ? 8 : 0, 2000000);
   return p;
 }

@@ -124,6 +124,17 @@ std::string default_weights(const std::string& stepper, const Model& model) {
   return std::filesystem::is_regular_file(p, ec) ? p.string() : "";
 }
 
+nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options, const Model& model,
+                                     const std::string& name, const std::string& weights_override) {
+  nlohmann::json options = scene_stepper_options.value(name, nlohmann::json::object());
+  if (!weights_override.empty()) options["weights"] = weights_override;
+  if (!options.contains("weights")) {
+    const std::string shipped = default_weights(name, model);
+    if (!shipped.empty()) options["weights"] = shipped;
+  }
+  return options;
+}
+
 std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,

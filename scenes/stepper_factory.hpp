@@ -23,6 +23,11 @@ class StepperConfigError : public std::invalid_argument {
 /// (assets/weights/{momentum_gnn,mgn}_{solid,cloth}.h5), or "" when none ship.
 std::string default_weights(const std::string& stepper, const Model& model);
 
+/// The options a scene gives stepper `name` (its `steppers.<name>` section) with
+/// the weights filled in: `weights_override` when not empty, else the scene's
+/// own, else the shipped default (for the network steppers).
+nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options, const Model& model,
+                                     const std::string& name, const std::string& weights_override = "");
 /// Names of the steppers this build provides.
 std::vector<std::string> stepper_names();
 

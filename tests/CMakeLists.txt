@@ -61,3 +61,15 @@ add_executable(test_neural
 )
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)
 gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+# The paper scenes' expected outcomes (tests/scenes/test_paper_scenes.cpp): a
+# short version in CI, the full-length one behind `ctest -L paper`.
+foreach(variant short full)
+  add_executable(test_paper_scenes_${variant} scenes/test_paper_scenes.cpp scenes/paper_scene_rollout.cpp)
+  target_link_libraries(test_paper_scenes_${variant} PRIVATE impulse_test_support GTest::gtest_main)
+  target_compile_definitions(test_paper_scenes_${variant} PRIVATE
+                             IMPULSE_PAPER_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/paper")
+endforeach()
+target_compile_definitions(test_paper_scenes_full PRIVATE IMPULSE_PAPER_FULL=1)
+gtest_discover_tests(test_paper_scenes_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" TEST_PREFIX "short.")
+gtest_discover_tests(test_paper_scenes_full DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "paper" TEST_PREFIX "full.")

@@ -37,6 +37,7 @@ DEFAULTS = {
     "validation_samples": 64, "gradient_clip": 1.0,
     "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05},
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
+    "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
 }
 
 
@@ -62,8 +63,12 @@ def load_config(path, overrides):
         c["rotations"] = c["model"] == "mgn"
     base = os.path.dirname(os.path.abspath(path))
     c["datasets"] = [d if os.path.isabs(d) else os.path.normpath(os.path.join(base, d)) for d in c["datasets"]]
+    if c["init_from"] and not os.path.isabs(c["init_from"]):
+        c["init_from"] = os.path.normpath(os.path.join(base, c["init_from"]))
     if c["output"] is None:
         c["output"] = os.path.join("runs", os.path.splitext(os.path.basename(path))[0])
+    if c["loss"] not in ("potential", "log_gap"):
+        raise SystemExit(f"{path}: loss: expected 'potential' or 'log_gap', got {c['loss']!r}")
     if not c["datasets"]:
         raise SystemExit(f"{path}: no datasets")
     return c
@@ -111,21 +116,51 @@ def batch_indices(c, iteration, trajectories, world):
 
 
 def sample_loss(net, c, traj, frame, noise_seed):
+    """One sample's loss (differentiable in the network's parameters).
+
+    "potential" (the paper's): (Phi(x_pred) - Phi(x_m)) / (sum(m) lbar^2 / dt^2).
+    "log_gap": log(gap + eps) with gap = (Phi(x_pred) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)),
+    x_IE the implicit-Euler step from the same (noised) start, solved here. Its
+    gradient is still dPhi/dx per sample, weighted by 1 / (Phi(x_pred) - Phi(x_IE) + ...),
+    so nearly rigid states, whose Phi(x_m) - Phi(x_IE) is 1e-9 of that of a noised
+    one, count as much as noised ones (docs/training.md)."""
     rng = np.random.default_rng(noise_seed)
     n = c["noise"]
     t = traj.times[frame]
-    x = data.add_noise(traj.x[frame], traj, rng, n["sigma"], n["local_fraction"], n["local_magnitude"])
+    x = traj.x[frame]
+    if rng.uniform() >= c["clean_fraction"]:  # the paper's noises; else the clean dataset state
+        x = data.add_noise(x, traj, rng, n["sigma"], n["local_fraction"], n["local_magnitude"])
     v = traj.v[frame]
     x_m = traj.problem.momentum_step(t, x, v)
     rotation = data.random_rotation(rng) if c["rotations"] else None
     x_pred = predict(net, traj, t, x, v, x_m, rotation)
     phi_m = traj.problem.potential(t, x, v, x_m)
-    return (step_potential(x_pred, traj.problem, t, x, v) - phi_m) / traj.scale
+    phi = step_potential(x_pred, traj.problem, t, x, v)
+    if c["loss"] == "potential":
+        return (phi - phi_m) / traj.scale
+    phi_ie = traj.problem.potential(t, x, v, traj.problem.solve(t, x, v, c["validation_tolerance"])[1])
+    span = phi_m - phi_ie
+    if not span > 1e-13 * abs(phi_m) + 1e-300:
+        return (phi - phi_m) / traj.scale  # the momentum step is already optimal here
+    return torch.log(torch.clamp((phi - phi_ie) / span, min=0.0) + c["log_gap_epsilon"])
+
+
+def learning_rate(c, iteration):
+    """Cosine decay from learning_rate to learning_rate_final over the run (constant if unset)."""
+    lr0, lr1 = c["learning_rate"], c["learning_rate_final"]
+    if lr1 is None:
+        return lr0
+    s = min(1.0, iteration / max(1, c["iterations"]))
+    return lr1 + 0.5 * (lr0 - lr1) * (1.0 + math.cos(math.pi * s))
 
 
 @torch.no_grad()
-def validate(net, trajectories, samples, seed=1):
-    """Optimality gaps on held-out frames (no noise) against the dataset's IE steps."""
+def validate(net, trajectories, samples, seed=1, tolerance=1e-9):
+    """Optimality gaps on held-out frames (no noise) against IE steps re-solved at `tolerance`.
+
+    The dataset's next frame is an IE step at the dataset's (looser) tolerance;
+    on nearly rigid states Phi(x_m) - Phi(x_IE) is so small that the error of
+    that solution would dominate the ratio, so the reference is solved again."""
     rng = np.random.default_rng(seed)
     gaps = []
     for _ in range(samples):
@@ -134,7 +169,7 @@ def validate(net, trajectories, samples, seed=1):
         t, x, v = traj.times[f], traj.x[f], traj.v[f]
         x_m = traj.problem.momentum_step(t, x, v)
         phi_m = traj.problem.potential(t, x, v, x_m)
-        phi_ie = traj.problem.potential(t, x, v, traj.x[f + 1])
+        phi_ie = traj.problem.potential(t, x, v, traj.problem.solve(t, x, v, tolerance)[1])
         if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
             continue  # the momentum step is already optimal here
         phi = traj.problem.potential(t, x, v, predict(net, traj, t, x, v, x_m).cpu().numpy())
@@ -220,6 +255,8 @@ def train(c, resume=False, device="cpu", log=print):
     for it in range(start, c["iterations"]):
         samples = batch_indices(c, it, train_set, world)
         mine = samples[rank * c["batch_size"]:(rank + 1) * c["batch_size"]]
+        for group in opt.param_groups:
+            group["lr"] = learning_rate(c, it)
         opt.zero_grad()
         loss = sum(sample_loss(model, c, train_set[i], f, s) for i, f, s in mine) / len(mine)
         loss.backward()
@@ -240,7 +277,7 @@ def train(c, resume=False, device="cpu", log=print):
         row = {"iteration": it + 1, "loss": value, "gap_median": "", "gap_p90": "", "seconds": time.time() - t0}
         done = it + 1 == c["iterations"]
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
-            gap = validate(net, val_set, c["validation_samples"])
+            gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"])
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
             export(net, c, ranges, c["output"], it + 1, gap)
             log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "

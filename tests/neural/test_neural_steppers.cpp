@@ -41,8 +41,9 @@ TEST(WeightsFile, RoundTripsExactly) {
       EXPECT_EQ(r.node_encoder.norm.gamma, w.node_encoder.norm.gamma);
       EXPECT_EQ(r.ranges.at("dt").lo, 0.01);
       EXPECT_TRUE(std::isinf(r.ranges.at("edge_length").hi));
-      if (k == NetworkKind::MomentumGnn && b == NetworkBody::Shell)
+      if (k == NetworkKind::MomentumGnn && b == NetworkBody::Shell) {
         EXPECT_EQ(r.layers[0].bend.output.weight, w.layers[0].bend.output.weight);
+      }
     }
 }
 

@@ -61,8 +61,9 @@ def config(dataset, out, **kw):
     return str(path)
 
 
-def test_a_few_iterations_lower_the_loss(dataset, tmp_path):
-    c = train.load_config(config(dataset, tmp_path / "run", iterations=30, batch_size=4), {})
+@pytest.mark.parametrize("loss_kind", ["potential", "log_gap"])
+def test_a_few_iterations_lower_the_loss(dataset, tmp_path, loss_kind):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=30, batch_size=4, loss=loss_kind), {})
     c["seed"] = 3
     net = train.make_net(c)
     trajectories = data.load_trajectories(dataset)
@@ -80,6 +81,23 @@ def test_a_few_iterations_lower_the_loss(dataset, tmp_path):
         opt.step()
     after = loss_of()
     assert after < before - 1e-3 * abs(before), (before, after)
+
+
+def test_the_learning_rate_decays_by_a_cosine_from_first_to_final(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=100, learning_rate=1e-3,
+                                 learning_rate_final=1e-5), {})
+    rates = [train.learning_rate(c, i) for i in range(101)]
+    assert rates[0] == pytest.approx(1e-3) and rates[100] == pytest.approx(1e-5)
+    assert rates[50] == pytest.approx(0.5 * (1e-3 + 1e-5))
+    assert all(a > b for a, b in zip(rates, rates[1:]))
+    constant = train.load_config(config(dataset, tmp_path / "run2", learning_rate=1e-3), {})
+    assert train.learning_rate(constant, 7) == 1e-3
+
+
+def test_an_unknown_loss_is_an_error_naming_the_config(dataset, tmp_path):
+    path = config(dataset, tmp_path / "run", loss="l2")
+    with pytest.raises(SystemExit, match="loss: expected 'potential' or 'log_gap'"):
+        train.load_config(path, {})
 
 
 def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset, tmp_path):

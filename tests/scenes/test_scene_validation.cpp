@@ -46,6 +46,18 @@ TEST(SceneValidation, TheValidSceneBuilds) {
   EXPECT_EQ(s.body_energies[1].size(), 2u);
 }
 
+// Regression: a primitive given by vertex_count (no resolution) was rejected
+// with "resolution: expected a number in (0, inf), got 0".
+TEST(SceneValidation, APrimitiveByVertexCountBuilds) {
+  auto s = valid_scene();
+  s["bodies"][0]["mesh"].erase("resolution");
+  s["bodies"][0]["mesh"]["vertex_count"] = 200;
+  const BuiltScene b = build_scene(parse_scene(s, "scene.json"));
+  const int n = b.model.bodies()[0].vertex_count;
+  EXPECT_GT(n, 100);
+  EXPECT_LT(n, 400);
+}
+
 TEST(SceneValidation, UnknownKeysAreErrorsNamingThePath) {
   auto s = valid_scene();
   s["gravty"] = {0, 0, 0};
