@@ -215,6 +215,14 @@ def export(net, c, ranges, out, iteration, gap):
     save_weights(os.path.join(out, "weights.h5"), module)
 
 
+def split_held_out(trajectories, fraction):
+    """(training, held-out): the last `fraction` of the trajectories (of all datasets
+    listed, in order) are held out; with one trajectory it is both."""
+    held_out = max(1, int(round(fraction * len(trajectories)))) if len(trajectories) > 1 else 0
+    train_set, val_set = trajectories[: len(trajectories) - held_out], trajectories[len(trajectories) - held_out:]
+    return train_set, (val_set or train_set)
+
+
 def train(c, resume=False, device="cpu", log=print):
     world = int(os.environ.get("WORLD_SIZE", "1"))
     rank = int(os.environ.get("RANK", "0"))
@@ -223,10 +231,7 @@ def train(c, resume=False, device="cpu", log=print):
     torch.manual_seed(c["seed"])
     os.makedirs(c["output"], exist_ok=True)
     trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
-    held_out = max(1, int(round(c["validation_fraction"] * len(trajectories)))) if len(trajectories) > 1 else 0
-    train_set, val_set = trajectories[: len(trajectories) - held_out], trajectories[len(trajectories) - held_out:]
-    if not val_set:
-        val_set = train_set
+    train_set, val_set = split_held_out(trajectories, c["validation_fraction"])
     net = make_net(c)
     if c["init_from"]:
         from .weights import load_weights

@@ -116,6 +116,13 @@ def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset
     assert "resumed" in r.stdout + r.stderr
     rows = open(out / "log.csv").read().strip().splitlines()
     assert len(rows) == 1 + 6
+    # The held-out rollout check runs the exported weights on the held-out trajectory.
+    from impulse import heldout_rollout
+    heldout_rollout.main(["--config", cfg, "--weights", str(out / "weights.h5"), "--steps", "5",
+                          "--json", str(tmp_path / "rollouts.json")])
+    results = json.loads((tmp_path / "rollouts.json").read_text())
+    assert len(results) == 1 and results[0]["steps"] == 5 and results[0]["trajectory"] == 2
+    assert results[0]["finite"] and results[0]["max_kinetic_ratio"] > 0 and results[0]["max_size_ratio"] > 0.5
 
 
 def test_two_process_training_matches_one_process_with_the_doubled_batch(dataset, tmp_path):
