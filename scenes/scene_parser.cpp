@@ -251,7 +251,7 @@ void parse_steppers(JsonObject st, SceneSpec* s) {
       if (w.is_relative()) options["weights"] = (s->file.parent_path() / w).lexically_normal().string();
     }
     try {
-      make_stepper(name, options, st.path_of(name));  // validates the options
+      validate_stepper_options(name, options, st.path_of(name));
     } catch (const std::invalid_argument& e) {
       throw SceneError(st.file() + ": " + e.what());
     }

@@ -78,11 +78,12 @@ ConstrainedOptions constrained_options(const nlohmann::json& options, const std:
   return o;
 }
 
-std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann::json& options,
-                                        const std::string& path) {
+/// Parses a network stepper's options; `weights` gets the weights file ("" if not given).
+NeuralOptions neural_options(const std::string& name, const nlohmann::json& options, const std::string& path,
+                             std::string& weights) {
   NeuralOptions o;
   o.velocity_projection = name != "mgn";
-  std::string weights;
+  weights.clear();
   for (const auto& [key, value] : options.items()) {
     const std::string where = at(path, key);
     if (key == "weights") {
@@ -99,6 +100,13 @@ std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann:
                                " stepper (valid: weights, velocity_projection, allow_out_of_range)");
     }
   }
+  return o;
+}
+
+std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann::json& options,
+                                        const std::string& path) {
+  std::string weights;
+  const NeuralOptions o = neural_options(name, options, path, weights);
   if (weights.empty())
     throw StepperConfigError(
         "the " + name + " stepper needs weights: pass --weights FILE or set " + at(path, "weights") +
@@ -133,6 +141,17 @@ nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options
     if (!shipped.empty()) options["weights"] = shipped;
   }
   return options;
+}
+
+void validate_stepper_options(const std::string& name, const nlohmann::json& options,
+                              const std::string& json_path) {
+  const bool network = name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
+  if (network && options.is_object() && !options.contains("weights")) {
+    std::string weights;
+    neural_options(name, options, json_path, weights);  // the weights come later (CLI or shipped)
+    return;
+  }
+  make_stepper(name, options, json_path);
 }
 
 std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }

@@ -28,6 +28,11 @@ std::string default_weights(const std::string& stepper, const Model& model);
 /// own, else the shipped default (for the network steppers).
 nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options, const Model& model,
                                      const std::string& name, const std::string& weights_override = "");
+/// Checks a scene's `steppers.<name>` options (names, types, and the weights
+/// file when one is given) without needing weights for a network stepper: those
+/// may come from the command line or the shipped defaults.
+void validate_stepper_options(const std::string& name, const nlohmann::json& options,
+                              const std::string& json_path);
 /// Names of the steppers this build provides.
 std::vector<std::string> stepper_names();
 

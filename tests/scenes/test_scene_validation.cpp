@@ -170,6 +170,22 @@ TEST(SceneValidation, StructuralErrors) {
   s = valid_scene();
   s["steppers"] = {{"ie", {{"tolerance", "tight"}}}};
   expect_scene_error(s, {"steppers.ie.tolerance: expected a positive number"});
+  s = valid_scene();
+  s["steppers"] = {{"mgn", {{"allow_out_of_rang", true}}}};
+  expect_scene_error(s, {"steppers.mgn.allow_out_of_rang: unknown option for the mgn stepper"});
+  s = valid_scene();
+  s["steppers"] = {{"momentum-gnn", {{"weights", "missing.h5"}}}};
+  expect_scene_error(s, {"steppers.momentum-gnn.weights", "missing.h5"});
+}
+
+// Network options without weights are valid in a scene: the weights come from
+// --weights or the shipped defaults (regression: the parser demanded them).
+TEST(SceneValidation, NetworkOptionsWithoutWeightsAreValid) {
+  auto s = valid_scene();
+  s["steppers"] = {{"momentum-gnn", {{"allow_out_of_range", true}}}, {"mgn-vp", {{"velocity_projection", true}}}};
+  const SceneSpec spec = parse_scene(s, "scene.json");
+  EXPECT_EQ(spec.stepper_options["momentum-gnn"]["allow_out_of_range"], true);
+  EXPECT_FALSE(spec.stepper_options["momentum-gnn"].contains("weights"));
 }
 
 TEST(SceneValidation, MissingUnreadableAndBadMeshFiles) {
