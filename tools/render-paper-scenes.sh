@@ -4,6 +4,10 @@
 # to docs/scenes/<scene>.png (one row per stepper), as shown in docs/scenes.md.
 #
 #   tools/render-paper-scenes.sh [stepper,stepper,...] [scene ...]
+#
+# REUSE=1 keeps trajectories already in out/paper/ (rerun one stepper only by
+# deleting its directory). The Armadillo runs for its first 0.3 s only (about
+# 13 s per IE step here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steppers=${1:-ie,momentum-gnn}
@@ -18,7 +22,14 @@ for scene in "${scenes[@]}"; do
   for s in ${steppers//,/ }; do
     dir="out/paper/${name}_${s}"
     echo "== $name with $s"
-    build/bin/impulse run "$scene" --stepper "$s" --out "$dir" --force --quiet || echo "   ($s stopped early; drawing its finished frames)"
+    length=()
+    [ "$name" = armadillo ] && length=(--duration 0.3)
+    if [ "${REUSE:-0}" = 1 ] && [ -f "$dir/trajectory.h5" ]; then
+      echo "   (reusing $dir)"
+    else
+      build/bin/impulse run "$scene" --stepper "$s" --out "$dir" --force --quiet "${length[@]}" ||
+        echo "   ($s stopped early; drawing its finished frames)"
+    fi
     files+=("$dir/trajectory.h5")
   done
   follow=()

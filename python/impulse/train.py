@@ -184,7 +184,14 @@ def plot_log(rows, path):
     import matplotlib.pyplot as plt
     it = [r["iteration"] for r in rows]
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.5))
-    ax[0].plot(it, [r["loss"] for r in rows], lw=0.8)
+    loss = np.array([float(r["loss"]) for r in rows])
+    ax[0].plot(it, loss, lw=0.4, alpha=0.5, label="per iteration")
+    window = min(100, len(loss))  # running median: single bad batches do not hide the trend
+    if window >= 5:
+        median = [np.median(loss[max(0, i - window + 1):i + 1]) for i in range(len(loss))]
+        ax[0].plot(it, median, lw=1.2, label=f"running median ({window})")
+        ax[0].legend(fontsize=8)
+    ax[0].set_yscale("symlog", linthresh=1e-2)
     ax[0].set_xlabel("iteration")
     ax[0].set_ylabel("loss (Phi(x) - Phi(x_m)) / (M lbar^2 / dt^2)")
     val = [r for r in rows if r["gap_median"] == r["gap_median"] and r["gap_median"] != ""]
@@ -255,7 +262,8 @@ def train(c, resume=False, device="cpu", log=print):
     # averaged with an all-reduce (gloo), which is what DistributedDataParallel
     # does, without its one-forward-per-backward restriction.
     model = net
-    t0 = time.time()
+    # "seconds" is training time so far, across resumes.
+    t0 = time.time() - (float(rows[-1]["seconds"]) if rows else 0.0)
     gap = (math.nan, math.nan, 0)
     for it in range(start, c["iterations"]):
         samples = batch_indices(c, it, train_set, world)

@@ -116,6 +116,8 @@ def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset
     assert "resumed" in r.stdout + r.stderr
     rows = open(out / "log.csv").read().strip().splitlines()
     assert len(rows) == 1 + 6
+    seconds = [float(r.split(",")[-1]) for r in rows[1:]]
+    assert seconds == sorted(seconds)  # training time carries on across the resume
     # The held-out rollout check runs the exported weights on the held-out trajectory.
     from impulse import heldout_rollout
     heldout_rollout.main(["--config", cfg, "--weights", str(out / "weights.h5"), "--steps", "5",
