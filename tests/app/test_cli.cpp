@@ -160,6 +160,16 @@ TEST(Cli, EveryExampleSceneValidates) {
   EXPECT_GE(scenes, 10);
 }
 
+TEST(Cli, EveryPaperSceneValidates) {
+  const std::vector<std::string> expected = {"armadillo", "basket", "cloth_release", "cloth_swing",
+                                             "cloth_torus", "cloth_torus_star", "tennis_ball"};
+  for (const auto& name : expected) {
+    const auto file = std::filesystem::path(IMPULSE_SCENES_DIR).parent_path() / "paper" / (name + ".json");
+    const Result r = run("validate " + file.string());
+    EXPECT_EQ(r.code, 0) << file << "\n" << r.output;
+  }
+}
+
 TEST(Cli, CompareWritesSummaryFiguresAndReport) {
   const auto dir = fresh_directory();
   const auto scene = write_file(dir / "cube.json", cube_scene(12));
