@@ -125,10 +125,13 @@ TEST(Cli, WeightsInitInfoAndNeuralRuns) {
   const Trajectory t = read_trajectory(dir / "gnn/trajectory.h5");
   EXPECT_EQ(t.positions.size(), 6u);
   EXPECT_EQ(t.attributes.at("stepper"), "momentum-gnn");
-  // Missing weights, and weights of the wrong kind, are clear input errors.
+  // Without --weights the shipped weights (assets/weights/) are used; this
+  // scene's dt is outside what they were trained on: a clear input error.
   r = run("run " + scene.string() + " --stepper momentum-gnn --out " + (dir / "x").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("needs weights"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dt: the scene spans [0.02, 0.02] s, outside the trained range [0.01, 0.01] s"),
+            std::string::npos) << r.output;
+  // Weights of the wrong kind are a clear input error too.
   r = run("run " + scene.string() + " --stepper mgn --weights " + w.string() + " --out " + (dir / "y").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("holds momentum-gnn weights, but the stepper needs mgn weights"), std::string::npos) << r.output;
