@@ -39,7 +39,7 @@ std::filesystem::path scene(const std::string& name) {
 
 void expect_no_lateral_drift(const std::string& stepper) {
   const SceneRollout r = roll_out(scene("cloth_release"), stepper);
-  const double mass = r.scene.model.masses().segment(r.first_vertex, r.vertex_end).sum();
+  const double mass = r.scene.model.masses().segment(r.first_vertex, r.vertex_end - r.first_vertex).sum();
   double worst = 0.0;
   for (size_t k = 0; k < r.states.size(); ++k) {
     const Vec3 v = r.linear_momentum(k) / mass;
