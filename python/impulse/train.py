@@ -142,7 +142,7 @@ def sample_loss(net, c, traj, frame, noise_seed):
     span = phi_m - phi_ie
     if not span > 1e-13 * abs(phi_m) + 1e-300:
         return (phi - phi_m) / traj.scale  # the momentum step is already optimal here
-    return torch.log(torch.clamp((phi - phi_ie) / span, min=0.0) + c["log_gap_epsilon"])
+    return torch.log(torch.clamp(optimality_gap(phi, phi_ie, phi_m), min=0.0) + c["log_gap_epsilon"])
 
 
 def learning_rate(c, iteration):
