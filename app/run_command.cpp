@@ -30,8 +30,17 @@ int invalid(const std::string& message) {
   return kInvalidInput;
 }
 
+/// "3, 4, 17" (the first ten, then "and N more").
+std::string list_steps(const std::vector<long>& steps) {
+  std::string out;
+  for (size_t k = 0; k < steps.size() && k < 10; ++k) out += (k ? ", " : "") + std::to_string(steps[k]);
+  if (steps.size() > 10) out += " and " + std::to_string(steps.size() - 10) + " more";
+  return out;
+}
+
 void print_summary(long steps, const std::vector<double>& ms, const std::vector<int>& iterations,
-                   int unconverged, const MomentumDrift& drift, const Recorder& rec) {
+                   const std::vector<long>& unconverged_steps, const MomentumDrift& drift, const Recorder& rec) {
+  const size_t unconverged = unconverged_steps.size();
   const double total_iterations = std::accumulate(iterations.begin(), iterations.end(), 0.0);
   std::printf("steps               %ld\n", steps);
   std::printf("median ms/step      %.3f\n", median(ms));
@@ -47,6 +56,10 @@ void print_summary(long steps, const std::vector<double>& ms, const std::vector<
     std::printf("momentum drift      n/a (pins or contact exchange momentum with the bodies)\n");
   }
   std::printf("frames written      %ld to %s\n", rec.frames(), rec.directory().c_str());
+  if (unconverged)
+    std::fprintf(stderr, "impulse run: warning: the solver stopped at its iteration cap without converging at "
+                 "step%s %s (diagnostics.csv: converged = 0)\n", unconverged > 1 ? "s" : "",
+                 list_steps(unconverged_steps).c_str());
 }
 
 }  // namespace
@@ -141,7 +154,7 @@ int run_command(const RunArgs& a) {
   Progress progress(spec.steps, a.quiet);
   std::vector<double> ms;
   std::vector<int> iterations;
-  int unconverged = 0;
+  std::vector<long> unconverged;
   for (long n = 1; n <= spec.steps; ++n) {
     try {
       stepper->step(model, state, &next);
@@ -158,7 +171,7 @@ int run_command(const RunArgs& a) {
     const StepStats& st = stepper->last_stats();
     ms.push_back(st.total_ms);
     iterations.push_back(st.iterations);
-    unconverged += !st.converged;
+    if (!st.converged) unconverged.push_back(n);
     drift.add(state);
     rec->record(n, state, st);
     progress.update(n);

@@ -101,6 +101,9 @@ void apply_deformation(const DeformationSpec& d, const Vec3& c, Positions* x) {
       const Vec3 rest = p - s * d.direction - h * d.normal;
       const double r = 1.0 / k - h;  // distance to the bending axis
       q = rest + std::sin(k * s) * r * d.direction + (1.0 / k - std::cos(k * s) * r) * d.normal;
+    } else if (d.kind == "fold") {
+      const double beyond = p.dot(d.normal) - d.offset;
+      if (beyond > 0) q = p - 2.0 * beyond * d.normal;
     }
     x->row(i) = (c + q).transpose();
   }

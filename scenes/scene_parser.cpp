@@ -136,7 +136,7 @@ void parse_material(JsonObject m, BodySpec* b) {
 
 DeformationSpec parse_deformation(JsonObject d) {
   DeformationSpec s;
-  s.kind = d.choice("type", "", {"affine", "twist", "bend"});
+  s.kind = d.choice("type", "", {"affine", "twist", "bend", "fold"});
   if (s.kind == "affine") {
     const nlohmann::json& rows = d.raw("matrix");
     bool ok = rows.is_array() && rows.size() == 3;
@@ -155,6 +155,11 @@ DeformationSpec parse_deformation(JsonObject d) {
     if (!(s.axis.norm() > 0)) d.fail("axis", "must be a nonzero vector");
     s.axis.normalize();
     s.rate = d.number("rate");
+  } else if (s.kind == "fold") {
+    s.normal = d.vec3("normal", Vec3::UnitX());
+    if (!(s.normal.norm() > 0)) d.fail("normal", "must be a nonzero vector");
+    s.normal.normalize();
+    s.offset = d.number("offset", 0.0);
   } else {
     s.direction = d.vec3("direction", Vec3::UnitX());
     s.normal = d.vec3("normal", Vec3::UnitY());

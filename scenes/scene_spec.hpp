@@ -35,15 +35,19 @@ struct TransformSpec {
 /// twist   rotation about `axis` by rate * ((x - c) . axis) rad;
 /// bend    the body is wrapped around an axis: points at distance s along `direction`
 ///         move onto a circular arc of curvature `curvature` (1/m) in the plane of
-///         `direction` and `normal`.
+///         `direction` and `normal`;
+/// fold    points beyond the plane (x - c) . normal = offset are mirrored through
+///         it: a shell folds flat onto itself (dihedral angle pi along the
+///         crease), a solid's elements beyond the plane are inverted.
 struct DeformationSpec {
-  std::string kind;  ///< "", "affine", "twist", "bend"
+  std::string kind;  ///< "", "affine", "twist", "bend", "fold"
   Mat3 affine = Mat3::Identity();
   Vec3 axis = Vec3::UnitY();
   double rate = 0.0;
   Vec3 direction = Vec3::UnitX();
   Vec3 normal = Vec3::UnitY();
   double curvature = 0.0;
+  double offset = 0.0;  ///< fold: the plane's distance from c along `normal` (m)
 };
 
 struct PinSpec {

@@ -1,6 +1,7 @@
 include(GoogleTest)
 
 add_library(impulse_test_support
+  support/cli_runner.cpp
   support/energy_cases.cpp
   support/temp_files.cpp
   support/test_meshes.cpp
@@ -73,3 +74,18 @@ endforeach()
 target_compile_definitions(test_paper_scenes_full PRIVATE IMPULSE_PAPER_FULL=1)
 gtest_discover_tests(test_paper_scenes_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" TEST_PREFIX "short.")
 gtest_discover_tests(test_paper_scenes_full DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "paper" TEST_PREFIX "full.")
+
+# The stability suite (tests/hard_cases/test_hard_cases.cpp, docs/robustness.md):
+# a few steps of every case in CI, the scenes' full lengths behind
+# `ctest -L hard_cases` (tools/hard-cases.sh also rewrites the table).
+foreach(variant short full)
+  add_executable(test_hard_cases_${variant} hard_cases/test_hard_cases.cpp)
+  target_link_libraries(test_hard_cases_${variant} PRIVATE impulse_test_support GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_hard_cases_${variant} PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>"
+                             IMPULSE_HARD_CASES_DIR="${PROJECT_SOURCE_DIR}/tests/hard_cases")
+  add_dependencies(test_hard_cases_${variant} impulse)
+endforeach()
+target_compile_definitions(test_hard_cases_full PRIVATE IMPULSE_HARD_CASES_FULL=1)
+gtest_discover_tests(test_hard_cases_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" TEST_PREFIX "short.")
+gtest_discover_tests(test_hard_cases_full DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "hard_cases" TEST_PREFIX "full.")

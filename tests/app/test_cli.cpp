@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenes/trajectory_file.hpp"
+#include "tests/support/cli_runner.hpp"
 #include "tests/support/temp_files.hpp"
 
 namespace impulse::testing {
@@ -20,20 +21,9 @@ namespace {
 
 const std::string kImpulse = IMPULSE_BIN;
 
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = CliResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = kImpulse + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof(buf), p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return run_cli(kImpulse, args); }
 
 std::string cube_scene(int steps) {
   return R"({"description": "test cube", "time": {"dt": 0.02, "steps": )" + std::to_string(steps) +

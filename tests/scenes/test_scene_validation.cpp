@@ -46,6 +46,27 @@ TEST(SceneValidation, TheValidSceneBuilds) {
   EXPECT_EQ(s.body_energies[1].size(), 2u);
 }
 
+// The fold deformation mirrors what lies beyond its plane through it: the
+// folded points keep their distance to the plane and end up on the near side.
+TEST(SceneValidation, FoldMirrorsThePartBeyondThePlane) {
+  auto s = valid_scene();
+  s["bodies"].erase(1);
+  s["bodies"][0]["initial_deformation"] = {{"type", "fold"}, {"normal", {0, 2, 0}}, {"offset", 0.05}};
+  const BuiltScene b = build_scene(parse_scene(s, "scene.json"));
+  const Positions& rest = b.model.rest_positions();
+  const Positions& x = b.initial.x;
+  int folded = 0;
+  for (int i = 0; i < x.rows(); ++i) {
+    const double above = rest(i, 1) - 0.05;  // the box is centred at the origin
+    EXPECT_NEAR(x(i, 1), above > 0 ? 0.05 - above : rest(i, 1), 1e-12) << "vertex " << i;
+    EXPECT_DOUBLE_EQ(x(i, 0), rest(i, 0));
+    folded += above > 0;
+  }
+  EXPECT_GT(folded, 0);
+  s["bodies"][0]["initial_deformation"]["normal"] = {0, 0, 0};
+  expect_scene_error(s, {"bodies[0].initial_deformation.normal", "nonzero"});
+}
+
 // Regression: a primitive given by vertex_count (no resolution) was rejected
 // with "resolution: expected a number in (0, inf), got 0".
 TEST(SceneValidation, APrimitiveByVertexCountBuilds) {
