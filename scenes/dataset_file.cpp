@@ -1,6 +1,7 @@
 #include "scenes/dataset_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "scenes/hdf5_util.hpp"
@@ -74,21 +75,22 @@ DatasetTrajectory read_trajectory_group(hid_t g, const std::string& where) {
     h5::read_doubles(g, "rest_positions", &d, &dims);
     if (dims.size() != 2 || dims[1] != 3) throw DatasetError("rest_positions must be (V, 3)");
     const long nv = long(dims[0]);
+    h5::require_finite(d, "rest_positions", 3);
     t.rest = Eigen::Map<Positions>(d.data(), nv, 3);
     h5::read_doubles(g, "masses", &d);
     if (long(d.size()) != nv) throw DatasetError("masses must have one entry per vertex");
+    for (size_t k = 0; k < d.size(); ++k)
+      if (!(d[k] > 0 && std::isfinite(d[k])))
+        throw DatasetError("masses: vertex " + std::to_string(k) + " has mass " + std::to_string(d[k]) +
+                           " (expected a positive finite number)");
     t.masses = Eigen::Map<Eigen::VectorXd>(d.data(), nv);
     auto read_elements = [&](const char* name, int cols, auto* out) {
       h5::read_ints(g, name, &l, &dims);
       if (dims.size() != 2 || (dims[0] > 0 && dims[1] != hsize_t(cols)))
         throw DatasetError(std::string(name) + " must be (n, " + std::to_string(cols) + ")");
       out->resize(dims[0], cols);
-      for (size_t k = 0; k < l.size(); ++k) {
-        if (l[k] < 0 || l[k] >= nv)
-          throw DatasetError(std::string(name) + " refers to vertex " + std::to_string(l[k]) +
-                             ", outside [0, " + std::to_string(nv) + ")");
-        (*out)(k / cols, k % cols) = int(l[k]);
-      }
+      h5::require_vertex_indices(l, name, nv);
+      for (size_t k = 0; k < l.size(); ++k) (*out)(k / cols, k % cols) = int(l[k]);
     };
     read_elements("tets", 4, &t.tets);
     read_elements("triangles", 3, &t.triangles);
@@ -108,6 +110,9 @@ DatasetTrajectory read_trajectory_group(hid_t g, const std::string& where) {
     h5::read_doubles(g, "frames/v", &v, &dims);
     if (dims.size() != 3 || dims[0] != t.times.size() || long(dims[1]) != nv || dims[2] != 3)
       throw DatasetError("frames/v must be (frames, V, 3) with one frame per time");
+    h5::require_finite(t.times, "frames/time");
+    h5::require_finite(x, "frames/x (rows are frame * V + vertex)", 3);
+    h5::require_finite(v, "frames/v (rows are frame * V + vertex)", 3);
     for (size_t f = 0; f < t.times.size(); ++f) {
       t.x.push_back(Eigen::Map<Positions>(x.data() + f * nv * 3, nv, 3));
       t.v.push_back(Eigen::Map<Positions>(v.data() + f * nv * 3, nv, 3));

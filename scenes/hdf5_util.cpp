@@ -1,3 +1,4 @@
+#include <cmath>
 #include "scenes/hdf5_util.hpp"
 
 #include <stdexcept>
@@ -201,6 +202,19 @@ std::vector<std::string> children(hid_t group) {
     if (n > 0) names.emplace_back(buf, std::min<size_t>(n, sizeof(buf) - 1));
   }
   return names;
+}
+
+void require_finite(const std::vector<double>& values, const std::string& name, size_t row_size) {
+  for (size_t k = 0; k < values.size(); ++k)
+    if (!std::isfinite(values[k]))
+      throw std::runtime_error(name + ": non-finite value at row " + std::to_string(k / row_size));
+}
+
+void require_vertex_indices(const std::vector<long>& indices, const std::string& name, long vertices) {
+  for (long i : indices)
+    if (i < 0 || i >= vertices)
+      throw std::runtime_error(name + " refers to vertex " + std::to_string(i) + ", outside [0, " +
+                               std::to_string(vertices) + ")");
 }
 
 }  // namespace impulse::h5

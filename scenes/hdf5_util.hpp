@@ -73,6 +73,12 @@ void read_doubles(hid_t parent, const std::string& name, std::vector<double>* ou
 void read_ints(hid_t parent, const std::string& name, std::vector<long>* out,
                std::vector<hsize_t>* dims = nullptr);
 bool exists(hid_t parent, const std::string& path);
+/// Throws std::runtime_error "NAME: non-finite value at row R" for the first NaN
+/// or infinity in `values`, read as rows of `row_size` numbers.
+void require_finite(const std::vector<double>& values, const std::string& name, size_t row_size = 1);
+/// Throws std::runtime_error "NAME refers to vertex I, outside [0, V)" for the
+/// first element index outside the mesh.
+void require_vertex_indices(const std::vector<long>& indices, const std::string& name, long vertices);
 std::vector<std::string> children(hid_t group);
 
 }  // namespace impulse::h5

@@ -252,6 +252,11 @@ nlohmann::json read_json_file(const std::string& path) {
     throw SceneError(path + ":" + std::to_string(line) + ":" + std::to_string(col) +
                      ": invalid JSON (" + (colon == std::string::npos ? what : what.substr(colon + 2)) +
                      ")");
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406, "number overflow parsing '1e400'" (no byte offset).
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    throw SceneError(path + ": invalid JSON (" + (bracket == std::string::npos ? what : what.substr(bracket + 2)) + ")");
   }
 }
 

@@ -1,3 +1,4 @@
+#include "scenes/memory_guard.hpp"
 #include "scenes/mesh_generation.hpp"
 
 #include <cmath>
@@ -146,8 +147,14 @@ double measure(const PrimitiveSpec& s, int dim) {
 /// gives the requested vertex count (vertex count scales like h^-dim).
 template <typename Mesh, typename Generate>
 Mesh generate_to_spec(const PrimitiveSpec& s, int dim, Generate generate) {
-  if (s.resolution > 0) return generate(s.resolution);
+  const double per_h = dim == 3 ? kVolumePerVertex : kAreaPerVertex;
+  if (s.resolution > 0) {
+    require_mesh_memory(measure(s, dim) / (per_h * std::pow(s.resolution, dim)),
+                        "a " + s.kind + " at resolution " + std::to_string(s.resolution) + " m");
+    return generate(s.resolution);
+  }
   if (s.vertex_count <= 0) throw MeshError("a primitive needs a resolution or a vertex_count");
+  require_mesh_memory(s.vertex_count, "a " + s.kind + " of " + std::to_string(s.vertex_count) + " vertices");
   const double per_vertex = dim == 3 ? 0.1 : 0.43;  // volume (area) per vertex in units of h^dim
   double h = std::pow(measure(s, dim) / (per_vertex * s.vertex_count), 1.0 / dim);
   Mesh best = generate(h);
@@ -270,6 +277,11 @@ TetMesh tetrahedralize_surface(const TriMesh& surface, double tet_size, const st
   std::vector<std::size_t> nodes(surface.triangles.size());
   for (int t = 0; t < surface.triangles.rows(); ++t)
     for (int c = 0; c < 3; ++c) nodes[3 * t + c] = surface.triangles(t, c) + 1;
+  if (tet_size > 0) {
+    const Vec3 extent = surface.vertices.colwise().maxCoeff() - surface.vertices.colwise().minCoeff();
+    require_mesh_memory(extent.prod() / (kVolumePerVertex * std::pow(tet_size, 3)),
+                        label + ": tetrahedralizing at tet_size " + std::to_string(tet_size) + " m");
+  }
   TetMesh m;
   try {
     gmsh::model::mesh::addNodes(2, s, tags, coords);

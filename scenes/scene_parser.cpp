@@ -228,12 +228,16 @@ BodySpec parse_body(JsonObject b, size_t index, const std::filesystem::path& dir
 }
 
 void parse_time(JsonObject t, SceneSpec* s) {
-  s->dt = t.positive("dt", s->dt);
+  // A step over 10 s is not a time step of a deformable body; the bound keeps
+  // dt * velocity and step counts far from overflow.
+  s->dt = t.number_in("dt", s->dt, 0.0, 10.0, true, false);
   if (t.has("steps") && t.has("duration")) t.fail("", "give steps or duration, not both");
   if (t.has("steps")) {
     s->steps = t.integer("steps", 1, 1, 100000000);
   } else {
     const double duration = t.positive("duration", 1.0);
+    if (!(duration / s->dt <= 1e8))
+      t.fail("duration", "duration / dt = " + std::to_string(duration / s->dt) + " steps, more than 1e8");
     s->steps = std::max(1, static_cast<int>(std::lround(duration / s->dt)));
   }
   t.finish();
@@ -265,8 +269,21 @@ void parse_steppers(JsonObject st, SceneSpec* s) {
   st.finish();
 }
 
+/// A scene may only write below the working directory: its output directory is
+/// relative and never climbs out with "..", so that running a scene from
+/// someone else cannot write anywhere else (`impulse run --out` can).
+bool stays_inside(const std::filesystem::path& p) {
+  if (p.is_absolute() || p.has_root_name() || p.has_root_directory()) return false;
+  for (const auto& part : p)
+    if (part == "..") return false;
+  return true;
+}
+
 void parse_output(JsonObject o, SceneSpec* s) {
   s->output.directory = o.string("directory", "");
+  if (!stays_inside(s->output.directory))
+    o.fail("directory", "must be a relative path without '..' (a scene writes only below the working "
+                        "directory; pass --out to write elsewhere), got '" + s->output.directory + "'");
   s->output.every = o.integer("every", 1, 1, 1000000);
   s->output.obj = o.boolean("obj", false);
   s->output.ply = o.boolean("ply", false);
@@ -281,6 +298,9 @@ SceneSpec parse_scene(const nlohmann::json& json, const std::filesystem::path& f
   s.file = file;
   s.source = json;
   s.name = root.string("name", file.stem().string());
+  if (s.name.empty() || s.name == "." || s.name == ".." || s.name.find_first_of("/\\") != std::string::npos)
+    root.fail("name", "must be a plain name without '/' (it names the output directory out/<name>), got '" +
+                          s.name + "'");
   s.description = root.string("description", "");
   if (auto t = root.optional_object("time")) parse_time(*t, &s);
   else s.steps = static_cast<int>(std::lround(1.0 / s.dt));

@@ -11,6 +11,7 @@ namespace impulse {
 TriMesh read_surface_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw MeshError(name + ": is a directory, not a mesh file");
   if (!std::filesystem::is_regular_file(path, ec)) throw MeshError(name + ": no such mesh file");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(

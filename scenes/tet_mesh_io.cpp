@@ -1,5 +1,6 @@
 #include "scenes/tet_mesh_io.hpp"
 
+#include <algorithm>
 #include <unordered_map>
 
 #include <gmsh.h>
@@ -7,10 +8,31 @@
 #include "scenes/gmsh_session.hpp"
 
 namespace impulse {
+namespace {
+
+/// MSH files order a tet's nodes positively (Gmsh's convention); a mesh whose
+/// tets are all negative uses the other convention and is flipped whole. A
+/// mesh with both is broken: its negative tets are inverted elements.
+/// Zero-volume tets are left for the model builder, which names them.
+void orient_consistently(const std::string& name, const std::vector<std::size_t>& tags,
+                         const std::vector<double>& volume6, TetList* tets) {
+  const auto negative = std::count_if(volume6.begin(), volume6.end(), [](double v) { return v < 0.0; });
+  const auto positive = std::count_if(volume6.begin(), volume6.end(), [](double v) { return v > 0.0; });
+  if (negative > 0 && positive > 0) {
+    const auto first = std::find_if(volume6.begin(), volume6.end(), [](double v) { return v < 0.0; }) - volume6.begin();
+    throw MeshError(name + ": element " + std::to_string(tags[first]) + " is inverted (" + std::to_string(negative) +
+                    " of " + std::to_string(volume6.size()) + " tets are oriented against the rest of the mesh)");
+  }
+  if (negative > 0)
+    for (int t = 0; t < tets->rows(); ++t) std::swap((*tets)(t, 2), (*tets)(t, 3));
+}
+
+}  // namespace
 
 TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw MeshError(name + ": is a directory, not a mesh file");
   if (!std::filesystem::is_regular_file(path, ec))
     throw MeshError(name + ": no such mesh file");
   GmshSession session;
@@ -20,10 +42,11 @@ TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
     gmsh::open(name);
     gmsh::model::mesh::getNodes(node_tags, coords, params, -1, -1, false, false);
     gmsh::model::mesh::getElementsByType(4, tet_tags, tet_nodes);
-  } catch (const std::exception& e) {
-    throw MeshError(name + ": Gmsh could not read the mesh (" + e.what() + ")");
   } catch (...) {
-    throw MeshError(name + ": Gmsh could not read the mesh");
+    // Gmsh's exceptions carry no text; its logger holds the reason.
+    std::string reason;
+    gmsh::logger::getLastError(reason);
+    throw MeshError(name + ": Gmsh could not read the mesh" + (reason.empty() ? "" : " (" + reason + ")"));
   }
   if (tet_tags.empty()) throw MeshError(name + ": the mesh has no tetrahedra");
 
@@ -46,14 +69,16 @@ TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
     for (int c = 0; c < 3; ++c) mesh.vertices(k, c) = coords[3 * it->second + c];
   }
   mesh.tets.resize(tet_tags.size(), 4);
+  std::vector<double> volume6(tet_tags.size());
   for (std::size_t t = 0; t < tet_tags.size(); ++t) {
     for (int c = 0; c < 4; ++c) mesh.tets(t, c) = index_of_tag[tet_nodes[4 * t + c]];
     Mat3 D;
     for (int k = 0; k < 3; ++k)
       D.col(k) = (mesh.vertices.row(mesh.tets(t, k + 1)) - mesh.vertices.row(mesh.tets(t, 0)))
                      .transpose();
-    if (D.determinant() < 0.0) std::swap(mesh.tets(t, 2), mesh.tets(t, 3));
+    volume6[t] = D.determinant();
   }
+  orient_consistently(name, tet_tags, volume6, &mesh.tets);
   return mesh;
 }
 

@@ -200,14 +200,21 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
     std::vector<long> l;
     std::vector<hsize_t> dims;
     h5::read_doubles(file, "rest_positions", &d, &dims);
+    if (dims.size() != 2 || dims[1] != 3) throw std::runtime_error("rest_positions must be (V, 3)");
     const long nv = dims.at(0);
+    h5::require_finite(d, "rest_positions", 3);
     t.rest_positions = Eigen::Map<Positions>(d.data(), nv, 3);
     h5::read_doubles(file, "masses", &d);
+    if (long(d.size()) != nv) throw std::runtime_error("masses must have one entry per vertex");
     t.masses = Eigen::Map<Eigen::VectorXd>(d.data(), d.size());
     h5::read_ints(file, "topology/tets", &l, &dims);
+    if (dims.size() != 2 || (dims[0] > 0 && dims[1] != 4)) throw std::runtime_error("topology/tets must be (n, 4)");
+    h5::require_vertex_indices(l, "topology/tets", nv);
     t.tets.resize(dims.at(0), 4);
     for (size_t k = 0; k < l.size(); ++k) t.tets(k / 4, k % 4) = int(l[k]);
     h5::read_ints(file, "topology/triangles", &l, &dims);
+    if (dims.size() != 2 || (dims[0] > 0 && dims[1] != 3)) throw std::runtime_error("topology/triangles must be (n, 3)");
+    h5::require_vertex_indices(l, "topology/triangles", nv);
     t.triangles.resize(dims.at(0), 3);
     for (size_t k = 0; k < l.size(); ++k) t.triangles(k / 3, k % 3) = int(l[k]);
     {
@@ -224,6 +231,10 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
     const size_t frame_size = size_t(nv) * 3;
     const size_t frames = std::min({times.size(), l.size(), pos.size() / frame_size,
                                     vel.size() / frame_size});
+    pos.resize(frames * frame_size);
+    vel.resize(frames * frame_size);
+    h5::require_finite(pos, "frames/positions (rows are frame * V + vertex)", 3);
+    h5::require_finite(vel, "frames/velocities (rows are frame * V + vertex)", 3);
     for (size_t f = 0; f < frames; ++f) {
       t.times.push_back(times[f]);
       t.steps.push_back(l[f]);

@@ -36,11 +36,13 @@ gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 
 add_executable(test_app
+  app/test_bad_input.cpp
   app/test_cli.cpp
 )
 target_link_libraries(test_app PRIVATE impulse_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>"
-                                           IMPULSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/examples")
+                                           IMPULSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/examples"
+                                           IMPULSE_BAD_INPUT_DIR="${PROJECT_SOURCE_DIR}/tests/data/bad")
 add_dependencies(test_app impulse)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 

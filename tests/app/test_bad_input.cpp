@@ -1,0 +1,68 @@
+// The bad-input corpus (tests/data/bad/, listed in cases.json): malformed
+// scenes, broken meshes, broken weights, datasets and trajectories. Each is run
+// through the `impulse` command a user would run on it; each must exit with
+// code 2 (never a crash, never the internal-error code 1), print a message that
+// names what is wrong (the fragments in cases.json), and write nothing.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_runner.hpp"
+#include "tests/support/temp_files.hpp"
+
+namespace impulse::testing {
+namespace {
+
+const std::string kImpulse = IMPULSE_BIN;
+const std::filesystem::path kBad = IMPULSE_BAD_INPUT_DIR;
+
+struct BadInput {
+  std::string args;  ///< with {bad} for the corpus directory and {tmp} for a fresh directory
+  std::vector<std::string> expect;
+};
+
+std::vector<BadInput> corpus() {
+  std::ifstream in(kBad / "cases.json");
+  std::vector<BadInput> out;
+  for (const auto& c : nlohmann::json::parse(in))
+    out.push_back({c.at("args").get<std::string>(), c.at("expect").get<std::vector<std::string>>()});
+  return out;
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+class BadInputCorpus : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputCorpus, IsACleanErrorThatWritesNothing) {
+  const BadInput& c = GetParam();
+  const auto dir = fresh_directory();
+  const std::string args = replace_all(replace_all(c.args, "{bad}", kBad.string()), "{tmp}", dir.string());
+  // Run from the empty directory, so that anything written by default lands there.
+  const CliResult r = run_cli("cd " + dir.string() + " && " + kImpulse, args);
+  EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+  for (const auto& fragment : c.expect)
+    EXPECT_NE(r.output.find(fragment), std::string::npos) << "missing '" << fragment << "' in:\n" << r.output;
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << args << " wrote into " << dir;
+}
+
+std::string case_name(const ::testing::TestParamInfo<BadInput>& info) {
+  // "validate {bad}/scenes/wrong_type.json" -> "validate_wrong_type_json_<index>"
+  std::string words = info.param.args.substr(0, info.param.args.find(' '));
+  const size_t slash = info.param.args.find_last_of('/', info.param.args.find(' ', info.param.args.find("{bad}")));
+  std::string file = info.param.args.substr(slash + 1, info.param.args.find(' ', slash) - slash - 1);
+  std::string n = words + "_" + file + "_" + std::to_string(info.index);
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadInputCorpus, ::testing::ValuesIn(corpus()), case_name);
+
+}  // namespace
+}  // namespace impulse::testing
