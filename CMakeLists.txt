@@ -50,3 +50,8 @@ endif()
 if(IMPULSE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+option(IMPULSE_BUILD_FUZZERS "Build the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
+if(IMPULSE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

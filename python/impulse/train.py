@@ -38,6 +38,7 @@ DEFAULTS = {
     "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05},
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
     "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
+    "dataset_weights": None,
 }
 
 
@@ -71,6 +72,11 @@ def load_config(path, overrides):
         raise SystemExit(f"{path}: loss: expected 'potential' or 'log_gap', got {c['loss']!r}")
     if not c["datasets"]:
         raise SystemExit(f"{path}: no datasets")
+    w = c["dataset_weights"]
+    if w is not None and (not isinstance(w, list) or len(w) != len(c["datasets"])
+                          or not all(isinstance(x, (int, float)) and x >= 0 for x in w) or not sum(w) > 0):
+        raise SystemExit(f"{path}: dataset_weights: expected {len(c['datasets'])} non-negative numbers "
+                         f"(one per dataset) with a positive sum, got {w!r}")
     return c
 
 
@@ -104,12 +110,28 @@ def predict(net, traj, t, x, v, x_m, rotation=None):
     return net(graph, tensors, xs, xm, pinned)
 
 
+def dataset_groups(c, trajectories):
+    """Indices of `trajectories` per dataset of c["datasets"], with each group's
+    probability: uniform over trajectories unless c["dataset_weights"] gives one
+    weight per dataset (fine-tuning on pinned cloth, paper sec. 5.1, draws mostly
+    from that dataset while keeping the others in the mix)."""
+    weights = c["dataset_weights"]
+    if weights is None:
+        return [list(range(len(trajectories)))], [1.0]
+    groups = [[i for i, t in enumerate(trajectories) if os.path.abspath(t.path) == d] for d in c["datasets"]]
+    pairs = [(g, w) for g, w in zip(groups, weights) if g and w > 0]
+    total = sum(w for _, w in pairs)
+    return [g for g, _ in pairs], [w / total for _, w in pairs]
+
+
 def batch_indices(c, iteration, trajectories, world):
     """The whole iteration's samples (same on every rank): (trajectory, frame, noise seed)."""
     rng = np.random.default_rng([c["seed"], iteration])
+    groups, probabilities = dataset_groups(c, trajectories)
     out = []
     for k in range(c["batch_size"] * world):
-        i = int(rng.integers(len(trajectories)))
+        group = groups[int(rng.choice(len(groups), p=probabilities))] if len(groups) > 1 else groups[0]
+        i = group[int(rng.integers(len(group)))]
         f = int(rng.integers(trajectories[i].frames() - 1))
         out.append((i, f, int(rng.integers(2 ** 31))))
     return out

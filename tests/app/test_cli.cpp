@@ -214,12 +214,9 @@ TEST(Cli, HelpOnEverySubcommand) {
   }
 }
 
-TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
-  const auto dir = fresh_directory();
-  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
-  const auto out = dir / "out";
+/// Starts `impulse run` on a long scene in the background.
+pid_t start_long_run(const std::filesystem::path& scene, const std::filesystem::path& out) {
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     freopen("/dev/null", "w", stdout);
     freopen("/dev/null", "w", stderr);
@@ -227,28 +224,71 @@ TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until some steps are recorded, then interrupt.
-  for (int i = 0; i < 600; ++i) {
+  return pid;
+}
+
+/// Waits until diagnostics.csv has more than `lines` lines; returns the count.
+int wait_for_diagnostics(const std::filesystem::path& out, int lines) {
+  int n = 0;
+  for (int i = 0; i < 600 && n <= lines; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     std::ifstream csv(out / "diagnostics.csv");
-    int lines = 0;
-    std::string l;
-    while (std::getline(csv, l)) ++lines;
-    if (lines > 20) break;
+    n = 0;
+    for (std::string l; std::getline(csv, l);) ++n;
   }
+  return n;
+}
+
+/// Every frame of the trajectory reads back finite, in step order, and there
+/// are at least `at_least` of them.
+void expect_intact_frames(const std::filesystem::path& file, size_t at_least) {
+  const Trajectory t = read_trajectory(file);
+  EXPECT_GE(t.positions.size(), at_least);
+  EXPECT_LT(t.positions.size(), 100001u);
+  for (size_t f = 0; f < t.positions.size(); ++f) {
+    EXPECT_TRUE(t.positions[f].allFinite()) << "frame " << f;
+    EXPECT_TRUE(t.velocities[f].allFinite()) << "frame " << f;
+    EXPECT_EQ(t.steps[f], long(f));
+  }
+}
+
+TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
+  const auto out = dir / "out";
+  const pid_t pid = start_long_run(scene, out);
+  ASSERT_GE(pid, 0);
+  wait_for_diagnostics(out, 20);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  const Trajectory t = read_trajectory(out / "trajectory.h5");
-  EXPECT_GT(t.positions.size(), 10u);
-  EXPECT_LT(t.positions.size(), 100001u);
-  for (size_t f = 0; f < t.positions.size(); ++f) {
-    EXPECT_TRUE(t.positions[f].allFinite());
-    EXPECT_EQ(t.steps[f], long(f));
-  }
+  expect_intact_frames(out / "trajectory.h5", 11);
   EXPECT_TRUE(std::filesystem::exists(out / "trajectory.xdmf"));
+}
+
+// SIGKILL cannot be caught: what is on disk must already be readable. The
+// trajectory is written in HDF5 SWMR mode and flushed after every frame, and
+// diagnostics.csv is flushed after every row, which precedes its frame; so
+// every row but the last has its frame in the file.
+TEST(Cli, SigkillLosesNoFinishedFrame) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
+  const auto out = dir / "out";
+  const pid_t pid = start_long_run(scene, out);
+  ASSERT_GE(pid, 0);
+  const int lines = wait_for_diagnostics(out, 30);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_GT(lines, 30);
+  // lines = header + rows; the frames of all rows but the newest were finished.
+  expect_intact_frames(out / "trajectory.h5", size_t(lines - 2));
+  // And `impulse info` reads the file too.
+  const Result info = run("info " + (out / "trajectory.h5").string());
+  EXPECT_EQ(info.code, 0) << info.output;
 }
 
 }  // namespace

@@ -142,3 +142,22 @@ def test_two_process_training_matches_one_process_with_the_doubled_batch(dataset
         assert torch.allclose(a[k], b[k], rtol=1e-4, atol=1e-6), k
     init = train.make_net(train.load_config(single, {}))
     assert any(not torch.allclose(a[k], v) for k, v in init.state_dict().items() if "mean" not in k and "std" not in k)
+
+
+def test_dataset_weights_draw_from_the_weighted_dataset(dataset, tmp_path):
+    # Two copies of the dataset; weight 0 on the first: every sample is from the second.
+    import shutil
+    second = str(tmp_path / "second.h5")
+    shutil.copy(dataset, second)
+    c = train.load_config(config(dataset, tmp_path / "run", datasets=[dataset, second], dataset_weights=[0, 1],
+                                 batch_size=16), {})
+    trajectories = [t for p in c["datasets"] for t in data.load_trajectories(p)]
+    drawn = {trajectories[i].path for it in range(5) for i, _, _ in train.batch_indices(c, it, trajectories, 1)}
+    assert drawn == {os.path.abspath(second)}
+    # Equal weights draw from both; no weights is uniform over trajectories.
+    c["dataset_weights"] = [1, 1]
+    drawn = {trajectories[i].path for it in range(5) for i, _, _ in train.batch_indices(c, it, trajectories, 1)}
+    assert len(drawn) == 2
+    for bad in ([1], [-1, 2], [0, 0], "pinned"):
+        with pytest.raises(SystemExit, match="dataset_weights"):
+            train.load_config(config(dataset, tmp_path / "bad", datasets=[dataset, second], dataset_weights=bad), {})

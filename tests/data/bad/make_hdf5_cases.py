@@ -2,6 +2,7 @@
 
     PYTHONPATH=build/python:python /usr/bin/python3 tests/data/bad/make_hdf5_cases.py build/bin/impulse
 
+The valid files are also the libFuzzer seeds (fuzz/seeds/*/valid.h5).
 Each broken file differs from a valid weights file (`impulse weights init`), a
 valid one-trajectory dataset (`impulse dataset`) or a valid trajectory
 (`impulse run`) in one way, named by the file; cases.json says which error each
@@ -75,5 +76,8 @@ trajectory = os.path.join(tmp, "run", "trajectory.h5")
 variant(trajectory, "trajectory_missing_positions.h5", lambda f: f.__delitem__("frames/positions"))
 variant(trajectory, "trajectory_tet_index_out_of_range.h5",
         lambda f: f["topology/tets"].__setitem__((0, 1), -3))
+seeds = os.path.join(here, "..", "..", "..", "fuzz", "seeds")
+shutil.copy(weights, os.path.join(seeds, "weights_reader", "valid.h5"))
+shutil.copy(dataset, os.path.join(seeds, "dataset_reader", "valid.h5"))
 shutil.rmtree(tmp)
 print("wrote", sorted(os.listdir(out)))

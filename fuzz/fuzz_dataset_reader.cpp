@@ -1,0 +1,13 @@
+// libFuzzer target: the training-dataset reader (HDF5 layout, shapes, indices,
+// finite values). Any input must either load or throw DatasetError.
+#include "fuzz/fuzz_input_file.hpp"
+#include "scenes/dataset_file.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const auto path = impulse::fuzzing::write_input(data, size, ".h5");
+  try {
+    impulse::read_dataset(path);
+  } catch (const impulse::DatasetError&) {
+  }
+  return 0;
+}

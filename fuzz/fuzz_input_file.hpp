@@ -1,0 +1,22 @@
+#pragma once
+// Shared by the libFuzzer targets: the readers under test take file paths, so
+// each input is written to a per-process temporary file with the extension the
+// reader expects.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+namespace impulse::fuzzing {
+
+inline std::filesystem::path write_input(const uint8_t* data, size_t size, const std::string& extension) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("impulse-fuzz-" + std::to_string(getpid()) + extension);
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+  return path;
+}
+
+}  // namespace impulse::fuzzing

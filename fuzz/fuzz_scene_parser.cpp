@@ -1,0 +1,16 @@
+// libFuzzer target: the scene parser (JSON syntax, nesting guard, every key's
+// type and range check). Any input must either parse or throw SceneError; any
+// other exception, crash or sanitizer report is a bug. Meshes are not built
+// (that is Gmsh's work, fuzzed through fuzz_msh_reader).
+#include "fuzz/fuzz_input_file.hpp"
+#include "scenes/json_reader.hpp"
+#include "scenes/scene_spec.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const auto path = impulse::fuzzing::write_input(data, size, ".json");
+  try {
+    impulse::parse_scene_file(path);
+  } catch (const impulse::SceneError&) {
+  }
+  return 0;
+}

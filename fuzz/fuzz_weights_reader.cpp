@@ -1,0 +1,13 @@
+// libFuzzer target: the network weights reader (HDF5 layout, shapes, finite
+// values). Any input must either load or throw WeightsError.
+#include "fuzz/fuzz_input_file.hpp"
+#include "scenes/weights_file.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const auto path = impulse::fuzzing::write_input(data, size, ".h5");
+  try {
+    impulse::read_weights(path);
+  } catch (const impulse::WeightsError&) {
+  }
+  return 0;
+}
