@@ -4,10 +4,5 @@
 #include "scenes/dataset_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto path = impulse::fuzzing::write_input(data, size, ".h5");
-  try {
-    impulse::read_dataset(path);
-  } catch (const impulse::DatasetError&) {
-  }
-  return 0;
+  return impulse::fuzzing::read_expecting<impulse::DatasetError>(data, size, ".h5", [](const auto& p) { impulse::read_dataset(p); });
 }

@@ -4,10 +4,5 @@
 #include "scenes/tet_mesh_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto path = impulse::fuzzing::write_input(data, size, ".msh");
-  try {
-    impulse::read_msh_tet_mesh(path);
-  } catch (const impulse::MeshError&) {
-  }
-  return 0;
+  return impulse::fuzzing::read_expecting<impulse::MeshError>(data, size, ".msh", [](const auto& p) { impulse::read_msh_tet_mesh(p); });
 }

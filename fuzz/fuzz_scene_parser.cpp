@@ -7,10 +7,5 @@
 #include "scenes/scene_spec.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto path = impulse::fuzzing::write_input(data, size, ".json");
-  try {
-    impulse::parse_scene_file(path);
-  } catch (const impulse::SceneError&) {
-  }
-  return 0;
+  return impulse::fuzzing::read_expecting<impulse::SceneError>(data, size, ".json", [](const auto& p) { impulse::parse_scene_file(p); });
 }

@@ -4,10 +4,5 @@
 #include "scenes/weights_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto path = impulse::fuzzing::write_input(data, size, ".h5");
-  try {
-    impulse::read_weights(path);
-  } catch (const impulse::WeightsError&) {
-  }
-  return 0;
+  return impulse::fuzzing::read_expecting<impulse::WeightsError>(data, size, ".h5", [](const auto& p) { impulse::read_weights(p); });
 }
