@@ -8,6 +8,7 @@ add_library(impulse_scenes
   gmsh_session.cpp
   hdf5_util.cpp
   json_reader.cpp
+  isolated_call.cpp
   memory_guard.cpp
   mesh_generation.cpp
   recorder.cpp

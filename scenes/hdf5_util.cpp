@@ -158,10 +158,25 @@ void read_all(hid_t parent, const std::string& name, hid_t mem, std::vector<T>* 
   Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
   Handle space(check(H5Dget_space(set), "dataspace of " + name), H5Sclose);
   const int rank = H5Sget_simple_extent_ndims(space);
-  std::vector<hsize_t> dims(std::max(rank, 0));
+  if (rank < 0) throw std::runtime_error(name + ": unreadable dataspace");
+  std::vector<hsize_t> dims(rank);
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  hsize_t total = 1;
-  for (hsize_t d : dims) total *= d;
+  // A corrupt header can claim any size: refuse more elements than the file
+  // could hold (impulse writes no compressed data; the margin covers a last
+  // chunk that an interrupted writer had extended but not yet written).
+  Handle type(check(H5Dget_type(set), "type of " + name), H5Tclose);
+  const double element_bytes = double(std::max<size_t>(1, H5Tget_size(type)));
+  hsize_t file_bytes = 0;
+  {
+    Handle file(check(H5Iget_file_id(set), "file of " + name), H5Fclose);
+    H5Fget_filesize(file, &file_bytes);
+  }
+  double total_d = 1.0;
+  for (hsize_t d : dims) total_d *= double(d);
+  if (total_d * element_bytes > 2.0 * double(file_bytes) + double(1 << 20))
+    throw std::runtime_error(name + ": claims " + std::to_string(total_d) + " elements, more than the " +
+                             std::to_string(file_bytes) + "-byte file can hold (the file is corrupt)");
+  const hsize_t total = hsize_t(total_d);
   out->resize(total);
   if (total > 0) check(H5Dread(set, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()), "read " + name);
   if (dims_out) *dims_out = dims;

@@ -1,11 +1,14 @@
 #include "scenes/tet_mesh_io.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <unordered_map>
 
 #include <gmsh.h>
 
 #include "scenes/gmsh_session.hpp"
+#include "scenes/isolated_call.hpp"
 
 namespace impulse {
 namespace {
@@ -27,14 +30,27 @@ void orient_consistently(const std::string& name, const std::vector<std::size_t>
     for (int t = 0; t < tets->rows(); ++t) std::swap((*tets)(t, 2), (*tets)(t, 3));
 }
 
-}  // namespace
+template <typename T>
+void pack(const std::vector<T>& v, std::string* out) {
+  const std::uint64_t n = v.size();
+  out->append(reinterpret_cast<const char*>(&n), sizeof(n));
+  if (n > 0) out->append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+}
 
-TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw MeshError(name + ": is a directory, not a mesh file");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw MeshError(name + ": no such mesh file");
+template <typename T>
+void unpack(const std::string& in, size_t* at, std::vector<T>* v) {
+  std::uint64_t n = 0;
+  if (*at + sizeof(n) > in.size()) throw MeshError("internal: short reply from the mesh reader");
+  std::memcpy(&n, in.data() + *at, sizeof(n));
+  *at += sizeof(n);
+  if (n > (in.size() - *at) / sizeof(T)) throw MeshError("internal: short reply from the mesh reader");
+  v->resize(n);
+  if (n > 0) std::memcpy(v->data(), in.data() + *at, n * sizeof(T));
+  *at += n * sizeof(T);
+}
+
+/// Gmsh's view of the file: node tags, coordinates, tet tags and tet nodes, packed.
+std::string read_with_gmsh(const std::string& name) {
   GmshSession session;
   std::vector<std::size_t> node_tags, tet_tags, tet_nodes;
   std::vector<double> coords, params;
@@ -46,8 +62,40 @@ TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
     // Gmsh's exceptions carry no text; its logger holds the reason.
     std::string reason;
     gmsh::logger::getLastError(reason);
-    throw MeshError(name + ": Gmsh could not read the mesh" + (reason.empty() ? "" : " (" + reason + ")"));
+    throw std::runtime_error("Gmsh could not read the mesh" + (reason.empty() ? "" : " (" + reason + ")"));
   }
+  std::string out;
+  pack(node_tags, &out);
+  pack(coords, &out);
+  pack(tet_tags, &out);
+  pack(tet_nodes, &out);
+  return out;
+}
+
+}  // namespace
+
+TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw MeshError(name + ": is a directory, not a mesh file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw MeshError(name + ": no such mesh file");
+  std::vector<std::size_t> node_tags, tet_tags, tet_nodes;
+  std::vector<double> coords;
+  // Gmsh crashes on some malformed files; it reads in a child process.
+  std::string packed;
+  try {
+    packed = run_isolated([&] { return read_with_gmsh(name); });
+  } catch (const IsolatedCallCrashed& e) {
+    throw MeshError(name + ": Gmsh " + e.what() + " reading the file; it is not a valid MSH file");
+  } catch (const std::runtime_error& e) {
+    throw MeshError(name + ": " + e.what());
+  }
+  size_t at = 0;
+  unpack(packed, &at, &node_tags);
+  unpack(packed, &at, &coords);
+  unpack(packed, &at, &tet_tags);
+  unpack(packed, &at, &tet_nodes);
   if (tet_tags.empty()) throw MeshError(name + ": the mesh has no tetrahedra");
 
   std::unordered_map<std::size_t, int> index_of_tag;

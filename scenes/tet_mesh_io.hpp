@@ -1,7 +1,10 @@
 #pragma once
 // Reading tetrahedral meshes from Gmsh MSH files (2.2 and 4.1) through the Gmsh
 // API. Vertices are renumbered densely (in node-tag order) and only nodes used
-// by tetrahedra are kept; negatively oriented tets are reoriented.
+// by tetrahedra are kept; a mesh whose tets are all negatively oriented is
+// reoriented, one with both orientations is an error (an inverted element).
+// Gmsh reads in a child process (scenes/isolated_call.hpp), so that a file
+// that crashes it is an error, not a crash.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
