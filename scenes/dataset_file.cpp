@@ -1,3 +1,4 @@
+#include "scenes/isolated_call.hpp"
 #include "scenes/dataset_file.hpp"
 
 #include <algorithm>
@@ -190,7 +191,7 @@ void assemble_dataset(const std::filesystem::path& out, const DatasetHeader& hea
   });
 }
 
-Dataset read_dataset(const std::filesystem::path& path) {
+static Dataset read_dataset_unguarded(const std::filesystem::path& path) {
   h5::QuietErrors quiet;
   Dataset d;
   try {
@@ -266,6 +267,10 @@ void merge_datasets(const std::filesystem::path& out, const std::vector<std::fil
             "copy trajectory " + src.second);
     }
   });
+}
+
+Dataset read_dataset(const std::filesystem::path& path) {
+  return read_guarded<DatasetError>(path.string(), [&] { return read_dataset_unguarded(path); });
 }
 
 }  // namespace impulse

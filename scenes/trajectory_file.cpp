@@ -1,3 +1,4 @@
+#include "scenes/isolated_call.hpp"
 #include "scenes/trajectory_file.hpp"
 
 #include <nlohmann/json.hpp>
@@ -178,7 +179,7 @@ void TrajectoryWriter::close() {
   s.file.reset();
 }
 
-Trajectory read_trajectory(const std::filesystem::path& path) {
+static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
   h5::QuietErrors quiet;
   const std::string name = path.string();
   std::error_code ec;
@@ -256,6 +257,10 @@ Trajectory read_trajectory(const std::filesystem::path& path) {
     throw TrajectoryError(name + ": " + e.what());
   }
   return t;
+}
+
+Trajectory read_trajectory(const std::filesystem::path& path) {
+  return read_guarded<TrajectoryError>(path.string(), [&] { return read_trajectory_unguarded(path); });
 }
 
 }  // namespace impulse

@@ -1,3 +1,4 @@
+#include "scenes/isolated_call.hpp"
 #include "scenes/weights_file.hpp"
 
 #include <cmath>
@@ -145,7 +146,7 @@ void write_weights(const std::filesystem::path& path, const NetworkWeights& w) {
   }
 }
 
-NetworkWeights read_weights(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
+static NetworkWeights read_weights_unguarded(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
   const std::string name = path.string();
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw WeightsError(name + ": is a directory");
@@ -207,6 +208,10 @@ NetworkWeights read_weights(const std::filesystem::path& path, std::optional<Net
     throw WeightsError(name + ": " + e.what());
   }
   return w;
+}
+
+NetworkWeights read_weights(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
+  return read_guarded<WeightsError>(path.string(), [&] { return read_weights_unguarded(path, expected); });
 }
 
 }  // namespace impulse
