@@ -33,8 +33,11 @@ for t in "${targets[@]}"; do
   cp -n fuzz/seeds/"$t"/* "$corpus"/ 2>/dev/null || true
   cp -n "${extra[$t]}"/* "$corpus"/ 2>/dev/null || true
   echo "== fuzz_$t for $seconds s"
-  if ! ASAN_OPTIONS=detect_leaks=0 build-fuzz/bin/fuzz_"$t" "$corpus" -max_total_time="$seconds" \
-        -timeout=20 -rss_limit_mb=4096 -max_len=65536 -artifact_prefix="$crashes/" -print_final_stats=1 \
+  # allocator_may_return_null: a huge malloc returns NULL, as in a release
+  # build, so that HDF5's own handling of it is what gets tested.
+  if ! ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 build-fuzz/bin/fuzz_"$t" "$corpus" \
+        -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -malloc_limit_mb=1000000 -max_len=65536 \
+        -artifact_prefix="$crashes/" -print_final_stats=1 \
         > "build-fuzz/fuzz_$t.log" 2>&1; then
     echo "fuzz_$t: CRASH, see build-fuzz/fuzz_$t.log and $crashes/"
     failed=1
