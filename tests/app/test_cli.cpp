@@ -1,6 +1,7 @@
 // The `impulse` program end to end: a scene runs and its files read back; bad
 // input exits with code 2 and writes nothing; SIGINT during a run leaves a
 // readable file and a non-zero exit.
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <thread>
@@ -266,6 +267,30 @@ TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   expect_intact_frames(out / "trajectory.h5", 11);
   EXPECT_TRUE(std::filesystem::exists(out / "trajectory.xdmf"));
+}
+
+// A network that blows up (decoder outputs scaled by 1e37) stops cleanly: exit
+// 3 naming the step and the reason, and every frame written before it finite.
+TEST(Cli, ANetworkThatBlowsUpStopsWithExitThreeAndWritesNoNaN) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(3000));
+  const auto weights = dir / "exploding.h5";
+  ASSERT_EQ(run("weights init --model mgn --body solid --latent 4 --layers 1 --scale 1e37 --out " +
+                weights.string()).code, 0);
+  const Result r = run("run " + scene.string() + " --stepper mgn --weights " + weights.string() + " --out " +
+                       (dir / "out").string() + " --quiet");
+  ASSERT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("simulation failed at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("non-finite position"), std::string::npos) << r.output;
+  const Trajectory t = read_trajectory(dir / "out/trajectory.h5");
+  ASSERT_GT(t.positions.size(), 1u);
+  EXPECT_LT(t.positions.size(), 3001u);
+  for (size_t f = 0; f < t.positions.size(); ++f) {
+    EXPECT_TRUE(t.positions[f].allFinite()) << "frame " << f;
+    EXPECT_TRUE(t.velocities[f].allFinite()) << "frame " << f;
+  }
+  for (const auto& [name, column] : t.diagnostics)
+    for (double value : column) EXPECT_TRUE(std::isfinite(value)) << name;
 }
 
 // SIGKILL cannot be caught: what is on disk must already be readable. The
