@@ -253,16 +253,28 @@ void expect_intact_frames(const std::filesystem::path& file, size_t at_least) {
   }
 }
 
+struct Interrupted {
+  int lines = 0;   ///< diagnostics.csv lines (header + rows) just before the signal
+  int status = 0;  ///< waitpid status
+};
+
+/// Runs a 100,000-step cube in DIR/out, sends `sig` once diagnostics.csv has
+/// more than `lines` lines, and waits for the run to end.
+Interrupted interrupt_long_run(const std::filesystem::path& dir, int lines, int sig) {
+  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
+  Interrupted r;
+  const pid_t pid = start_long_run(scene, dir / "out");
+  if (pid < 0) return r;
+  r.lines = wait_for_diagnostics(dir / "out", lines);
+  kill(pid, sig);
+  waitpid(pid, &r.status, 0);
+  return r;
+}
+
 TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
   const auto dir = fresh_directory();
-  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
   const auto out = dir / "out";
-  const pid_t pid = start_long_run(scene, out);
-  ASSERT_GE(pid, 0);
-  wait_for_diagnostics(out, 20);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = interrupt_long_run(dir, 20, SIGINT).status;
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   expect_intact_frames(out / "trajectory.h5", 11);
@@ -299,14 +311,8 @@ TEST(Cli, ANetworkThatBlowsUpStopsWithExitThreeAndWritesNoNaN) {
 // every row but the last has its frame in the file.
 TEST(Cli, SigkillLosesNoFinishedFrame) {
   const auto dir = fresh_directory();
-  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
   const auto out = dir / "out";
-  const pid_t pid = start_long_run(scene, out);
-  ASSERT_GE(pid, 0);
-  const int lines = wait_for_diagnostics(out, 30);
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const auto [lines, status] = interrupt_long_run(dir, 30, SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status));
   ASSERT_GT(lines, 30);
   // lines = header + rows; the frames of all rows but the newest were finished.
