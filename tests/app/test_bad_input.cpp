@@ -2,7 +2,12 @@
 // scenes, broken meshes, broken weights, datasets and trajectories. Each is run
 // through the `impulse` command a user would run on it; each must exit with
 // code 2 (never a crash, never the internal-error code 1), print a message that
-// names what is wrong (the fragments in cases.json), and write nothing.
+// names what is wrong (the fragments in cases.json), and write nothing. A
+// fragment given as a list is met by any one of its strings: a file that makes
+// Debian's HDF5 read out of bounds gives its clean error in a release build,
+// while under AddressSanitizer the child process that reads it first is
+// stopped and the error says the HDF5 library crashed.
+#include <algorithm>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -20,14 +25,18 @@ const std::filesystem::path kBad = IMPULSE_BAD_INPUT_DIR;
 
 struct BadInput {
   std::string args;  ///< with {bad} for the corpus directory and {tmp} for a fresh directory
-  std::vector<std::string> expect;
+  std::vector<std::vector<std::string>> expect;  ///< every entry must be met by one of its strings
 };
 
 std::vector<BadInput> corpus() {
   std::ifstream in(kBad / "cases.json");
   std::vector<BadInput> out;
-  for (const auto& c : nlohmann::json::parse(in))
-    out.push_back({c.at("args").get<std::string>(), c.at("expect").get<std::vector<std::string>>()});
+  for (const auto& c : nlohmann::json::parse(in)) {
+    BadInput b{c.at("args").get<std::string>(), {}};
+    for (const auto& e : c.at("expect"))
+      b.expect.push_back(e.is_array() ? e.get<std::vector<std::string>>() : std::vector<std::string>{e.get<std::string>()});
+    out.push_back(b);
+  }
   return out;
 }
 
@@ -46,8 +55,12 @@ TEST_P(BadInputCorpus, IsACleanErrorThatWritesNothing) {
   // Run from the empty directory, so that anything written by default lands there.
   const CliResult r = run_cli("cd " + dir.string() + " && " + kImpulse, args);
   EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
-  for (const auto& fragment : c.expect)
-    EXPECT_NE(r.output.find(fragment), std::string::npos) << "missing '" << fragment << "' in:\n" << r.output;
+  for (const auto& alternatives : c.expect) {
+    const bool met = std::any_of(alternatives.begin(), alternatives.end(),
+                                 [&](const std::string& f) { return r.output.find(f) != std::string::npos; });
+    EXPECT_TRUE(met) << "missing '" << alternatives[0] << "'" << (alternatives.size() > 1 ? " (or another)" : "")
+                     << " in:\n" << r.output;
+  }
   EXPECT_TRUE(std::filesystem::is_empty(dir)) << args << " wrote into " << dir;
 }
 
