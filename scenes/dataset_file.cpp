@@ -1,4 +1,3 @@
-#include "scenes/isolated_call.hpp"
 #include "scenes/dataset_file.hpp"
 
 #include <algorithm>
@@ -6,6 +5,7 @@
 #include <cstdio>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/isolated_call.hpp"
 
 namespace impulse {
 namespace {

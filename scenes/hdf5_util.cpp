@@ -1,6 +1,6 @@
-#include <cmath>
 #include "scenes/hdf5_util.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace impulse::h5 {

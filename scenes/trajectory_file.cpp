@@ -1,9 +1,9 @@
-#include "scenes/isolated_call.hpp"
 #include "scenes/trajectory_file.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/isolated_call.hpp"
 
 namespace impulse {
 namespace {

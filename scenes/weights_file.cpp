@@ -1,10 +1,10 @@
-#include "scenes/isolated_call.hpp"
 #include "scenes/weights_file.hpp"
 
 #include <cmath>
 #include <cstdio>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/isolated_call.hpp"
 
 namespace impulse {
 namespace {
