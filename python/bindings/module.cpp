@@ -158,6 +158,16 @@ PYBIND11_MODULE(_impulse, m) {
             throw DatasetError(path + ": no trajectory with index " + std::to_string(index));
           },
           py::arg("path"), py::arg("index"))
+      .def_static(
+          "all_from_dataset",
+          [](const std::string& path) {
+            // One read of the file for all its trajectories (from_dataset reads it per call).
+            std::vector<std::shared_ptr<StepProblem>> problems;
+            for (const auto& t : read_dataset(path).trajectories)
+              problems.push_back(std::make_shared<StepProblem>(std::make_shared<const Model>(model_of(t))));
+            return problems;
+          },
+          py::arg("path"), "The step problem of every trajectory of a dataset, in the file's order")
       .def_property_readonly("model", [](const StepProblem& p) { return model_dict(p.model()); })
       .def_property_readonly("graph", [](const StepProblem& p) { return graph_dict(build_mesh_graph(p.model())); })
       .def("pinned_mask",

@@ -17,9 +17,9 @@ from .model import material_columns, prepare_graph
 class Trajectory:
     """One dataset trajectory with its C++ step problem and cached graph tensors."""
 
-    def __init__(self, path, record):
+    def __init__(self, path, record, problem=None):
         self.path, self.index = path, record["index"]
-        self.problem = _impulse.StepProblem.from_dataset(path, record["index"])
+        self.problem = problem or _impulse.StepProblem.from_dataset(path, record["index"])
         self.model = self.problem.model
         self.body = record["body"]
         self.x = [np.asarray(a) for a in record["x"]]
@@ -55,7 +55,8 @@ class Trajectory:
 
 def load_trajectories(path):
     d = _impulse.read_dataset(path)
-    return [Trajectory(path, r) for r in d["trajectories"]]
+    problems = _impulse.StepProblem.all_from_dataset(path)
+    return [Trajectory(path, r, p) for r, p in zip(d["trajectories"], problems)]
 
 
 def add_noise(x, trajectory, rng, sigma, local_fraction, local_magnitude):

@@ -51,6 +51,20 @@ def test_potential_gradient_matches_finite_differences(dataset):
     assert p.potential(t, x, v, x_ie) < p.potential(t, x, v, p.momentum_step(t, x, v))
 
 
+def test_all_from_dataset_gives_each_trajectorys_problem_in_file_order(dataset):
+    records = _impulse.read_dataset(dataset)["trajectories"]
+    problems = _impulse.StepProblem.all_from_dataset(dataset)
+    assert len(problems) == len(records) == 3
+    for r, p in zip(records, problems):
+        one = _impulse.StepProblem.from_dataset(dataset, r["index"])
+        rest = np.asarray(p.model["rest_positions"])
+        assert rest.shape[0] == np.asarray(r["x"][0]).shape[0]
+        assert np.array_equal(rest, np.asarray(one.model["rest_positions"]))
+    # The trajectories differ, so the order is checked, not just the count.
+    assert np.asarray(problems[0].model["rest_positions"]).shape != np.asarray(problems[1].model["rest_positions"]).shape \
+        or not np.array_equal(problems[0].model["rest_positions"], problems[1].model["rest_positions"])
+
+
 def config(dataset, out, **kw):
     c = {"model": "momentum-gnn", "body": "solid", "latent": 8, "layers": 2, "datasets": [dataset],
          "batch_size": 2, "learning_rate": 3e-3, "iterations": 8, "validate_every": 1000,
