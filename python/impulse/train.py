@@ -38,7 +38,7 @@ DEFAULTS = {
     "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05},
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
     "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
-    "dataset_weights": None,
+    "dataset_weights": None, "progress_every": 50,
 }
 
 
@@ -252,6 +252,16 @@ def split_held_out(trajectories, fraction):
     return train_set, (val_set or train_set)
 
 
+def progress_line(rows, start, iterations):
+    """'iteration i/N: loss (median of the last 50), s/iteration, time left' for long runs."""
+    recent = [r["loss"] for r in rows[-50:]]
+    done_here = len(rows) - start
+    per_iteration = (rows[-1]["seconds"] - (rows[start - 1]["seconds"] if start else 0.0)) / max(done_here, 1)
+    left = (iterations - rows[-1]["iteration"]) * per_iteration
+    return (f"iteration {rows[-1]['iteration']}/{iterations}: loss {float(np.median(recent)):.4g} "
+            f"(median of the last {len(recent)}), {per_iteration:.2f} s/iteration, about {left / 60:.0f} min left")
+
+
 def train(c, resume=False, device="cpu", log=print):
     world = int(os.environ.get("WORLD_SIZE", "1"))
     rank = int(os.environ.get("RANK", "0"))
@@ -318,6 +328,8 @@ def train(c, resume=False, device="cpu", log=print):
             log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "
                 f"p90 {gap[1]:.3f} ({gap[2]} states), {row['seconds']:.0f} s")
         rows.append(row)
+        if rank == 0 and c["progress_every"] and (it + 1) % c["progress_every"] == 0 and not done:
+            log(progress_line(rows, start, c["iterations"]))
         if rank == 0 and ((it + 1) % c["checkpoint_every"] == 0 or done):
             save_atomic({"net": net.state_dict(), "optimizer": opt.state_dict(), "iteration": it + 1,
                          "log": rows, "config": c}, ckpt)
@@ -340,7 +352,8 @@ def main(argv=None):
     if a.device.startswith("cuda") and not torch.cuda.is_available():
         raise SystemExit("--device cuda: no CUDA device is available to this PyTorch")
     c = load_config(a.config, {"iterations": a.iterations, "output": a.output})
-    train(c, resume=a.resume, device=a.device)
+    # Flushed, so a run's log file (nohup, a pipe) shows progress as it happens.
+    train(c, resume=a.resume, device=a.device, log=lambda line: print(line, flush=True))
     return 0
 
 

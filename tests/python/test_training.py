@@ -115,7 +115,7 @@ def test_an_unknown_loss_is_an_error_naming_the_config(dataset, tmp_path):
 
 
 def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset, tmp_path):
-    cfg = config(dataset, tmp_path / "run", iterations=4, checkpoint_every=2, validate_every=4)
+    cfg = config(dataset, tmp_path / "run", iterations=4, checkpoint_every=2, validate_every=4, progress_every=1)
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, "python"), os.path.join(ROOT, "build", "python")]))
     subprocess.run([sys.executable, "-m", "impulse.train", "--config", cfg], check=True, env=env)
     out = tmp_path / "run"
@@ -128,6 +128,8 @@ def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset
     r = subprocess.run([sys.executable, "-m", "impulse.train", "--config", cfg, "--resume", "--iterations", "6"],
                        check=True, env=env, capture_output=True, text=True)
     assert "resumed" in r.stdout + r.stderr
+    # Progress on long runs: a line per progress_every iterations, counted across the resume.
+    assert "iteration 5/6: loss " in r.stdout and "s/iteration, about" in r.stdout
     rows = open(out / "log.csv").read().strip().splitlines()
     assert len(rows) == 1 + 6
     seconds = [float(r.split(",")[-1]) for r in rows[1:]]
