@@ -57,12 +57,20 @@ def main(argv=None):
     p.add_argument("--weights", required=True)
     p.add_argument("--steps", type=int, default=500)
     p.add_argument("--json", help="also write the results here")
+    p.add_argument("--only", help="comma-separated trajectory indices: roll out just these held-out ones")
     a = p.parse_args(argv)
     c = train.load_config(a.config, {})
     net = load_weights(a.weights)
     net.eval()
     trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
     _, held_out = train.split_held_out(trajectories, c["validation_fraction"])
+    if a.only:
+        wanted = {int(i) for i in a.only.split(",")}
+        missing = wanted - {t.index for t in held_out}
+        if missing:
+            raise SystemExit(f"--only: {sorted(missing)} not among the held-out trajectories "
+                             f"{[t.index for t in held_out]}")
+        held_out = [t for t in held_out if t.index in wanted]
     vp = c["model"] == "momentum-gnn"
     results = []
     for tr in held_out:

@@ -141,6 +141,12 @@ def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset
     results = json.loads((tmp_path / "rollouts.json").read_text())
     assert len(results) == 1 and results[0]["steps"] == 5 and results[0]["trajectory"] == 2
     assert results[0]["finite"] and results[0]["max_kinetic_ratio"] > 0 and results[0]["max_size_ratio"] > 0.5
+    # --only picks held-out trajectories by index and refuses one that is not held out.
+    heldout_rollout.main(["--config", cfg, "--weights", str(out / "weights.h5"), "--steps", "2", "--only", "2",
+                          "--json", str(tmp_path / "only.json")])
+    assert [r["trajectory"] for r in json.loads((tmp_path / "only.json").read_text())] == [2]
+    with pytest.raises(SystemExit, match=r"--only: \[0\] not among the held-out trajectories \[2\]"):
+        heldout_rollout.main(["--config", cfg, "--weights", str(out / "weights.h5"), "--only", "0"])
 
 
 def test_two_process_training_matches_one_process_with_the_doubled_batch(dataset, tmp_path):
