@@ -48,34 +48,43 @@ class PerVertexContact final : public MomentumStepContact {
                Positions* x_tilde) override {
     penalty_.set_time(t_end);
     if (with_friction_) friction_.lag(start.x, start.t, t_end);
-    tbb::parallel_for(0, int(x_tilde->rows()), [&](int i) {
-      if (pinned[i]) return;
-      x_tilde->row(i) = solve_vertex(i, x_tilde->row(i).transpose()).transpose();
-    });
+    solve_all(pinned, with_friction_, x_tilde);
+  }
+
+  void separate(const State&, double t_end, const std::vector<char>& pinned, Positions* x) override {
+    penalty_.set_time(t_end);
+    solve_all(pinned, false, x);
   }
 
  private:
-  double phi(int i, const Vec3& x, const Vec3& target) const {
+  void solve_all(const std::vector<char>& pinned, bool friction, Positions* x) const {
+    tbb::parallel_for(0, int(x->rows()), [&](int i) {
+      if (pinned[i]) return;
+      x->row(i) = solve_vertex(i, x->row(i).transpose(), friction).transpose();
+    });
+  }
+
+  double phi(int i, const Vec3& x, const Vec3& target, bool friction) const {
     double e = 0.5 * masses_[i] / (dt_ * dt_) * (x - target).squaredNorm() + penalty_.local_value(i, x);
-    if (with_friction_) e += friction_.local_value(i, x);
+    if (friction) e += friction_.local_value(i, x);
     return e;
   }
 
-  Vec3 solve_vertex(int i, const Vec3& target) const {
+  Vec3 solve_vertex(int i, const Vec3& target, bool friction) const {
     Vec3 x = target;
     const double inertia = masses_[i] / (dt_ * dt_);
     for (int it = 0; it < 20; ++it) {
       Vec3 g = inertia * (x - target) + penalty_.local_gradient(i, x);
       Mat3 H = inertia * Mat3::Identity() + penalty_.local_hessian(i, x, true);
-      if (with_friction_) {
+      if (friction) {
         g += friction_.local_gradient(i, x);
         H += friction_.local_hessian(i, x, true);
       }
       if (g.norm() == 0.0) break;
       const Vec3 dx = -H.ldlt().solve(g);
-      const double e0 = phi(i, x, target);
+      const double e0 = phi(i, x, target, friction);
       double alpha = 1.0;
-      while (alpha > 1e-8 && !(phi(i, x + alpha * dx, target) <= e0 + 1e-4 * alpha * g.dot(dx)))
+      while (alpha > 1e-8 && !(phi(i, x + alpha * dx, target, friction) <= e0 + 1e-4 * alpha * g.dot(dx)))
         alpha *= 0.5;
       if (alpha <= 1e-8) break;
       x += alpha * dx;

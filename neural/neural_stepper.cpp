@@ -91,9 +91,16 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   const std::vector<char> pinned = model.pinned_mask(t_end);
   // 1. Momentum step with pins and contact.
   next->x = momentum_step(model, state, contact_.get());
-  const Positions x_m = next->x;
+  Positions x_m = next->x;
   // 2. Network.
   predict(model, state, pinned, &next->x);
+  // 2b. Contact again on the network's output; its displacement is a contact
+  //     impulse, so it joins the momentum step's for the projection's targets.
+  if (contact_ && options_.contact_after_network) {
+    const Positions predicted = next->x;
+    contact_->separate(state, t_end, pinned, &next->x);
+    x_m += next->x - predicted;
+  }
   // 3. Velocities.
   next->v = (next->x - state.x) / dt;
   next->t = t_end;

@@ -3,7 +3,10 @@
 //   1. the momentum step x_m = x_n + dt v_n + dt^2 g, pinned vertices at their
 //      prescribed positions, and contact resolved per vertex in it (the only
 //      momentum-changing impulses besides gravity and pins);
-//   2. the network's prediction x_{n+1} from x_m (derived classes);
+//   2. the network's prediction x_{n+1} from x_m (derived classes), and, with
+//      colliders and contact_after_network (the default), a second per-vertex
+//      contact solve, penalty only, on that prediction (a departure from the
+//      paper: docs/neural.md);
 //   3. v_{n+1} = (x_{n+1} - x_n) / dt, and, when enabled, the velocity projection
 //      (eqs. 21-26) of every free body onto the momentum of its momentum step.
 //
@@ -11,7 +14,8 @@
 // them, so it is not projected (and its pinned vertices keep their prescribed
 // velocities); every body without pins is projected onto its own targets
 // P = sum m (x_m - x_n)/dt and L = sum m x_m x (x_m - x_n)/dt, which include
-// gravity and contact impulses of the momentum step.
+// gravity and contact impulses of the momentum step (x_m there includes the
+// displacement of the second contact solve, so its impulse is kept too).
 //
 // A scene outside the ranges the weights were trained on is refused, saying
 // which quantity is outside and by how much, unless allow_out_of_range is set
@@ -27,6 +31,9 @@ namespace impulse {
 struct NeuralOptions {
   bool velocity_projection = true;
   bool allow_out_of_range = false;
+  /// Resolve contact a second time, per vertex and without friction, on the
+  /// network's output (docs/neural.md, "Contact after the network").
+  bool contact_after_network = true;
 };
 
 class NeuralStepper : public Stepper {

@@ -23,6 +23,12 @@ Positions StepProblem::momentum_step(const State& s) const {
   return impulse::momentum_step(*model_, s, contact_.get());
 }
 
+Positions StepProblem::contact_after_network(const State& s, const Positions& y) const {
+  Positions x = y;
+  if (contact_) contact_->separate(s, s.t + model_->dt(), model_->pinned_mask(s.t + model_->dt()), &x);
+  return x;
+}
+
 void StepProblem::begin(const State& s) {
   // The inertia term is centred on the collision-free momentum step (eq. 9);
   // contact enters through its own terms.

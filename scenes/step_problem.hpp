@@ -19,6 +19,10 @@ class StepProblem {
 
   /// x_m = x + dt v + dt^2 g with pins at t + dt (and contact resolved per vertex when the model has colliders).
   Positions momentum_step(const State& start) const;
+  /// The neural steppers' second contact solve (penalty only) on positions a
+  /// network predicted; y itself when the model has no colliders.
+  Positions contact_after_network(const State& start, const Positions& y) const;
+  bool has_contact() const { return contact_ != nullptr; }
   /// Phi at x for the step from `start` (pinned vertices must sit on their pins).
   double potential(const State& start, const Positions& x);
   /// Phi and its gradient (3V, zero on pinned vertices).

@@ -95,9 +95,13 @@ NeuralOptions neural_options(const std::string& name, const nlohmann::json& opti
     } else if (key == "allow_out_of_range") {
       if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
       o.allow_out_of_range = value.get<bool>();
+    } else if (key == "contact_after_network") {
+      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
+      o.contact_after_network = value.get<bool>();
     } else {
       throw StepperConfigError(where + ": unknown option for the " + name +
-                               " stepper (valid: weights, velocity_projection, allow_out_of_range)");
+                               " stepper (valid: weights, velocity_projection, allow_out_of_range, "
+                               "contact_after_network)");
     }
   }
   return o;

@@ -44,6 +44,12 @@ class MomentumStepContact {
   /// x_tilde: the collision-free momentum step on entry, the result on exit.
   virtual void project(const State& start, double t_end, const std::vector<char>& pinned,
                        Positions* x_tilde) = 0;
+  /// The same per-vertex solve with the penalty only, on positions that
+  /// something after the momentum step (a network) has moved: pushes vertices
+  /// it moved into a collider's contact layer back out. Friction is not applied
+  /// again; it acted once, in project().
+  virtual void separate(const State& start, double t_end, const std::vector<char>& pinned,
+                        Positions* x) = 0;
 };
 
 class ContactSystem {

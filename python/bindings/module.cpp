@@ -181,6 +181,14 @@ PYBIND11_MODULE(_impulse, m) {
             return p.momentum_step(make_state(t, x, v));
           },
           py::arg("t"), py::arg("x"), py::arg("v"))
+      .def_property_readonly("has_contact", &StepProblem::has_contact)
+      .def(
+          "contact_after_network",
+          [](const StepProblem& p, double t, const Positions& x, const Positions& v, const Positions& y) {
+            return p.contact_after_network(make_state(t, x, v), y);
+          },
+          py::arg("t"), py::arg("x"), py::arg("v"), py::arg("predicted"),
+          "The neural steppers' second contact solve (penalty only) on a network's prediction")
       .def(
           "potential",
           [](StepProblem& p, double t, const Positions& x, const Positions& v, const Positions& y) {

@@ -1,7 +1,8 @@
 """One step of a PyTorch network on a StepProblem, exactly as the C++ neural
 steppers do it (neural/neural_stepper.cpp): momentum step (pins, contact) from
-C++, the network, finite-difference velocities and the velocity projection of
-every body without pins."""
+C++, the network, with colliders the second contact solve (penalty only) on its
+output, finite-difference velocities and the velocity projection of every body
+without pins."""
 import numpy as np
 import torch
 
@@ -9,8 +10,9 @@ from .model import MeshGraphNet, material_columns, prepare_graph, project_veloci
 
 
 class TorchStepper:
-    def __init__(self, net, problem, velocity_projection=True, device="cpu"):
+    def __init__(self, net, problem, velocity_projection=True, device="cpu", contact_after_network=True):
         self.net, self.problem, self.vp = net, problem, velocity_projection
+        self.contact_after_network = contact_after_network
         self.model = problem.model
         self.graph = prepare_graph(problem.graph, device)
         self.tensors = {
@@ -36,6 +38,13 @@ class TorchStepper:
         dt = self.model["dt"]
         x_m = self.problem.momentum_step(t, x, v)
         x_next = self.predict(t, x, v, x_m)
+        if self.contact_after_network and self.problem.has_contact:
+            # As the C++ stepper: contact again on the prediction; its
+            # displacement is a contact impulse and joins x_m's for the projection.
+            predicted = x_next.numpy()
+            separated = self.problem.contact_after_network(t, x, v, predicted)
+            x_m = x_m + (separated - predicted)
+            x_next = torch.as_tensor(separated)
         xs, xm = torch.as_tensor(x), torch.as_tensor(x_m)
         v_next = (x_next - xs) / dt
         if self.vp:

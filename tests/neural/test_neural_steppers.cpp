@@ -164,5 +164,41 @@ TEST(NeuralSteppers, ContactInTheMomentumStepStopsAFallingCube) {
   EXPECT_LT(s.v.cwiseAbs().maxCoeff(), 0.05) << "and comes to rest on the contact layer";
 }
 
+// A network that pushes vertices into the ground (random decoders): without
+// the second contact solve some end the step below the ground; with it (the
+// default) none does.
+TEST(NeuralSteppers, ContactAfterTheNetworkKeepsItsOutputOutOfTheCollider) {
+  nlohmann::json scene = {
+      {"time", {{"dt", 0.01}, {"steps", 30}}},
+      {"bodies",
+       {{{"type", "solid"},
+         {"mesh", {{"primitive", "box"}, {"size", {0.3, 0.3, 0.3}}, {"resolution", 0.1}}},
+         {"transform", {{"translation", {0, 0.2, 0}}}}}}},
+      {"contact", {{"thickness", 0.005}, {"stiffness", 1e6}}},
+      {"colliders", {{{"type", "plane"}}}}};
+  const BuiltScene built = build_scene(parse_scene(scene, "t.json"));
+  auto w = std::make_shared<const NetworkWeights>(
+      random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 11, 0.1));
+  auto deepest_over_run = [&](bool contact_after_network) {
+    NeuralOptions o;
+    o.contact_after_network = contact_after_network;
+    MomentumGnnStepper stepper(w, o);
+    State s = built.initial, next;
+    double deepest = 0.0;
+    for (int n = 0; n < 30; ++n) {
+      stepper.step(built.model, s, &next);
+      deepest = std::max(deepest, -next.x.col(1).minCoeff());
+      std::swap(s, next);
+    }
+    return deepest;
+  };
+  const double without = deepest_over_run(false);
+  const double with = deepest_over_run(true);
+  std::printf("deepest vertex below the ground over 30 steps: %.3g m without, %.3g m with\n", without, with);
+  EXPECT_GT(without, 1e-3) << "the setup must push vertices into the ground";
+  EXPECT_LE(with, 0.0) << "the second contact solve leaves no vertex below the ground";
+  EXPECT_TRUE(NeuralOptions{}.contact_after_network) << "on by default";
+}
+
 }  // namespace
 }  // namespace impulse::testing

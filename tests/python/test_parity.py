@@ -14,7 +14,7 @@ import _impulse
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
-def scene_file(tmp_path, body):
+def scene_file(tmp_path, body, ground=False):
     if body == "solid":
         mesh = {"primitive": "box", "size": [0.2, 0.2, 0.2], "resolution": 0.07}
     else:
@@ -23,6 +23,12 @@ def scene_file(tmp_path, body):
              "bodies": [{"type": body, "mesh": mesh,
                          "initial_velocity": {"linear": [0.3, 0.1, -0.2], "angular": [0.5, 1.5, -1.0]},
                          "initial_deformation": {"type": "twist", "rate": 1.0}}]}
+    if ground:  # cuts through the body's lowest vertices: contact in both solves
+        scene["colliders"] = [{"type": "plane", "point": [0, -0.09, 0], "normal": [0, 1, 0]}]
+        scene["contact"] = {"thickness": 0.01}
+        if body == "shell":
+            scene["colliders"][0]["normal"] = [0, 0.6, 0.8]
+            scene["colliders"][0]["point"] = [0, 0, -0.15]
     p = tmp_path / f"{body}.json"
     p.write_text(json.dumps(scene))
     return str(p)
@@ -47,6 +53,28 @@ def test_torch_matches_cpp(tmp_path, kind, body, projection):
     assert np.abs(x1 - x2).max() <= 1e-5 * correction
     dv = np.abs(v1 - (x_m - x) / 0.01).max()
     assert np.abs(v1 - v2).max() <= 1e-5 * dv
+
+
+@pytest.mark.parametrize("body", ["solid", "shell"])
+@pytest.mark.parametrize("contact_after_network", [True, False])
+def test_torch_matches_cpp_with_contact(tmp_path, body, contact_after_network):
+    weights = str(tmp_path / "w.h5")
+    _impulse.write_random_weights(weights, "momentum-gnn", body, 16, 3, seed=4, scale=0.3)
+    scene = impulse.load_scene(scene_file(tmp_path, body, ground=True))
+    options = {"weights": weights, "contact_after_network": contact_after_network}
+    cpp = impulse.make_stepper("momentum-gnn", json.dumps(options))
+    problem = impulse.StepProblem.from_scene(scene)
+    assert problem.has_contact
+    torch_stepper = TorchStepper(load_weights(weights), problem, contact_after_network=contact_after_network)
+    t, x, v = 0.0, scene.x0, scene.v0
+    t1, x1, v1 = cpp.step(scene, t, x, v)
+    t2, x2, v2 = torch_stepper.step(t, x, v)
+    x_m = problem.momentum_step(t, x, v)
+    assert np.abs(x_m - (x + 0.01 * v + 1e-4 * np.array([0, -9.81, 0]))).max() > 1e-4, "contact acts"
+    correction = np.abs(x1 - x_m).max()
+    assert correction > 1e-4
+    assert np.abs(x1 - x2).max() <= 1e-5 * correction
+    assert np.abs(v1 - v2).max() <= 1e-5 * np.abs(v1 - (x_m - x) / 0.01).max()
 
 
 def test_export_and_reload_round_trip(tmp_path):
