@@ -124,6 +124,19 @@ void expect_decreasing_bounces(const std::string& stepper) {
     ASSERT_LT(std::max(std::abs(c.x()), std::abs(c.z())), 0.6) << stepper << ": off the table at step " << k;
   }
   EXPECT_LT(rest - 0.8, 0.16) << stepper << ": not resting on the table at the end";
+  // A ball, not a crumpled one: no tet inside out at the end (a rollout can
+  // bounce "correctly" with its elements inverted: python3 -m impulse.inversion).
+  const TetList& tets = r.scene.model.bodies()[0].tets;
+  const Positions& x = r.states[last].x;
+  int inverted = 0;
+  for (int e = 0; e < int(tets.rows()); ++e) {
+    const Vec3 a = x.row(tets(e, 0)), b = x.row(tets(e, 1)), c = x.row(tets(e, 2)), d = x.row(tets(e, 3));
+    const Positions& X = r.scene.model.rest_positions();
+    const Vec3 A = X.row(tets(e, 0)), B = X.row(tets(e, 1)), C = X.row(tets(e, 2)), D = X.row(tets(e, 3));
+    if ((b - a).cross(c - a).dot(d - a) * (B - A).cross(C - A).dot(D - A) <= 0) ++inverted;
+  }
+  std::printf("tennis_ball %s: %d of %d tets inverted at the end\n", stepper.c_str(), inverted, int(tets.rows()));
+  EXPECT_EQ(inverted, 0) << stepper << ": the ball ends with tets inside out";
 }
 
 TEST(PaperScenes, TennisBallBouncesLowerEachTimeAndStaysOnTheTable_ie) { expect_decreasing_bounces("ie"); }
