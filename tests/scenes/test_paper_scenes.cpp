@@ -22,7 +22,7 @@ constexpr bool kFull = false;
 #endif
 
 // Outcomes that momentum-gnn misses with the shipped weights (docs/scenes.md
-// says by how much): the checks stay and run in the full build (label "paper",
+// says by how much; since 2026-12-14 only tennis_ball): the checks stay and run in the full build (label "paper",
 // where they fail until the weights improve); the short build, a regression
 // check in CI, has them as disabled tests (gtest lists them as DISABLED).
 #ifdef IMPULSE_PAPER_FULL
@@ -196,11 +196,9 @@ void expect_draped(const std::string& name, const std::string& stepper, int shor
 }
 
 TEST(PaperScenes, ClothTorusDrapesAndRests_ie) { expect_draped("cloth_torus", "ie", 40); }
-TEST(PaperScenes, MISSED_BY_SHIPPED_WEIGHTS(ClothTorusDrapesAndRests_momentum_gnn)) { expect_draped("cloth_torus", "momentum-gnn", 40); }
+TEST(PaperScenes, ClothTorusDrapesAndRests_momentum_gnn) { expect_draped("cloth_torus", "momentum-gnn", 40); }
 TEST(PaperScenes, ClothTorusStarDrapesAndRests_ie) { expect_draped("cloth_torus_star", "ie", 40); }
-TEST(PaperScenes, MISSED_BY_SHIPPED_WEIGHTS(ClothTorusStarDrapesAndRests_momentum_gnn)) {
-  expect_draped("cloth_torus_star", "momentum-gnn", 40);
-}
+TEST(PaperScenes, ClothTorusStarDrapesAndRests_momentum_gnn) { expect_draped("cloth_torus_star", "momentum-gnn", 40); }
 
 // ---- cloth_swing: swings out, returns, pins hold ----------------------------
 
