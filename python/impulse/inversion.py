@@ -33,8 +33,7 @@ def report(scene_path, trajectory_path, first, last):
     scene = _impulse.load_scene(scene_path)
     tets = scene_tets(scene)
     rest = np.asarray(scene.model["rest_positions"])
-    a, b, c, d = (rest[tets[:, i]] for i in range(4))
-    rest_volumes = np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a) / 6.0
+    rest_volumes = volume_ratios(rest, tets, np.ones(len(tets)))  # signed rest volumes (m^3)
     problem = _impulse.StepProblem.from_scene(scene)
     tr = _impulse.read_trajectory(trajectory_path)
     times, xs, vs = tr["times"], tr["positions"], tr["velocities"]
