@@ -23,7 +23,7 @@ def volume_ratios(x, tets, rest_volumes):
 
 
 def scene_tets(scene):
-    tets = [np.asarray(b["tets"]) + b["first_vertex"] for b in scene.model["bodies"] if len(b["tets"])]
+    tets = [np.asarray(b["tets"]) for b in scene.model["bodies"] if len(b["tets"])]  # global vertex indices
     if not tets:
         raise SystemExit("the scene has no tetrahedra (no solid bodies)")
     return np.concatenate(tets)

@@ -1,11 +1,13 @@
 """impulse.inversion: the signed volume ratio sees a reflected tet, and a
 rollout's report counts the tets a trajectory inverts."""
+import json
 import os
 import subprocess
 
 import numpy as np
 import pytest
 
+import _impulse
 from impulse import inversion
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -37,3 +39,18 @@ def test_report_counts_the_tets_a_trajectory_inverts(tmp_path):
         f["frames/positions"][3] = 2 * x.mean(0) - x  # point reflection: every tet inverted, edge lengths kept
     _, rows = inversion.report(SCENE, str(out / "trajectory.h5"), 2, 2)
     assert rows[0][3] == count and rows[0][4] < 0
+
+
+def test_report_reads_every_solid_of_a_scene_with_several(tmp_path):
+    # Two cubes: the second body's tets index vertices after the first's.
+    scene = tmp_path / "two.json"
+    box = {"type": "solid", "mesh": {"primitive": "box", "size": [0.2, 0.2, 0.2], "resolution": 0.1}}
+    scene.write_text(json.dumps({"time": {"dt": 0.01, "steps": 2}, "gravity": [0, 0, 0], "bodies": [
+        dict(box, name="a"), dict(box, name="b", transform={"translation": [1, 0, 0]})]}))
+    out = tmp_path / "run"
+    subprocess.run([IMPULSE, "run", str(scene), "--stepper", "ie", "--out", str(out), "--quiet"], check=True)
+    count, rows = inversion.report(str(scene), str(out / "trajectory.h5"), 0, 1)
+    bodies = _impulse.load_scene(str(scene)).model["bodies"]
+    assert count == sum(len(b["tets"]) for b in bodies) and bodies[1]["first_vertex"] > 0
+    # At rest and unmoved (no gravity): every tet of both cubes upright, J = 1.
+    assert len(rows) == 2 and all(r[1] == 0 and r[3] == 0 and abs(r[4] - 1) < 1e-9 for r in rows)
