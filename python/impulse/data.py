@@ -17,9 +17,9 @@ from .model import material_columns, prepare_graph
 class Trajectory:
     """One dataset trajectory with its C++ step problem and cached graph tensors."""
 
-    def __init__(self, path, record, problem=None):
+    def __init__(self, path, record, problem):
         self.path, self.index = path, record["index"]
-        self.problem = problem or _impulse.StepProblem.from_dataset(path, record["index"])
+        self.problem = problem  # StepProblem.all_from_dataset's, one read for the whole file
         self.model = self.problem.model
         self.body = record["body"]
         self.x = [np.asarray(a) for a in record["x"]]

@@ -22,9 +22,10 @@ constexpr bool kFull = false;
 #endif
 
 // Outcomes that momentum-gnn misses with the shipped weights (docs/scenes.md
-// says by how much; since 2026-12-14 only tennis_ball): the checks stay and run in the full build (label "paper",
-// where they fail until the weights improve); the short build, a regression
-// check in CI, has them as disabled tests (gtest lists them as DISABLED).
+// says by how much; since 2026-12-14 only tennis_ball): the checks stay and run
+// in the full build (label "paper", where they fail until the weights improve);
+// the short build, a regression check in CI, has them as disabled tests (gtest
+// lists them as DISABLED).
 #ifdef IMPULSE_PAPER_FULL
 #define MISSED_BY_SHIPPED_WEIGHTS(name) name
 #else
@@ -126,16 +127,15 @@ void expect_decreasing_bounces(const std::string& stepper) {
   EXPECT_LT(rest - 0.8, 0.16) << stepper << ": not resting on the table at the end";
   // A ball, not a crumpled one: no tet inside out at the end (a rollout can
   // bounce "correctly" with its elements inverted: python3 -m impulse.inversion).
-  const TetList& tets = r.scene.model.bodies()[0].tets;
-  const Positions& x = r.states[last].x;
-  int inverted = 0;
-  for (int e = 0; e < int(tets.rows()); ++e) {
-    const Vec3 a = x.row(tets(e, 0)), b = x.row(tets(e, 1)), c = x.row(tets(e, 2)), d = x.row(tets(e, 3));
-    const Positions& X = r.scene.model.rest_positions();
-    const Vec3 A = X.row(tets(e, 0)), B = X.row(tets(e, 1)), C = X.row(tets(e, 2)), D = X.row(tets(e, 3));
-    if ((b - a).cross(c - a).dot(d - a) * (B - A).cross(C - A).dot(D - A) <= 0) ++inverted;
+  // (The elastic energies' own test, det F <= 0, as Newton's line search uses.)
+  long inverted = 0;
+  std::vector<char> marks;
+  for (const auto& energy : r.scene.model.internal_energies()) {
+    energy->mark_inverted(r.states[last].x, &marks);
+    inverted += std::count(marks.begin(), marks.end(), char(1));
   }
-  std::printf("tennis_ball %s: %d of %d tets inverted at the end\n", stepper.c_str(), inverted, int(tets.rows()));
+  const long tets = r.scene.model.bodies()[0].tets.rows();
+  std::printf("tennis_ball %s: %ld of %ld tets inverted at the end\n", stepper.c_str(), inverted, tets);
   EXPECT_EQ(inverted, 0) << stepper << ": the ball ends with tets inside out";
 }
 
