@@ -1,5 +1,6 @@
 #include "neural/features.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/dihedral_angle.hpp"
@@ -67,14 +68,30 @@ void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* 
   }
 }
 
+void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<double>* ratio) {
+  std::vector<double> J(g.tets.size());
+  for (size_t t = 0; t < g.tets.size(); ++t) J[t] = signed_tet_volume(x, g.tets[t]) / g.tet_rest_volume[t];
+  ratio->assign(g.edges.size(), 1.0);
+  for (size_t e = 0; e < g.edges.size(); ++e)
+    for (int k = g.edge_tet_offset[e]; k < g.edge_tet_offset[e + 1]; ++k)
+      (*ratio)[e] = k == g.edge_tet_offset[e] ? J[g.edge_tet[k]] : std::min((*ratio)[e], J[g.edge_tet[k]]);
+}
+
+int volume_ratio_column(const NetworkWeights& w) {
+  const auto it = std::find(w.edge_features.begin(), w.edge_features.end(), kVolumeRatioFeature);
+  return it == w.edge_features.end() ? -1 : int(it - w.edge_features.begin());
+}
+
 MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
                                    const Positions& x_start, const Positions& x_m) {
   const bool shell = w.body == NetworkBody::Shell;
-  std::vector<double> strain_m, strain_n, dihedral;
+  const int vr = volume_ratio_column(w);
+  std::vector<double> strain_m, strain_n, dihedral, ratio;
   edge_geometry(g, x_m, &strain_m, shell ? &dihedral : nullptr);
   edge_geometry(g, x_start, &strain_n, nullptr);
+  if (vr >= 0) edge_min_volume_ratio(g, x_m, &ratio);
   const int E = int(g.edges.size());
-  MatrixF f(2 * E, shell ? 6 : 3);
+  MatrixF f(2 * E, int(w.edge_features.size()));
   for (int e = 0; e < E; ++e) {
     for (int d = 2 * e; d < 2 * e + 2; ++d) {
       f(d, 0) = float(std::log10(g.rest_length[e]));
@@ -86,6 +103,7 @@ MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
         f(d, 4) = h >= 0 ? float(g.rest_angle[h]) : 0.0f;
         f(d, 5) = h >= 0 ? 1.0f : 0.0f;
       }
+      if (vr >= 0) f(d, vr) = float(ratio[e]);
     }
   }
   normalize_columns(w.edge_mean, w.edge_std, &f);

@@ -7,9 +7,10 @@
 //   edge: log10 rest length, strain at the momentum step l(x_m)/l_rest - 1,
 //         strain at the start of the step (with the previous one it carries the
 //         rate of stretch), [shells: dihedral deviation theta(x_m) - theta_rest,
-//         rest dihedral, is-hinge flag]
-//   per-layer geometry (eq. 20): strain and [dihedral deviation] at x^(l-1),
-//         normalized with the statistics of the momentum-step columns.
+//         rest dihedral, is-hinge flag], [solids, optional: the smallest volume
+//         ratio J(x_m) of the edge's tets, kVolumeRatioFeature]
+//   per-layer geometry (eq. 20): strain, [dihedral deviation], [volume ratio]
+//         at x^(l-1), normalized with the statistics of the momentum-step columns.
 // MeshGraphNets (world frame, not invariant; trained with random rotations):
 //   node: v_n dt (3), pinned, log10 E, nu, log10 rho, [log10 h], log10 dt
 //   edge (directed i <- j): x_m,j - x_m,i (3) and its norm, X_j - X_i (3, rest) and its norm
@@ -33,6 +34,12 @@ MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
 /// edges without a hinge), the raw values of eq. 20.
 void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,
                    std::vector<double>* dihedral_deviation);
+
+/// Per undirected edge, min over its tets of J = V(x) / V_rest (1 for edges
+/// without tets): negative where a tet around the edge is inside out.
+void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<double>* ratio);
+/// The column of kVolumeRatioFeature in the edge features (-1 if not read).
+int volume_ratio_column(const NetworkWeights& w);
 
 MatrixF mgn_node_features(const Model& model, const NetworkWeights& w,
                           const std::vector<char>& pinned, const Positions& v_start);

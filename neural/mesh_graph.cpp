@@ -7,6 +7,35 @@
 
 namespace impulse {
 
+namespace {
+
+/// The tets of the solids, their signed rest volumes, and each edge's tets (CSR).
+void add_edge_tets(const Model& model, const std::map<std::pair<int, int>, int>& index, MeshGraph* g) {
+  const Positions& X = model.rest_positions();
+  std::vector<std::vector<int>> around(g->edges.size());
+  for (const Body& b : model.bodies())
+    for (int t = 0; t < b.tets.rows(); ++t) {
+      const std::array<int, 4> v{b.tets(t, 0), b.tets(t, 1), b.tets(t, 2), b.tets(t, 3)};
+      const int id = int(g->tets.size());
+      g->tets.push_back(v);
+      g->tet_rest_volume.push_back(signed_tet_volume(X, v));
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) around[index.at({std::min(v[i], v[j]), std::max(v[i], v[j])})].push_back(id);
+    }
+  g->edge_tet_offset.assign(1, 0);
+  for (const auto& a : around) {
+    g->edge_tet.insert(g->edge_tet.end(), a.begin(), a.end());
+    g->edge_tet_offset.push_back(int(g->edge_tet.size()));
+  }
+}
+
+}  // namespace
+
+double signed_tet_volume(const Positions& x, const std::array<int, 4>& t) {
+  const Vec3 a = x.row(t[0]).transpose();
+  return (x.row(t[1]).transpose() - a).cross(x.row(t[2]).transpose() - a).dot(x.row(t[3]).transpose() - a) / 6.0;
+}
+
 MeshGraph build_mesh_graph(const Model& model) {
   MeshGraph g;
   g.nodes = model.vertex_count();
@@ -49,6 +78,7 @@ MeshGraph build_mesh_graph(const Model& model) {
       count[v]++;
     }
   for (int v = 0; v < g.nodes; ++v) g.mean_rest_length[v] /= std::max(count[v], 1);
+  add_edge_tets(model, index, &g);
   return g;
 }
 

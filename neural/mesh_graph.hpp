@@ -1,7 +1,8 @@
 #pragma once
 // The graph of a model (paper sec. 3): one node per vertex, two directed edges
-// (i -> j and j -> i) per mesh edge, and one hinge per interior edge of a shell
-// (its two triangles). Bodies are disjoint subgraphs. Directed edge 2e is
+// (i -> j and j -> i) per mesh edge, one hinge per interior edge of a shell
+// (its two triangles), and for solids the tets around every edge (for the
+// volume-ratio feature, neural/network_weights.hpp). Bodies are disjoint subgraphs. Directed edge 2e is
 // (a, b) of undirected edge e and 2e + 1 is (b, a).
 #include <array>
 #include <vector>
@@ -20,6 +21,10 @@ struct MeshGraph {
   std::vector<double> rest_angle;          ///< per hinge (rad)
   std::vector<int> body_of_node;
   std::vector<double> mean_rest_length;    ///< per node: mean rest length of incident edges
+  std::vector<std::array<int, 4>> tets;    ///< every solid tet (global vertex ids)
+  std::vector<double> tet_rest_volume;     ///< signed rest volume of each tet (m^3)
+  std::vector<int> edge_tet_offset;        ///< tets of edge e: edge_tet[edge_tet_offset[e] .. [e + 1])
+  std::vector<int> edge_tet;
 
   int directed_edge_count() const { return 2 * int(edges.size()); }
   /// Receiver and sender of directed edge d: receiver(2e) = a, sender(2e) = b.
@@ -28,5 +33,8 @@ struct MeshGraph {
 };
 
 MeshGraph build_mesh_graph(const Model& model);
+
+/// ((x1 - x0) x (x2 - x0)) . (x3 - x0) / 6 of tet t (m^3).
+double signed_tet_volume(const Positions& x, const std::array<int, 4>& t);
 
 }  // namespace impulse

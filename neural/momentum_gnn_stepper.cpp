@@ -38,19 +38,21 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   network_->encode(momentum_gnn_node_features(model, w, pinned),
                    momentum_gnn_edge_features(g, w, start.x, *x));
   double decoder_flops = 0;
+  const int vr = volume_ratio_column(w);
+  auto normalized = [&w](double value, int column) {
+    return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
+  };
   for (int l = 0; l < w.layer_count(); ++l) {
-    // Eq. 20: strain (and dihedral deviation) at x^(l-1), normalized like the
-    // momentum-step columns of the edge features.
+    // Eq. 20: strain (and dihedral deviation, or volume ratio) at x^(l-1),
+    // normalized like the momentum-step columns of the edge features.
     edge_geometry(g, *x, &strain_, shell ? &dihedral_ : nullptr);
-    geometry_.resize(2 * E, shell ? 2 : 1);
-    const float s_mean = w.edge_mean[1], s_std = w.edge_std[1] > 0 ? w.edge_std[1] : 1.0f;
+    if (vr >= 0) edge_min_volume_ratio(g, *x, &volume_ratio_);
+    geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
     for (int e = 0; e < E; ++e)
       for (int d = 2 * e; d < 2 * e + 2; ++d) {
-        geometry_(d, 0) = (float(strain_[e]) - s_mean) / s_std;
-        if (shell) {
-          const float t_std = w.edge_std[3] > 0 ? w.edge_std[3] : 1.0f;
-          geometry_(d, 1) = (float(dihedral_[e]) - w.edge_mean[3]) / t_std;
-        }
+        geometry_(d, 0) = normalized(strain_[e], 1);
+        if (shell) geometry_(d, 1) = normalized(dihedral_[e], 3);
+        if (vr >= 0) geometry_(d, 1) = normalized(volume_ratio_[e], vr);
       }
     network_->process(l, geometry_);
     network_->pooled_edges(&pooled_);

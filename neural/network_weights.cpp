@@ -1,10 +1,17 @@
 #include "neural/network_weights.hpp"
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 
 namespace impulse {
 namespace {
+
+void check_volume_ratio_allowed(NetworkKind k, NetworkBody b, bool volume_ratio) {
+  if (volume_ratio && (k != NetworkKind::MomentumGnn || b != NetworkBody::Solid))
+    throw std::invalid_argument(std::string("only momentum-gnn solid networks can read ") + kVolumeRatioFeature +
+                                ", this is a " + to_string(k) + " " + to_string(b) + " network");
+}
 
 void check_linear(const Linear& l, int in, int out, const std::string& where) {
   if (l.weight.rows() != out || l.weight.cols() != in)
@@ -62,21 +69,28 @@ std::vector<std::string> expected_node_features(NetworkKind k, NetworkBody b) {
   return f;
 }
 
-std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b) {
+bool NetworkWeights::reads_volume_ratio() const {
+  return std::find(edge_features.begin(), edge_features.end(), kVolumeRatioFeature) != edge_features.end();
+}
+
+std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio) {
   if (k == NetworkKind::MeshGraphNet)
     return {"dx_x", "dx_y", "dx_z", "dx_norm", "rest_dx_x", "rest_dx_y", "rest_dx_z", "rest_dx_norm"};
   std::vector<std::string> f = {"log10_rest_length", "strain_momentum_step", "strain_start"};
   if (b == NetworkBody::Shell) f.insert(f.end(), {"dihedral_momentum_step", "rest_dihedral", "is_hinge"});
+  if (volume_ratio) f.push_back(kVolumeRatioFeature);
   return f;
 }
 
-int layer_geometry_inputs(NetworkKind k, NetworkBody b) {
+int layer_geometry_inputs(NetworkKind k, NetworkBody b, bool volume_ratio) {
   if (k == NetworkKind::MeshGraphNet) return 0;
-  return b == NetworkBody::Shell ? 2 : 1;
+  return (b == NetworkBody::Shell ? 2 : 1) + (volume_ratio ? 1 : 0);
 }
 
 void validate_layout(const NetworkWeights& w) {
-  const auto nf = expected_node_features(w.kind, w.body), ef = expected_edge_features(w.kind, w.body);
+  const bool vr = w.reads_volume_ratio();
+  check_volume_ratio_allowed(w.kind, w.body, vr);
+  const auto nf = expected_node_features(w.kind, w.body), ef = expected_edge_features(w.kind, w.body, vr);
   auto list = [](const std::vector<std::string>& v) {
     std::string s;
     for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
@@ -99,7 +113,7 @@ void validate_layout(const NetworkWeights& w) {
                                 std::to_string(n) + " node, " + std::to_string(e) + " edge)");
   check_mlp(w.node_encoder, n, H, H, true, "encoder.node");
   check_mlp(w.edge_encoder, e, H, H, true, "encoder.edge");
-  const int g = layer_geometry_inputs(w.kind, w.body);
+  const int g = layer_geometry_inputs(w.kind, w.body, vr);
   for (int l = 0; l < w.layer_count(); ++l) {
     const std::string p = "layers." + std::to_string(l);
     check_mlp(w.layers[l].edge, 3 * H + g, H, H, true, p + ".edge");
@@ -113,14 +127,15 @@ void validate_layout(const NetworkWeights& w) {
 }
 
 NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int layers, unsigned seed,
-                              double output_scale) {
+                              double output_scale, bool volume_ratio) {
   std::mt19937 rng(seed);
   NetworkWeights w;
   w.kind = k;
   w.body = b;
   w.latent = latent;
   w.node_features = expected_node_features(k, b);
-  w.edge_features = expected_edge_features(k, b);
+  w.edge_features = expected_edge_features(k, b, volume_ratio);
+  check_volume_ratio_allowed(k, b, volume_ratio);
   const int n = int(w.node_features.size()), e = int(w.edge_features.size()), H = latent;
   w.node_mean = VectorF::Zero(n);
   w.node_std = VectorF::Ones(n);
@@ -128,7 +143,7 @@ NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int laye
   w.edge_std = VectorF::Ones(e);
   w.node_encoder = random_mlp(n, H, H, true, rng, 1.0);
   w.edge_encoder = random_mlp(e, H, H, true, rng, 1.0);
-  const int g = layer_geometry_inputs(k, b);
+  const int g = layer_geometry_inputs(k, b, volume_ratio);
   for (int l = 0; l < layers; ++l) {
     NetworkLayer L;
     L.edge = random_mlp(3 * H + g, H, H, true, rng, 1.0);

@@ -52,14 +52,24 @@ struct NetworkWeights {
   nlohmann::json provenance = nlohmann::json::object();  ///< data and code provenance
 
   int layer_count() const { return int(layers.size()); }
+  /// Whether the network reads kVolumeRatioFeature (MomentumGNN solids, optional).
+  bool reads_volume_ratio() const;
 };
+
+/// The optional orientation input of MomentumGNN solids: per edge, the smallest
+/// volume ratio J = V(x) / V_rest (= det F) of the tets around it, at the
+/// momentum step (and at x^(l-1) in every layer, eq. 20). Edge strains alone
+/// cannot tell a tet from its mirror image (an inverted tet can have its rest
+/// edge lengths); J <= 0 can. An impulse extension, not in the paper
+/// (docs/neural.md).
+inline constexpr char kVolumeRatioFeature[] = "min_volume_ratio_momentum_step";
 
 /// The feature names a network of this kind and body expects, in order.
 std::vector<std::string> expected_node_features(NetworkKind k, NetworkBody b);
-std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b);
+std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio = false);
 /// Extra per-layer edge inputs (eq. 20) of MomentumGNN: recomputed strain (and
-/// dihedral deviation for shells).
-int layer_geometry_inputs(NetworkKind k, NetworkBody b);
+/// dihedral deviation for shells, volume ratio for solids that read it).
+int layer_geometry_inputs(NetworkKind k, NetworkBody b, bool volume_ratio = false);
 
 /// Checks that every matrix has the shape the kind, body, latent size and layer
 /// count imply; throws std::invalid_argument saying what differs.
@@ -69,6 +79,6 @@ void validate_layout(const NetworkWeights& w);
 /// 1/sqrt(in))), LayerNorm gamma 1, beta 0; `output_scale` multiplies the last
 /// layer of every decoder (large values make large corrections, for tests).
 NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int layers, unsigned seed,
-                              double output_scale);
+                              double output_scale, bool volume_ratio = false);
 
 }  // namespace impulse

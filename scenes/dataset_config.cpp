@@ -58,6 +58,15 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
   c.force_magnitude = interval(o, "force_magnitude", {0, 20}, 0, 1e4);
   c.gravity = o.vec3("gravity", Vec3::Zero());
   c.ie_tolerance = o.positive("ie_tolerance", c.ie_tolerance);
+  if (auto g = o.optional_object("ground")) {
+    if (!solid) o.fail("ground", "only solid datasets can have a ground");
+    c.ground.enabled = true;
+    c.ground.drop_height = interval(*g, "drop_height", {0.05, 0.5}, 0, 1e3);
+    c.ground.friction = interval(*g, "friction", {0, 0.5}, 0, 10);
+    c.ground.stiffness = g->positive("stiffness", c.ground.stiffness);
+    c.ground.thickness = g->positive("thickness", c.ground.thickness);
+    g->finish();
+  }
   o.finish();
   if (c.resolution.lo <= 0) o.fail("resolution", "must be positive");
   if (solid && c.size_y.lo <= 0) o.fail("size_y", "cuboid edges must be positive");

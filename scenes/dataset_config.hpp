@@ -15,6 +15,17 @@ struct Interval {
   double lo = 0.0, hi = 0.0;
 };
 
+/// An optional ground (the plane y = 0, penalty contact and friction as in
+/// scenes, docs/scene-format.md) that solids are dropped onto, so the data
+/// holds impacts: compressed states whose momentum step has contact resolved.
+struct GroundConfig {
+  bool enabled = false;
+  Interval drop_height;              ///< gap between the body's lowest vertex and the ground (m)
+  Interval friction;                 ///< Coulomb coefficient, uniform
+  double stiffness = 1e6;            ///< contact kappa (1/s^2), as "contact.stiffness" in scenes
+  double thickness = 0.005;          ///< contact d_hat (m)
+};
+
 struct DatasetConfig {
   std::string kind;          ///< "solid" (cuboids), "cloth" (sheets), "pinned_cloth"
   int trajectories = 1;
@@ -37,6 +48,7 @@ struct DatasetConfig {
   Interval pin_count;               ///< number of pinned vertices, uniform integer
   Interval force_magnitude;         ///< gravity-like acceleration |g| ~ U (m/s^2), random direction
   Vec3 gravity = Vec3::Zero();      ///< solids and free cloth
+  GroundConfig ground;              ///< solids: drop onto a ground plane
   double ie_tolerance = 1e-6;
   nlohmann::json source;            ///< the config as read
 };

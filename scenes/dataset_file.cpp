@@ -52,10 +52,28 @@ void write_trajectory_group(hid_t g, const DatasetTrajectory& t) {
   h5::write_dataset(g, "triangles", H5T_STD_I32LE, {hsize_t(t.triangles.rows()), 3}, tris.data());
   h5::write_dataset(g, "pins", H5T_STD_I32LE, {t.pins.size()}, t.pins.data());
   h5::write_dataset(g, "external_acceleration", H5T_IEEE_F64LE, {3}, t.gravity.data());
+  if (t.ground) {  // the plane y = 0; absent in datasets without a ground
+    h5::write_double_attribute(g, "ground_friction", t.ground->friction);
+    h5::write_double_attribute(g, "ground_stiffness", t.ground->stiffness);
+    h5::write_double_attribute(g, "ground_thickness", t.ground->thickness);
+  }
   Handle frames = group(g, "frames");
   h5::write_dataset(frames, "time", H5T_IEEE_F64LE, {t.times.size()}, t.times.data());
   write_frames(frames, "x", t.x, nv);
   write_frames(frames, "v", t.v, nv);
+}
+
+DatasetGround read_ground(hid_t g) {
+  const DatasetGround ground{h5::read_double_attribute(g, "ground_friction"),
+                             h5::read_double_attribute(g, "ground_stiffness"),
+                             h5::read_double_attribute(g, "ground_thickness")};
+  if (!(ground.friction >= 0 && std::isfinite(ground.friction)))
+    throw DatasetError("ground_friction must be a finite number >= 0");
+  if (!(ground.stiffness > 0 && std::isfinite(ground.stiffness)))
+    throw DatasetError("ground_stiffness must be a positive finite number");
+  if (!(ground.thickness > 0 && std::isfinite(ground.thickness)))
+    throw DatasetError("ground_thickness must be a positive finite number");
+  return ground;
 }
 
 DatasetTrajectory read_trajectory_group(hid_t g, const std::string& where) {
@@ -103,6 +121,7 @@ DatasetTrajectory read_trajectory_group(hid_t g, const std::string& where) {
     h5::read_doubles(g, "external_acceleration", &d);
     if (d.size() != 3) throw DatasetError("external_acceleration must have 3 entries");
     t.gravity = Vec3(d[0], d[1], d[2]);
+    if (h5::has_attribute(g, "ground_friction")) t.ground = read_ground(g);
     h5::read_doubles(g, "frames/time", &t.times);
     std::vector<double> x, v;
     h5::read_doubles(g, "frames/x", &x, &dims);

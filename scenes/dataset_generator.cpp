@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "contact/penalty_contact_system.hpp"
 #include "scenes/mesh_generation.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "sim/model_builder.hpp"
@@ -75,6 +76,28 @@ void bezier_bend(Random& r, double amplitude, Positions* x, nlohmann::json* samp
   (*sample)["bezier"] = {{"direction", {d.x(), d.z()}}, {"controls", {b[0], b[1], b[2], b[3]}}};
 }
 
+/// Moves the body (rest and start positions alike) so its lowest start vertex
+/// sits `gap` above the ground plane y = 0, and samples the ground's friction.
+DatasetGround place_above_ground(Random& r, const GroundConfig& g, Positions* rest, Positions* x,
+                                 nlohmann::json* sample) {
+  const double gap = r.uniform(g.drop_height);
+  const double shift = gap - x->col(1).minCoeff();
+  rest->col(1).array() += shift;
+  x->col(1).array() += shift;
+  const DatasetGround ground{r.uniform(g.friction), g.stiffness, g.thickness};
+  (*sample)["ground"] = {{"drop_height", gap}, {"friction", ground.friction}};
+  return ground;
+}
+
+std::shared_ptr<const ContactSystem> ground_contact(const DatasetGround& g) {
+  auto plane = std::make_shared<const Collider>("ground", std::shared_ptr<const Shape>(make_plane()),
+                                                ColliderMotion::fixed(RigidPose{}), g.friction);
+  ContactParameters p;
+  p.stiffness = g.stiffness;
+  p.thickness = g.thickness;
+  return std::make_shared<const PenaltyContactSystem>(ColliderList{plane}, p);
+}
+
 }  // namespace
 
 Model model_of(const DatasetTrajectory& t) {
@@ -84,6 +107,7 @@ Model model_of(const DatasetTrajectory& t) {
   else
     b.add_solid("cuboid", t.rest, t.tets, {t.youngs_modulus, t.poisson_ratio, t.density});
   if (!t.pins.empty()) b.add_pins(0, t.pins);
+  if (t.ground) b.set_contact(ground_contact(*t.ground));
   b.set_gravity(t.gravity);
   b.set_time_step(t.dt);
   return b.build();
@@ -139,6 +163,7 @@ DatasetTrajectory generate_trajectory(const DatasetConfig& c, int index,
     v_lin = r.direction() * r.uniform(0, c.max_speed);
     w = r.direction() * r.uniform(0, c.max_spin);
     t.gravity = c.gravity;
+    if (c.ground.enabled) t.ground = place_above_ground(r, c.ground, &t.rest, &x0, &t.sample);
   }
   t.sample["pins"] = t.pins;
   t.sample["gravity"] = {t.gravity.x(), t.gravity.y(), t.gravity.z()};

@@ -3,9 +3,10 @@
 // (affinely deformed, random velocity) or sheet (Bezier-bent, random velocity,
 // optionally with star holes), or a pinned sheet released from rest under a
 // gravity-like force of random direction and magnitude, simulated with the `ie`
-// stepper. Trajectory i depends only on the config and (seed, i), so shards and
+// stepper. Solids may be dropped onto a ground plane (impacts). Trajectory i depends only on the config and (seed, i), so shards and
 // resumed runs produce the same arrays as one uninterrupted run.
 #include <functional>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,11 @@
 #include "sim/model.hpp"
 
 namespace impulse {
+
+/// The ground plane y = 0 a trajectory was simulated against (DatasetConfig::ground).
+struct DatasetGround {
+  double friction = 0, stiffness = 0, thickness = 0;
+};
 
 struct DatasetTrajectory {
   int index = 0;
@@ -25,6 +31,7 @@ struct DatasetTrajectory {
   double youngs_modulus = 0, poisson_ratio = 0, density = 0, thickness = 0;
   std::vector<int> pins;
   Vec3 gravity = Vec3::Zero();  ///< the external (gravity-like) acceleration
+  std::optional<DatasetGround> ground;  ///< set when the body was dropped onto a ground
   double dt = 0;
   std::vector<double> times;
   std::vector<Positions> x, v;
@@ -35,7 +42,7 @@ struct DatasetTrajectory {
 DatasetTrajectory generate_trajectory(const DatasetConfig& config, int index,
                                       const std::function<void(int, int)>& on_step = {});
 
-/// The Model a trajectory was simulated with (rest mesh, material, pins, force, dt).
+/// The Model a trajectory was simulated with (rest mesh, material, pins, force, ground, dt).
 Model model_of(const DatasetTrajectory& t);
 
 }  // namespace impulse

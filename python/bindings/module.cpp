@@ -46,6 +46,13 @@ py::dict graph_dict(const MeshGraph& g) {
   d["edge_hinge"] = g.edge_hinge;
   d["rest_angle"] = g.rest_angle;
   d["mean_rest_length"] = g.mean_rest_length;
+  RowMatrixI tets(g.tets.size(), 4), edge_tet(g.edge_tet.size(), 2);  // (edge, tet) pairs
+  for (size_t t = 0; t < g.tets.size(); ++t) tets.row(t) << g.tets[t][0], g.tets[t][1], g.tets[t][2], g.tets[t][3];
+  for (size_t e = 0; e + 1 < g.edge_tet_offset.size(); ++e)
+    for (int k = g.edge_tet_offset[e]; k < g.edge_tet_offset[e + 1]; ++k) edge_tet.row(k) << int(e), g.edge_tet[k];
+  d["tets"] = tets;
+  d["tet_rest_volume"] = g.tet_rest_volume;
+  d["edge_tet"] = edge_tet;
   return d;
 }
 
@@ -90,6 +97,15 @@ py::dict trajectory_dict(const DatasetTrajectory& t) {
   d["thickness"] = t.thickness;
   d["pins"] = t.pins;
   d["external_acceleration"] = Eigen::Vector3d(t.gravity);
+  if (t.ground) {
+    py::dict g;
+    g["friction"] = t.ground->friction;
+    g["stiffness"] = t.ground->stiffness;
+    g["thickness"] = t.ground->thickness;
+    d["ground"] = g;
+  } else {
+    d["ground"] = py::none();
+  }
   d["dt"] = t.dt;
   d["times"] = t.times;
   d["x"] = t.x;
@@ -241,13 +257,13 @@ PYBIND11_MODULE(_impulse, m) {
   m.def(
       "write_random_weights",
       [](const std::string& path, const std::string& model, const std::string& body, int latent,
-         int layers, unsigned seed, double scale) {
+         int layers, unsigned seed, double scale, bool volume_ratio) {
         write_weights(path, random_weights(model == "mgn" ? NetworkKind::MeshGraphNet : NetworkKind::MomentumGnn,
                                            body == "shell" ? NetworkBody::Shell : NetworkBody::Solid, latent,
-                                           layers, seed, scale));
+                                           layers, seed, scale, volume_ratio));
       },
       py::arg("path"), py::arg("model"), py::arg("body"), py::arg("latent"), py::arg("layers"),
-      py::arg("seed") = 0, py::arg("scale") = 1.0);
+      py::arg("seed") = 0, py::arg("scale") = 1.0, py::arg("volume_ratio") = false);
   m.def("validate_weights", [](const std::string& path) { read_weights(path); },
         "Read a weights file with the C++ loader (raises WeightsError saying what differs)");
 }

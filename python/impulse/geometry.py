@@ -1,6 +1,7 @@
 """Differentiable geometry in float64 torch, mirroring sim/dihedral_angle.hpp and
 neural/features.cpp: edge strains, dihedral angles and their closed-form gradients."""
 import math
+import warnings
 
 import torch
 
@@ -14,6 +15,25 @@ def edge_vectors(x, edges):
 
 def strain(x, edges, rest_length):
     return edge_vectors(x, edges).norm(dim=1) / rest_length - 1.0
+
+
+def signed_tet_volumes(x, tets):
+    """((x1 - x0) x (x2 - x0)) . (x3 - x0) / 6 per tet: (T,), as neural/mesh_graph.cpp."""
+    a, b, c, d = (x[tets[:, k]] for k in range(4))
+    return (torch.cross(b - a, c - a, dim=1) * (d - a)).sum(1) / 6.0
+
+
+def edge_min_volume_ratio(x, graph):
+    """Per undirected edge, min over its tets of J = V(x) / V_rest (1 without tets),
+    as neural/features.cpp edge_min_volume_ratio: (E,)."""
+    J = signed_tet_volumes(x, graph["tets"]) / graph["tet_rest_volume"]
+    E = graph["edges"].shape[0]
+    out = torch.full((E,), math.inf, dtype=x.dtype, device=x.device)
+    pairs = graph["edge_tet"]
+    with warnings.catch_warnings():  # torch 1.13 calls scatter_reduce beta; its "amin" is what this needs
+        warnings.simplefilter("ignore", UserWarning)
+        out = out.scatter_reduce(0, pairs[:, 0], J[pairs[:, 1]], reduce="amin")
+    return torch.where(torch.isinf(out), torch.ones_like(out), out)
 
 
 def _hinge_parts(x, hinges):

@@ -63,7 +63,7 @@ def main(argv=None):
     net = load_weights(a.weights)
     net.eval()
     trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
-    _, held_out = train.split_held_out(trajectories, c["validation_fraction"])
+    _, held_out = train.split_held_out(trajectories, c["validation_fraction"], c["validation_split"] == "per_dataset")
     if a.only:
         wanted = {int(i) for i in a.only.split(",")}
         missing = wanted - {t.index for t in held_out}

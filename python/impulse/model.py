@@ -25,12 +25,20 @@ def expected_node_features(kind, body):
     return f + ["log10_dt"]
 
 
-def expected_edge_features(kind, body):
+# The optional orientation input of MomentumGNN solids (neural/network_weights.hpp):
+# per edge, the smallest volume ratio J = V(x) / V_rest of its tets, at x_m and,
+# per layer, at x^(l-1). Edge strains cannot tell a tet from its mirror image.
+VOLUME_RATIO = "min_volume_ratio_momentum_step"
+
+
+def expected_edge_features(kind, body, volume_ratio=False):
     if kind == "mgn":
         return ["dx_x", "dx_y", "dx_z", "dx_norm", "rest_dx_x", "rest_dx_y", "rest_dx_z", "rest_dx_norm"]
     f = ["log10_rest_length", "strain_momentum_step", "strain_start"]
     if body == SHELL:
         f += ["dihedral_momentum_step", "rest_dihedral", "is_hinge"]
+    if volume_ratio:
+        f.append(VOLUME_RATIO)
     return f
 
 
@@ -62,13 +70,16 @@ class Layer(nn.Module):
 class GraphNet(nn.Module):
     """Common parameters and the encode-process of eqs. 1-3."""
 
-    def __init__(self, kind, body, latent=128, layers=10):
+    def __init__(self, kind, body, latent=128, layers=10, volume_ratio=False):
         super().__init__()
+        if volume_ratio and (kind != "momentum-gnn" or body != SOLID):
+            raise ValueError(f"only momentum-gnn solid networks can read {VOLUME_RATIO}, not {kind} {body}")
         self.kind, self.body, self.latent = kind, body, latent
+        self.volume_ratio = volume_ratio
         self.node_features = expected_node_features(kind, body)
-        self.edge_features = expected_edge_features(kind, body)
+        self.edge_features = expected_edge_features(kind, body, volume_ratio)
         n, e = len(self.node_features), len(self.edge_features)
-        g = 0 if kind == "mgn" else (2 if body == SHELL else 1)
+        g = 0 if kind == "mgn" else (2 if body == SHELL else 1) + (1 if volume_ratio else 0)
         self.geometry_inputs = g
         self.node_encoder = Mlp(n, latent, latent, True)
         self.edge_encoder = Mlp(e, latent, latent, True)
@@ -119,6 +130,9 @@ def prepare_graph(graph, device="cpu"):
         "edge_hinge": torch.as_tensor(graph["edge_hinge"], dtype=torch.long, device=device).reshape(E),
         "rest_angle": torch.as_tensor(graph["rest_angle"], dtype=torch.float64, device=device).reshape(-1),
         "mean_rest_length": torch.as_tensor(graph["mean_rest_length"], dtype=torch.float64, device=device),
+        "tets": torch.as_tensor(graph["tets"], dtype=torch.long, device=device).reshape(-1, 4),
+        "tet_rest_volume": torch.as_tensor(graph["tet_rest_volume"], dtype=torch.float64, device=device).reshape(-1),
+        "edge_tet": torch.as_tensor(graph["edge_tet"], dtype=torch.long, device=device).reshape(-1, 2),
     }
 
 
@@ -139,8 +153,8 @@ def material_columns(model, body, device="cpu"):
 
 
 class MomentumGNN(GraphNet):
-    def __init__(self, body, latent=128, layers=10):
-        super().__init__("momentum-gnn", body, latent, layers)
+    def __init__(self, body, latent=128, layers=10, volume_ratio=False):
+        super().__init__("momentum-gnn", body, latent, layers, volume_ratio)
 
     def edge_features_raw(self, graph, x_start, x_m):
         shell = self.body == SHELL
@@ -150,6 +164,8 @@ class MomentumGNN(GraphNet):
         if shell:
             dev, rest, is_hinge = self._hinge_columns(graph, x_m)
             cols += [dev, rest, is_hinge]
+        if self.volume_ratio:
+            cols.append(geometry.edge_min_volume_ratio(x_m, graph))
         f = torch.stack(cols, dim=1)
         return f.repeat_interleave(2, dim=0)  # both directions of an edge are equal
 
@@ -185,14 +201,15 @@ class MomentumGNN(GraphNet):
         hinge_mass = masses[hinges].mean(dim=1) if hinges.shape[0] else None
         free = (~pinned).to(torch.float64)[:, None]
         x = x_m
-        s_std = self.edge_std[1] if self.edge_std[1] > 0 else torch.ones_like(self.edge_std[1])
+        def normalized(values, column):  # as the momentum-step column of the edge features
+            std = self.edge_std[column] if self.edge_std[column] > 0 else torch.ones_like(self.edge_std[column])
+            return (values.float() - self.edge_mean[column]) / std
         for l, layer in enumerate(self.layers):
-            st = geometry.strain(x, edges, graph["rest_length"])
-            g = [((st.float() - self.edge_mean[1]) / s_std)]
+            g = [normalized(geometry.strain(x, edges, graph["rest_length"]), 1)]
             if shell:
-                t_std = self.edge_std[3] if self.edge_std[3] > 0 else torch.ones_like(self.edge_std[3])
-                dev, _, _ = self._hinge_columns(graph, x)
-                g.append((dev.float() - self.edge_mean[3]) / t_std)
+                g.append(normalized(self._hinge_columns(graph, x)[0], 3))
+            if self.volume_ratio:
+                g.append(normalized(geometry.edge_min_volume_ratio(x, graph), len(self.edge_features) - 1))
             geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
             R, S = self.process(graph, R, S, l, geom)
             pooled = torch.maximum(S[0::2], S[1::2])

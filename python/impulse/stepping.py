@@ -35,24 +35,34 @@ class TorchStepper:
 
     @torch.no_grad()
     def step(self, t, x, v):
-        dt = self.model["dt"]
         x_m = self.problem.momentum_step(t, x, v)
         x_next = self.predict(t, x, v, x_m)
-        if self.contact_after_network and self.problem.has_contact:
-            # As the C++ stepper: contact again on the prediction; its
-            # displacement is a contact impulse and joins x_m's for the projection.
-            predicted = x_next.numpy()
-            separated = self.problem.contact_after_network(t, x, v, predicted)
-            x_m = x_m + (separated - predicted)
-            x_next = torch.as_tensor(separated)
-        xs, xm = torch.as_tensor(x), torch.as_tensor(x_m)
-        v_next = (x_next - xs) / dt
-        if self.vp:
-            pinned = self.problem.pinned_mask(t + dt)
-            for b in self.model["bodies"]:
-                s = slice(b["first_vertex"], b["first_vertex"] + b["vertex_count"])
-                if any(pinned[s]):
-                    continue
-                v_m = (xm[s] - xs[s]) / dt
-                v_next[s] = project_velocities(self.tensors["masses"][s], x_next[s], v_next[s], xm[s], v_m)
-        return t + dt, x_next.numpy(), v_next.numpy()
+        return finish_step(self.problem, self.model, self.tensors["masses"], t, x, v, x_m, x_next, self.vp,
+                           self.contact_after_network)
+
+
+@torch.no_grad()
+def finish_step(problem, model, masses, t, x, v, x_m, x_next, velocity_projection, contact_after_network=True):
+    """(t + dt, x_{n+1}, v_{n+1}) from a network's prediction x_next (torch) of the
+    step from (t, x, v) with momentum step x_m (numpy), as neural/neural_stepper.cpp:
+    the second contact solve, finite-difference velocities, and the velocity
+    projection of every body without pins. `model` is problem.model (a dict, cached by the caller)."""
+    dt = model["dt"]
+    if contact_after_network and problem.has_contact:
+        # As the C++ stepper: contact again on the prediction; its
+        # displacement is a contact impulse and joins x_m's for the projection.
+        predicted = x_next.numpy()
+        separated = problem.contact_after_network(t, x, v, predicted)
+        x_m = x_m + (separated - predicted)
+        x_next = torch.as_tensor(separated)
+    xs, xm = torch.as_tensor(x), torch.as_tensor(x_m)
+    v_next = (x_next - xs) / dt
+    if velocity_projection:
+        pinned = problem.pinned_mask(t + dt)
+        for b in model["bodies"]:
+            s = slice(b["first_vertex"], b["first_vertex"] + b["vertex_count"])
+            if any(pinned[s]):
+                continue
+            v_m = (xm[s] - xs[s]) / dt
+            v_next[s] = project_velocities(masses[s], x_next[s], v_next[s], xm[s], v_m)
+    return t + dt, x_next.numpy(), v_next.numpy()

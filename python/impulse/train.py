@@ -25,7 +25,7 @@ import numpy as np
 import torch
 import torch.distributed as dist
 
-from . import data
+from . import data, stepping
 from .loss import optimality_gap, step_potential
 from .model import MeshGraphNet, MomentumGNN
 from .weights import save_weights
@@ -39,6 +39,8 @@ DEFAULTS = {
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
     "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
     "dataset_weights": None, "progress_every": 50,
+    "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
+    "volume_ratio": False, "warmup_iterations": 0,
 }
 
 
@@ -60,6 +62,12 @@ def load_config(path, overrides):
         c["noise"]["sigma"] = 1e-3 if shell else 6e-4
     if c["noise"]["local_fraction"] is None:
         c["noise"]["local_fraction"] = 0.25 if shell else 0.5
+    if c["rollout_velocity_projection"] is None:  # as the stepper the weights are for: momentum-gnn, mgn
+        c["rollout_velocity_projection"] = c["model"] == "momentum-gnn"
+    if c["volume_ratio"] and (c["model"] != "momentum-gnn" or c["body"] != "solid"):
+        raise SystemExit(f"{path}: volume_ratio: only momentum-gnn solid networks read it, not {c['model']} {c['body']}")
+    if c["validation_split"] not in ("tail", "per_dataset"):
+        raise SystemExit(f"{path}: validation_split must be 'tail' or 'per_dataset', not {c['validation_split']!r}")
     if c["rotations"] is None:
         c["rotations"] = c["model"] == "mgn"
     base = os.path.dirname(os.path.abspath(path))
@@ -82,8 +90,10 @@ def load_config(path, overrides):
 
 def make_net(c):
     """A fresh network whose decoders start near zero output (x ~ x_m, gap ~ 1)."""
-    cls = MomentumGNN if c["model"] == "momentum-gnn" else MeshGraphNet
-    net = cls(c["body"], c["latent"], c["layers"])
+    if c["model"] == "momentum-gnn":
+        net = MomentumGNN(c["body"], c["latent"], c["layers"], c["volume_ratio"])
+    else:
+        net = MeshGraphNet(c["body"], c["latent"], c["layers"])
     with torch.no_grad():
         decoders = [net.decoder] if c["model"] == "mgn" else \
             [m for layer in net.layers for m in (layer.stretch, getattr(layer, "bend", None)) if m is not None]
@@ -108,6 +118,38 @@ def predict(net, traj, t, x, v, x_m, rotation=None):
             return out @ R
         return net(graph, tensors, xs, xm, pinned, vs, rest)
     return net(graph, tensors, xs, xm, pinned)
+
+
+def initialize_from(net, path, train_set):
+    """init_from: the file's parameters. A network that reads inputs the file's
+    does not (the volume ratio, appended as the last edge feature and the last
+    per-layer geometry input) gets zero weights on them, so it starts as the
+    file's network, and their normalization statistics from the training data."""
+    from .weights import load_weights
+    old = load_weights(path).state_dict()
+    state = net.state_dict()
+    if set(old) != set(state):
+        raise SystemExit(f"init_from {path}: its parameters are not this network's "
+                         f"(missing {sorted(set(state) - set(old))[:3]}, extra {sorted(set(old) - set(state))[:3]})")
+    stats = None
+    with torch.no_grad():
+        for name, target in state.items():
+            value = old[name]
+            if value.shape == target.shape:
+                target.copy_(value)
+            elif value.dim() == 2 and value.shape[0] == target.shape[0] and value.shape[1] < target.shape[1]:
+                target.zero_()
+                target[:, :value.shape[1]] = value
+            elif name in ("edge_mean", "edge_std") and value.shape[0] < target.shape[0]:
+                if stats is None:
+                    stats = dict(zip(("node_mean", "node_std", "edge_mean", "edge_std"),
+                                     data.feature_statistics(net, train_set)))
+                target.copy_(stats[name])
+                target[:value.shape[0]] = value
+            else:
+                raise SystemExit(f"init_from {path}: {name} has shape {tuple(value.shape)}, "
+                                 f"this network's is {tuple(target.shape)}")
+    net.load_state_dict(state)
 
 
 def dataset_groups(c, trajectories):
@@ -137,6 +179,24 @@ def batch_indices(c, iteration, trajectories, world):
     return out
 
 
+@torch.no_grad()
+def own_rollout(net, c, traj, frame, steps):
+    """The start state `steps` steps of the network's own rollout after dataset
+    frame `frame` ("rollout_steps", pushforward training): a rollout drifts into
+    states the reference never visits, and the physics loss needs no reference
+    there, so the network learns to correct its own drift. Falls back to the
+    dataset frame when the rollout leaves the finite numbers."""
+    t, x, v = traj.times[frame], traj.x[frame], traj.v[frame]
+    for _ in range(steps):
+        x_m = traj.problem.momentum_step(t, x, v)
+        x_next = predict(net, traj, t, x, v, x_m).cpu()
+        t, x, v = stepping.finish_step(traj.problem, traj.model, traj.tensors["masses"], t, x, v, x_m, x_next,
+                                       c["rollout_velocity_projection"])
+        if not (np.isfinite(x).all() and np.isfinite(v).all()):
+            return traj.times[frame], traj.x[frame], traj.v[frame]
+    return t, x, v
+
+
 def sample_loss(net, c, traj, frame, noise_seed):
     """One sample's loss (differentiable in the network's parameters).
 
@@ -148,11 +208,11 @@ def sample_loss(net, c, traj, frame, noise_seed):
     one, count as much as noised ones (docs/training.md)."""
     rng = np.random.default_rng(noise_seed)
     n = c["noise"]
-    t = traj.times[frame]
-    x = traj.x[frame]
-    if rng.uniform() >= c["clean_fraction"]:  # the paper's noises; else the clean dataset state
+    t, x, v = traj.times[frame], traj.x[frame], traj.v[frame]
+    if c["rollout_steps"]:
+        t, x, v = own_rollout(net, c, traj, frame, int(rng.integers(c["rollout_steps"] + 1)))
+    if rng.uniform() >= c["clean_fraction"]:  # the paper's noises; else the clean (or rolled-out) state
         x = data.add_noise(x, traj, rng, n["sigma"], n["local_fraction"], n["local_magnitude"])
-    v = traj.v[frame]
     x_m = traj.problem.momentum_step(t, x, v)
     rotation = data.random_rotation(rng) if c["rotations"] else None
     x_pred = predict(net, traj, t, x, v, x_m, rotation)
@@ -168,12 +228,17 @@ def sample_loss(net, c, traj, frame, noise_seed):
 
 
 def learning_rate(c, iteration):
-    """Cosine decay from learning_rate to learning_rate_final over the run (constant if unset)."""
+    """Cosine decay from learning_rate to learning_rate_final over the run (constant if
+    unset), ramped up linearly over the first warmup_iterations. The ramp matters when
+    fine-tuning: Adam's first steps move every parameter by about the learning rate
+    whatever its gradient, which took a trained 10-layer network's validation gap
+    from 5.7 to 30 in three steps at 1e-4 (docs/training.md)."""
     lr0, lr1 = c["learning_rate"], c["learning_rate_final"]
+    ramp = min(1.0, (iteration + 1) / c["warmup_iterations"]) if c["warmup_iterations"] else 1.0
     if lr1 is None:
-        return lr0
+        return ramp * lr0
     s = min(1.0, iteration / max(1, c["iterations"]))
-    return lr1 + 0.5 * (lr0 - lr1) * (1.0 + math.cos(math.pi * s))
+    return ramp * (lr1 + 0.5 * (lr0 - lr1) * (1.0 + math.cos(math.pi * s)))
 
 
 @torch.no_grad()
@@ -244,9 +309,15 @@ def export(net, c, ranges, out, iteration, gap):
     save_weights(os.path.join(out, "weights.h5"), module)
 
 
-def split_held_out(trajectories, fraction):
+def split_held_out(trajectories, fraction, per_dataset=False):
     """(training, held-out): the last `fraction` of the trajectories (of all datasets
-    listed, in order) are held out; with one trajectory it is both."""
+    listed, in order; with per_dataset, of each dataset, so that adding a dataset
+    to a fine-tuning run keeps the first run's held-out trajectories held out)
+    are held out; with one trajectory it is both."""
+    if per_dataset:
+        paths = list(dict.fromkeys(t.path for t in trajectories))
+        parts = [split_held_out([t for t in trajectories if t.path == p], fraction) for p in paths]
+        return [t for tr, _ in parts for t in tr], [t for _, va in parts for t in va]
     held_out = max(1, int(round(fraction * len(trajectories)))) if len(trajectories) > 1 else 0
     train_set, val_set = trajectories[: len(trajectories) - held_out], trajectories[len(trajectories) - held_out:]
     return train_set, (val_set or train_set)
@@ -270,11 +341,11 @@ def train(c, resume=False, device="cpu", log=print):
     torch.manual_seed(c["seed"])
     os.makedirs(c["output"], exist_ok=True)
     trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
-    train_set, val_set = split_held_out(trajectories, c["validation_fraction"])
+    train_set, val_set = split_held_out(trajectories, c["validation_fraction"],
+                                        c["validation_split"] == "per_dataset")
     net = make_net(c)
     if c["init_from"]:
-        from .weights import load_weights
-        net.load_state_dict(load_weights(c["init_from"]).state_dict())
+        initialize_from(net, c["init_from"], train_set)
     else:
         stats = data.feature_statistics(net, train_set)
         for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"), stats):

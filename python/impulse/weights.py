@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import torch
 
-from .model import MeshGraphNet, MomentumGNN
+from .model import VOLUME_RATIO, MeshGraphNet, MomentumGNN
 
 FORMAT, VERSION = "impulse.weights", 1
 
@@ -46,7 +46,10 @@ def load_weights(path):
             raise ValueError(f"{path}: not an impulse weights file")
         kind, body = _attr(f, "model"), _attr(f, "body")
         latent, layers = int(f.attrs["latent"]), int(f.attrs["layers"])
-        net = (MomentumGNN if kind == "momentum-gnn" else MeshGraphNet)(body, latent, layers)
+        if kind == "momentum-gnn":
+            net = MomentumGNN(body, latent, layers, VOLUME_RATIO in json.loads(_attr(f, "edge_features")))
+        else:
+            net = MeshGraphNet(body, latent, layers)
         for name in ("node_mean", "node_std", "edge_mean", "edge_std"):
             getattr(net, name).copy_(torch.from_numpy(f["normalization"][name][()]))
         _read_mlp(f["encoder/node"], net.node_encoder)

@@ -51,9 +51,9 @@ Momenta momenta(const Model& m, const State& s) {
 double large_scale(NetworkBody body) { return body == NetworkBody::Solid ? 0.3 : 0.02; }
 double bounded_scale(NetworkBody body) { return body == NetworkBody::Solid ? 0.03 : 0.002; }
 
-std::unique_ptr<NeuralStepper> gnn(NetworkBody body, bool projection, double scale) {
+std::unique_ptr<NeuralStepper> gnn(NetworkBody body, bool projection, double scale, bool volume_ratio = false) {
   auto w = std::make_shared<const NetworkWeights>(
-      random_weights(NetworkKind::MomentumGnn, body, 16, 3, 7, scale));
+      random_weights(NetworkKind::MomentumGnn, body, 16, 3, 7, scale, volume_ratio));
   return std::make_unique<MomentumGnnStepper>(w, NeuralOptions{projection, false});
 }
 
@@ -102,15 +102,21 @@ Drift run(const Model& m, Stepper* stepper, int steps) {
   return d;
 }
 
-class MomentumGnnConservation : public ::testing::TestWithParam<NetworkBody> {
+// "solid", "shell", and "solid_volume_ratio" (a solid network that also reads
+// the volume-ratio input: still impulses along edges, so still conserving).
+class MomentumGnnConservation : public ::testing::TestWithParam<std::string> {
  protected:
-  Model model() const { return GetParam() == NetworkBody::Solid ? free_cube() : free_sheet(); }
+  NetworkBody body() const { return GetParam() == "shell" ? NetworkBody::Shell : NetworkBody::Solid; }
+  Model model() const { return body() == NetworkBody::Solid ? free_cube() : free_sheet(); }
+  std::unique_ptr<NeuralStepper> stepper(bool projection, double scale) const {
+    return gnn(body(), projection, scale, GetParam() == "solid_volume_ratio");
+  }
 };
 
 TEST_P(MomentumGnnConservation, ConservesMomentumPerStepWithLargeCorrections) {
   const Model m = model();
-  auto stepper = gnn(GetParam(), true, large_scale(GetParam()));
-  const Drift d = run(m, stepper.get(), 100);
+  auto gnn = stepper(true, large_scale(body()));
+  const Drift d = run(m, gnn.get(), 100);
   std::cout << "  largest correction " << d.largest_correction << " rest lengths; per-step drift P "
             << d.per_step_P << " L " << d.per_step_L << " L_com " << d.per_step_Lc << "\n";
   EXPECT_GT(d.largest_correction, 0.1) << "the corrections must be large for the test to mean anything";
@@ -121,10 +127,16 @@ TEST_P(MomentumGnnConservation, ConservesMomentumPerStepWithLargeCorrections) {
 }
 
 TEST_P(MomentumGnnConservation, ConservesMomentumOver1000StepsWithProjection) {
+  // A random network that reads the volume ratio feeds its own expansion back
+  // (J grows as the cube of the size): the cube is 1 km across after 1000 steps
+  // even with 1/30 of the decoder scale, and totals against the initial scale
+  // then measure rounding at km coordinates. Its per-step conservation is
+  // checked above and below.
+  if (GetParam() == "solid_volume_ratio") GTEST_SKIP() << "a random volume-ratio network does not stay bounded";
   const Model m = model();
-  auto stepper = gnn(GetParam(), true, bounded_scale(GetParam()));
+  auto gnn = stepper(true, bounded_scale(body()));
   const double extent0 = (m.rest_positions().colwise().maxCoeff() - m.rest_positions().colwise().minCoeff()).norm();
-  const Drift d = run(m, stepper.get(), 1000);
+  const Drift d = run(m, gnn.get(), 1000);
   std::cout << "  largest correction " << d.largest_correction << " rest lengths, final extent "
             << d.final_extent << " m; per-step drift P "
             << d.per_step_P << " L " << d.per_step_L << " L_com " << d.per_step_Lc << "; after 1000 steps P "
@@ -140,8 +152,8 @@ TEST_P(MomentumGnnConservation, ConservesMomentumOver1000StepsWithProjection) {
 
 TEST_P(MomentumGnnConservation, WithoutProjectionLinearMomentumHoldsAndAngularDriftsSlowly) {
   const Model m = model();
-  auto stepper = gnn(GetParam(), false, bounded_scale(GetParam()));
-  const Drift d = run(m, stepper.get(), 1000);
+  auto gnn = stepper(false, bounded_scale(body()));
+  const Drift d = run(m, gnn.get(), 1000);
   std::cout << "  without velocity projection: per-step P " << d.per_step_P << ", angular momentum "
             << "drift after 1000 steps " << d.total_L << " (relative; the paper's ablation, sec. 5.5)\n";
   RecordProperty("angular_drift_1000_steps_without_projection", std::to_string(d.total_L));
@@ -151,8 +163,8 @@ TEST_P(MomentumGnnConservation, WithoutProjectionLinearMomentumHoldsAndAngularDr
 }
 
 INSTANTIATE_TEST_SUITE_P(Bodies, MomentumGnnConservation,
-                         ::testing::Values(NetworkBody::Solid, NetworkBody::Shell),
-                         [](const auto& info) { return to_string(info.param); });
+                         ::testing::Values("solid", "shell", "solid_volume_ratio"),
+                         [](const auto& info) { return info.param; });
 
 TEST(MeshGraphNetConservation, DriftsWithoutProjection) {
   const Model m = free_cube();

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "neural/features.hpp"
 #include "neural/mesh_graph.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
 #include "neural/velocity_projection.hpp"
@@ -13,8 +14,10 @@ namespace impulse::testing {
 namespace {
 
 TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
-  for (NetworkBody body : {NetworkBody::Solid, NetworkBody::Shell}) {
-    SCOPED_TRACE(to_string(body));
+  for (int variant = 0; variant < 3; ++variant) {
+    const NetworkBody body = variant == 1 ? NetworkBody::Shell : NetworkBody::Solid;
+    const bool volume_ratio = variant == 2;  // J is invariant too
+    SCOPED_TRACE(to_string(body) + (volume_ratio ? " with the volume ratio" : ""));
     Model m;
     if (body == NetworkBody::Solid) {
       m = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
@@ -25,7 +28,8 @@ TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
       b.set_time_step(0.01);
       m = b.build();
     }
-    auto w = std::make_shared<const NetworkWeights>(random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3));
+    auto w = std::make_shared<const NetworkWeights>(
+        random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3, volume_ratio));
     MomentumGnnStepper a(w, {}), b(w, {});
     State s = m.rest_state(), out1, out2;
     flat(s.x) += random_vector(s.x.size(), 5, 0.01);
@@ -55,6 +59,45 @@ TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
     Positions shifted = out1.x;
     shifted.rowwise() += (m.dt() * du).transpose();
     EXPECT_LT((out3.x - shifted).cwiseAbs().maxCoeff(), 1e-5 * moved);
+  }
+}
+
+// The volume-ratio input: J = 1 at rest; a vertex mirrored through the
+// opposite face keeps the six edge lengths (strain 0) and makes J = -1.
+TEST(VolumeRatio, SeesTheInversionThatEdgeStrainsCannot) {
+  const Model m = cube_model(1, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
+  const MeshGraph g = build_mesh_graph(m);
+  ASSERT_FALSE(g.tets.empty());
+  ASSERT_EQ(g.edge_tet_offset.size(), g.edges.size() + 1);
+  std::vector<double> ratio, strain;
+  edge_min_volume_ratio(g, m.rest_positions(), &ratio);
+  for (double r : ratio) EXPECT_NEAR(r, 1.0, 1e-12);
+  const auto& t = g.tets[0];
+  Positions x = m.rest_positions();
+  const Vec3 a = x.row(t[0]).transpose(), n = (x.row(t[1]) - x.row(t[0])).transpose().cross((x.row(t[2]) - x.row(t[0])).transpose()).normalized();
+  const Vec3 d = x.row(t[3]).transpose();
+  x.row(t[3]) = (d - 2 * (d - a).dot(n) * n).transpose();
+  EXPECT_NEAR(signed_tet_volume(x, t) / g.tet_rest_volume[0], -1.0, 1e-12);
+  edge_min_volume_ratio(g, x, &ratio);
+  edge_geometry(g, x, &strain, nullptr);
+  int edges_of_tet = 0;
+  for (size_t e = 0; e < g.edges.size(); ++e) {
+    const auto in = [&](int v) { return std::find(t.begin(), t.end(), v) != t.end(); };
+    if (!in(g.edges[e][0]) || !in(g.edges[e][1])) continue;
+    ++edges_of_tet;
+    EXPECT_NEAR(strain[e], 0.0, 1e-12) << "edge " << e;
+    EXPECT_LE(ratio[e], -1.0 + 1e-12) << "edge " << e;
+  }
+  EXPECT_EQ(edges_of_tet, 6);
+  // Only MomentumGNN solids read it.
+  EXPECT_THROW(random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 8, 2, 1, 1.0, true), std::invalid_argument);
+  NetworkWeights shell = random_weights(NetworkKind::MomentumGnn, NetworkBody::Shell, 8, 2, 1, 1.0);
+  shell.edge_features.push_back(kVolumeRatioFeature);
+  try {
+    validate_layout(shell);
+    FAIL() << "a shell network with the volume ratio was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("only momentum-gnn solid networks"), std::string::npos) << e.what();
   }
 }
 

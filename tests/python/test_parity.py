@@ -5,8 +5,11 @@ import os
 
 import numpy as np
 import pytest
+import torch
 
 import impulse
+from impulse import geometry
+from impulse.model import VOLUME_RATIO, prepare_graph
 from impulse.stepping import TorchStepper
 from impulse.weights import load_weights, save_weights
 import _impulse
@@ -91,3 +94,45 @@ def test_export_and_reload_round_trip(tmp_path):
         assert np.array_equal(p1.numpy(), p2.numpy()), n1
     assert again.ranges["dt"] == [0.01, 0.01]
     assert again.recipe["steps"] == 3
+
+
+@pytest.mark.parametrize("projection", [True, False])
+def test_torch_matches_cpp_with_the_volume_ratio_input(tmp_path, projection):
+    weights = str(tmp_path / "w.h5")
+    _impulse.write_random_weights(weights, "momentum-gnn", "solid", 16, 3, seed=4, scale=0.3, volume_ratio=True)
+    net = load_weights(weights)
+    assert net.volume_ratio and net.edge_features[-1] == VOLUME_RATIO
+    scene = impulse.load_scene(scene_file(tmp_path, "solid"))
+    cpp = impulse.make_stepper("momentum-gnn", json.dumps({"weights": weights, "velocity_projection": projection}))
+    problem = impulse.StepProblem.from_scene(scene)
+    t, x, v = 0.0, scene.x0, scene.v0
+    t1, x1, v1 = cpp.step(scene, t, x, v)
+    t2, x2, v2 = TorchStepper(net, problem, velocity_projection=projection).step(t, x, v)
+    x_m = problem.momentum_step(t, x, v)
+    correction = np.abs(x1 - x_m).max()
+    assert correction > 1e-4
+    assert np.abs(x1 - x2).max() <= 1e-5 * correction
+    assert np.abs(v1 - v2).max() <= 1e-5 * np.abs(v1 - (x_m - x) / 0.01).max()
+
+
+def test_the_volume_ratio_tells_an_inverted_tet_from_an_upright_one(tmp_path):
+    """One vertex of a tet mirrored through the opposite face keeps all six edge
+    lengths (so every strain input is unchanged) but turns J from 1 to -1."""
+    scene = impulse.load_scene(scene_file(tmp_path, "solid"))
+    graph = prepare_graph(impulse.StepProblem.from_scene(scene).graph)
+    rest = torch.as_tensor(np.asarray(scene.model["rest_positions"]))
+    assert torch.allclose(geometry.edge_min_volume_ratio(rest, graph), torch.ones(len(graph["edges"]),
+                                                                                         dtype=torch.float64))
+    tet = graph["tets"][0]
+    a, b, c, d = (rest[i] for i in tet)
+    n = torch.cross(b - a, c - a, dim=0)
+    n = n / n.norm()
+    x = rest.clone()
+    x[tet[3]] = d - 2 * torch.dot(d - a, n) * n
+    edges_of_tet = [e for e, (p, q) in enumerate(graph["edges"].tolist()) if p in tet.tolist() and q in tet.tolist()]
+    strain = geometry.strain(x, graph["edges"], graph["rest_length"])
+    assert torch.abs(strain[edges_of_tet]).max() < 1e-12
+    J = geometry.signed_tet_volumes(x, graph["tets"][:1]) / graph["tet_rest_volume"][:1]
+    assert abs(float(J[0]) + 1.0) < 1e-9
+    # The edges' minimum is over all their tets (the mirrored vertex moves others too).
+    assert float(geometry.edge_min_volume_ratio(x, graph)[edges_of_tet].max()) <= -1.0 + 1e-9

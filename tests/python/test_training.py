@@ -183,3 +183,81 @@ def test_dataset_weights_draw_from_the_weighted_dataset(dataset, tmp_path):
     for bad in ([1], [-1, 2], [0, 0], "pinned"):
         with pytest.raises(SystemExit, match="dataset_weights"):
             train.load_config(config(dataset, tmp_path / "bad", datasets=[dataset, second], dataset_weights=bad), {})
+
+
+def trained_tiny_net(c, trajectories):
+    net = train.make_net(c)
+    for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"), data.feature_statistics(net, trajectories)):
+        getattr(net, name).copy_(value)
+    with torch.no_grad():  # large enough outputs that a step differs visibly from the momentum step
+        for layer in net.layers:
+            layer.stretch.output.weight.mul_(100.0)
+    return net
+
+
+def test_own_rollout_starts_where_the_networks_own_steps_lead(dataset, tmp_path):
+    from impulse.stepping import TorchStepper
+    c = train.load_config(config(dataset, tmp_path / "run", rollout_steps=3), {})
+    trajectories = data.load_trajectories(dataset)
+    net = trained_tiny_net(c, trajectories)
+    traj, frame = trajectories[0], 1
+    t0, x0, v0 = train.own_rollout(net, c, traj, frame, 0)
+    assert t0 == traj.times[frame] and np.array_equal(x0, traj.x[frame])
+    t, x, v = train.own_rollout(net, c, traj, frame, 2)
+    stepper = TorchStepper(net, traj.problem, velocity_projection=True)
+    s = (traj.times[frame], traj.x[frame], traj.v[frame])
+    for _ in range(2):
+        s = stepper.step(*s)
+    assert t == pytest.approx(s[0]) and np.abs(x - s[1]).max() < 1e-12 and np.abs(v - s[2]).max() < 1e-9
+    # The network's rollout is not the reference's: the state differs from dataset frame 3.
+    assert np.abs(x - traj.x[frame + 2]).max() > 1e-6
+    # And a training sample with rollout_steps runs (its loss is finite).
+    assert np.isfinite(float(train.sample_loss(net, c, traj, frame, 7)))
+
+
+def test_warmup_ramps_the_learning_rate_up_linearly(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=100, learning_rate=1e-3,
+                                 learning_rate_final=1e-5, warmup_iterations=10), {})
+    assert train.learning_rate(c, 0) == pytest.approx(0.1 * 1e-3, rel=1e-3)
+    assert train.learning_rate(c, 4) == pytest.approx(0.5 * 1e-3, rel=1e-2)
+    assert train.learning_rate(c, 50) == pytest.approx(0.5 * (1e-3 + 1e-5))
+
+
+def test_per_dataset_validation_split_holds_out_each_datasets_tail(dataset, tmp_path):
+    import shutil
+    second = str(tmp_path / "second.h5")
+    shutil.copy(dataset, second)
+    trajectories = [t for p in (dataset, second) for t in data.load_trajectories(p)]
+    _, tail = train.split_held_out(trajectories, 0.34)
+    assert [(os.path.basename(t.path), t.index) for t in tail] == [("second.h5", 1), ("second.h5", 2)]
+    kept, held = train.split_held_out(trajectories, 0.34, per_dataset=True)
+    assert [(os.path.basename(t.path), t.index) for t in held] == [("tiny.h5", 2), ("second.h5", 2)]
+    assert len(kept) == 4 and not set(map(id, kept)) & set(map(id, held))
+    with pytest.raises(SystemExit, match="validation_split"):
+        train.load_config(config(dataset, tmp_path / "bad", validation_split="random"), {})
+
+
+def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, tmp_path):
+    from impulse.weights import save_weights
+    trajectories = data.load_trajectories(dataset)
+    plain_c = train.load_config(config(dataset, tmp_path / "plain"), {})
+    plain = trained_tiny_net(plain_c, trajectories)
+    plain.ranges = data.trained_ranges(trajectories)
+    save_weights(str(tmp_path / "plain.h5"), plain)
+    c = train.load_config(config(dataset, tmp_path / "run", volume_ratio=True, init_from=str(tmp_path / "plain.h5")), {})
+    net = train.make_net(c)
+    train.initialize_from(net, c["init_from"], trajectories)
+    assert net.edge_features[-1] == "min_volume_ratio_momentum_step"
+    assert float(net.edge_std[-1]) > 0 and float(net.edge_mean[-1]) == pytest.approx(1.0, abs=0.2)
+    traj, f = trajectories[1], 2
+    x_m = traj.problem.momentum_step(traj.times[f], traj.x[f], traj.v[f])
+    a = train.predict(plain, traj, traj.times[f], traj.x[f], traj.v[f], x_m)
+    b = train.predict(net, traj, traj.times[f], traj.x[f], traj.v[f], x_m)
+    assert float((a - torch.as_tensor(x_m)).abs().max()) > 1e-6
+    assert float((a - b).abs().max()) == 0.0
+    # The new inputs are trainable: their weights get a gradient.
+    loss = train.sample_loss(net, c, traj, f, 3)
+    loss.backward()
+    assert float(net.edge_encoder.hidden.weight.grad[:, -1].abs().max()) > 0
+    with pytest.raises(SystemExit, match="volume_ratio"):
+        train.load_config(config(dataset, tmp_path / "bad", model="mgn", volume_ratio=True), {})

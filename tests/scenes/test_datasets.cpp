@@ -87,6 +87,51 @@ TEST(Datasets, RecordedFramesAreImplicitEulerSolutions) {
   }
 }
 
+// Solids dropped onto the ground plane: the ground stops the fall (without it
+// the body would free-fall 0.44 m below y = 0), the frames are IE solutions
+// with the ground's contact and friction, and the ground survives the file.
+TEST(Datasets, GroundedSolidsLandOnTheGroundAndKeepItInTheFile) {
+  auto json = tiny("solid", 1, 15);
+  json["gravity"] = {0, -9.81, 0};
+  json["ground"] = {{"drop_height", {0.02, 0.03}}, {"friction", {0.2, 0.4}}, {"stiffness", 1e6}, {"thickness", 0.005}};
+  const DatasetConfig c = parse_dataset_config(json, "tiny.json");
+  const DatasetTrajectory t = generate_trajectory(c, 0);
+  ASSERT_TRUE(t.ground.has_value());
+  EXPECT_GE(t.ground->friction, 0.2);
+  EXPECT_LE(t.ground->friction, 0.4);
+  const double start_gap = t.x.front().col(1).minCoeff();
+  EXPECT_GE(start_gap, 0.02);
+  EXPECT_LE(start_gap, 0.03);
+  double lowest = 1e300;
+  for (const Positions& x : t.x) lowest = std::min(lowest, x.col(1).minCoeff());
+  EXPECT_LT(lowest, 0.005) << "the body reaches the ground";
+  EXPECT_GT(lowest, -0.005) << "and does not sink deeper than the contact thickness";
+
+  const Model m = model_of(t);
+  ASSERT_NE(m.contact(), nullptr);
+  const size_t f = 12;  // after the impact
+  State s{t.times[f], t.x[f], t.v[f]}, next;
+  NewtonOptions o;
+  o.tolerance = 1e-10;
+  ImplicitEulerStepper ie(o);
+  ie.step(m, s, &next);
+  EXPECT_LT((next.x - t.x[f + 1]).norm(), 1e-4 * (t.x[f + 1] - t.x[f]).norm() + 1e-12);
+
+  const auto dir = fresh_directory();
+  write_trajectory_part(dir / "part.h5", t);
+  const Dataset back = read_dataset(dir / "part.h5");
+  ASSERT_EQ(back.trajectories.size(), 1u);
+  ASSERT_TRUE(back.trajectories[0].ground.has_value());
+  EXPECT_EQ(back.trajectories[0].ground->friction, t.ground->friction);
+  EXPECT_EQ(back.trajectories[0].ground->stiffness, 1e6);
+  EXPECT_EQ(back.trajectories[0].ground->thickness, 0.005);
+  // A dataset without a ground reads back without one.
+  const DatasetTrajectory free = generate_trajectory(parse_dataset_config(tiny("solid", 1, 1), "tiny.json"), 0);
+  write_trajectory_part(dir / "free.h5", free);
+  EXPECT_FALSE(read_dataset(dir / "free.h5").trajectories[0].ground.has_value());
+  EXPECT_EQ(model_of(free).contact(), nullptr);
+}
+
 TEST(Datasets, ShardsMergeIntoTheUnshardedDataset) {
   const auto dir = fresh_directory();
   const auto cfg = write_file(dir / "solid.json", tiny("solid", 3, 3).dump());
@@ -176,6 +221,15 @@ TEST(Datasets, BadConfigsAreClearErrors) {
   c = tiny("solid", 2, 2);
   c["poisson_ratio"] = {0.3, 0.6};
   expect_error(c, "poisson_ratio: must lie in");
+  c = tiny("cloth", 2, 2);
+  c["ground"] = nlohmann::json::object();
+  expect_error(c, "ground: only solid datasets can have a ground");
+  c = tiny("solid", 2, 2);
+  c["ground"] = {{"height", 1}};
+  expect_error(c, "ground.height: unknown key");
+  c = tiny("solid", 2, 2);
+  c["ground"] = {{"friction", {0.5, 0.1}}};
+  expect_error(c, "ground.friction: the range is inverted");
   EXPECT_EQ(run("dataset /nonexistent.json --out /tmp/x.h5"), 2);
 }
 
