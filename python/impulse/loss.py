@@ -25,6 +25,38 @@ def step_potential(x_pred, problem, t, x, v):
     return StepPotential.apply(x_pred, problem, t, x, v)
 
 
+class ContactAfterNetwork(torch.autograd.Function):
+    """The neural steppers' second contact solve (penalty only, per vertex) on a
+    prediction y, so that the loss sees what the stepper returns ("loss_after_contact").
+
+    Backward: identity for the vertices the solve leaves where they are; for a
+    moved vertex, the projection I - n n^T onto the contact's tangent plane, with
+    n the direction it was moved in (the collider's normal). This drops the
+    solve's small normal sensitivity (about (m / dt^2) / (m / dt^2 + kappa m), 1 %
+    at kappa dt^2 = 100), so a network learns that pushing a vertex into a collider
+    costs nothing there and takes momentum out of the body: the only way a
+    momentum-conserving network can stop a falling ball (docs/training.md)."""
+
+    @staticmethod
+    def forward(ctx, y, problem, t, x, v):
+        predicted = y.detach().cpu().numpy().astype(np.float64)
+        separated = problem.contact_after_network(t, x, v, predicted)
+        d = torch.as_tensor(separated - predicted, dtype=y.dtype, device=y.device)
+        length = d.norm(dim=1, keepdim=True)
+        moved = (length > 0).to(y.dtype)
+        ctx.save_for_backward(d / torch.where(length > 0, length, torch.ones_like(length)) * moved)
+        return torch.as_tensor(separated, dtype=y.dtype, device=y.device)
+
+    @staticmethod
+    def backward(ctx, g):
+        (n,) = ctx.saved_tensors
+        return g - n * (n * g).sum(dim=1, keepdim=True), None, None, None, None
+
+
+def contact_after_network(y, problem, t, x, v):
+    return ContactAfterNetwork.apply(y, problem, t, x, v)
+
+
 def optimality_gap(phi, phi_ie, phi_momentum):
     """(Phi(x) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)): 0 is the IE optimum, 1 no better than x_m."""
     return (phi - phi_ie) / (phi_momentum - phi_ie)

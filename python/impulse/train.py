@@ -26,7 +26,7 @@ import torch
 import torch.distributed as dist
 
 from . import data, stepping
-from .loss import optimality_gap, step_potential
+from .loss import contact_after_network, optimality_gap, step_potential
 from .model import MeshGraphNet, MomentumGNN
 from .weights import save_weights
 
@@ -40,7 +40,7 @@ DEFAULTS = {
     "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
     "dataset_weights": None, "progress_every": 50,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
-    "volume_ratio": False, "warmup_iterations": 0,
+    "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
 }
 
 
@@ -216,6 +216,8 @@ def sample_loss(net, c, traj, frame, noise_seed):
     x_m = traj.problem.momentum_step(t, x, v)
     rotation = data.random_rotation(rng) if c["rotations"] else None
     x_pred = predict(net, traj, t, x, v, x_m, rotation)
+    if c["loss_after_contact"] and traj.problem.has_contact:  # what the stepper returns
+        x_pred = contact_after_network(x_pred, traj.problem, t, x, v)
     phi_m = traj.problem.potential(t, x, v, x_m)
     phi = step_potential(x_pred, traj.problem, t, x, v)
     if c["loss"] == "potential":

@@ -261,3 +261,57 @@ def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, 
     assert float(net.edge_encoder.hidden.weight.grad[:, -1].abs().max()) > 0
     with pytest.raises(SystemExit, match="volume_ratio"):
         train.load_config(config(dataset, tmp_path / "bad", model="mgn", volume_ratio=True), {})
+
+
+@pytest.fixture(scope="module")
+def grounded(tmp_path_factory):
+    d = tmp_path_factory.mktemp("grounded")
+    cfg = {"kind": "solid", "trajectories": 2, "seed": 3, "dt": 0.01, "steps": 12, "record_every": 1,
+           "size_x": [0.1, 0.15], "size_y": [0.1, 0.15], "size_z": [0.1, 0.15], "resolution": [0.05, 0.06],
+           "ie_tolerance": 1e-8, "max_speed": 0.0, "max_spin": 0.0, "affine_amplitude": 0.0,
+           "gravity": [0, -9.81, 0], "ground": {"drop_height": [0.002, 0.004], "friction": 0.2}}
+    (d / "grounded.json").write_text(json.dumps(cfg))
+    subprocess.run([IMPULSE, "dataset", str(d / "grounded.json"), "--out", str(d / "grounded.h5"), "--quiet"],
+                   check=True)
+    return str(d / "grounded.h5")
+
+
+def test_the_loss_after_contact_passes_tangential_gradients_and_blocks_normal_ones(grounded):
+    from impulse.loss import contact_after_network
+    traj = data.load_trajectories(grounded)[0]
+    assert traj.problem.has_contact
+    f = 8
+    t, x, v = traj.times[f], traj.x[f], traj.v[f]
+    y0 = traj.problem.momentum_step(t, x, v)
+    y0[:, 1] -= 0.004  # push everything down: the lowest vertices enter the ground
+    y = torch.tensor(y0, requires_grad=True)
+    s = contact_after_network(y, traj.problem, t, x, v)
+    moved = np.flatnonzero(np.abs(s.detach().numpy() - y0).max(1) > 0)
+    assert 0 < len(moved) < len(y0), "some vertices, not all, are in contact"
+    w = torch.as_tensor(np.random.default_rng(0).normal(size=y0.shape))
+    (s * w).sum().backward()
+    g = y.grad.numpy()
+    still = np.setdiff1d(np.arange(len(y0)), moved)
+    assert np.allclose(g[still], w.numpy()[still])
+    i = moved[0]  # on the plane y = 0 the normal is +y: x and z pass, y is blocked
+    assert np.allclose(g[i, [0, 2]], w.numpy()[i, [0, 2]]) and g[i, 1] == pytest.approx(0.0, abs=1e-12)
+    # Finite differences of the solve agree: tangential motion passes, normal motion barely does.
+    h = 1e-6
+    for c, expected in ((0, 1.0), (1, 0.0)):
+        yp, ym = y0.copy(), y0.copy()
+        yp[i, c] += h
+        ym[i, c] -= h
+        ds = (traj.problem.contact_after_network(t, x, v, yp)[i, c] - traj.problem.contact_after_network(t, x, v, ym)[i, c]) / (2 * h)
+        assert ds == pytest.approx(expected, abs=0.05), (c, ds)
+
+
+def test_loss_after_contact_trains_on_the_separated_prediction(grounded, tmp_path):
+    c = train.load_config(config(grounded, tmp_path / "run", loss_after_contact=True), {})
+    trajectories = data.load_trajectories(grounded)
+    net = trained_tiny_net(c, trajectories)
+    with_contact = train.sample_loss(net, c, trajectories[0], 8, 1)
+    c["loss_after_contact"] = False
+    without = train.sample_loss(net, c, trajectories[0], 8, 1)
+    assert np.isfinite(float(with_contact)) and float(with_contact) != float(without)
+    with_contact.backward()
+    assert any(float(p.grad.abs().max()) > 0 for p in net.parameters() if p.grad is not None)
