@@ -2,6 +2,7 @@
 // implementation: the trainer evaluates the eq. 9 potential and its gradient
 // here, on the same C++ energies the reference stepper uses.
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -86,6 +87,8 @@ py::dict model_dict(const Model& m) {
 py::dict trajectory_dict(const DatasetTrajectory& t) {
   py::dict d;
   d["index"] = t.index;
+  d["seed"] = t.seed;
+  d["sample"] = t.sample.dump();
   d["body"] = t.shell ? "shell" : "solid";
   d["rest_positions"] = t.rest;
   d["masses"] = t.masses;
@@ -114,6 +117,58 @@ py::dict trajectory_dict(const DatasetTrajectory& t) {
 }
 
 State make_state(double t, const Positions& x, const Positions& v) { return State{t, x, v}; }
+
+/// A (B, V, 3) float64 array's sample b as a (V, 3) matrix.
+Positions sample_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, py::ssize_t b) {
+  return Eigen::Map<const Positions>(a.data(b, 0, 0), a.shape(1), 3);
+}
+
+void require_batch(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* name,
+                   py::ssize_t batch, py::ssize_t vertices) {
+  if (a.ndim() != 3 || a.shape(0) != batch || a.shape(1) != vertices || a.shape(2) != 3)
+    throw std::invalid_argument(std::string(name) + " must be (" + std::to_string(batch) + ", " +
+                                std::to_string(vertices) + ", 3), one (V, 3) array per sample");
+}
+
+template <class List>
+List elements(const RowMatrixI& m, const char* name) {
+  if (m.rows() > 0 && m.cols() != List::ColsAtCompileTime)
+    throw std::invalid_argument(std::string(name) + " must have " + std::to_string(List::ColsAtCompileTime) +
+                                " columns, got " + std::to_string(m.cols()));
+  List out(m.rows(), List::ColsAtCompileTime);
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < List::ColsAtCompileTime; ++c) out(r, c) = m(r, c);
+  return out;
+}
+
+/// The inverse of trajectory_dict (read_dataset's records), checked by the reader on the way back.
+DatasetTrajectory trajectory_from_dict(const py::dict& d) {
+  DatasetTrajectory t;
+  t.index = d["index"].cast<int>();
+  t.shell = d["body"].cast<std::string>() == "shell";
+  t.rest = d["rest_positions"].cast<Positions>();
+  t.masses = d["masses"].cast<Eigen::VectorXd>();
+  t.seed = d.contains("seed") ? d["seed"].cast<unsigned long long>() : 0;
+  t.tets = elements<TetList>(d["tets"].cast<RowMatrixI>(), "tets");
+  t.triangles = elements<TriList>(d["triangles"].cast<RowMatrixI>(), "triangles");
+  t.youngs_modulus = d["youngs_modulus"].cast<double>();
+  t.poisson_ratio = d["poisson_ratio"].cast<double>();
+  t.density = d["density"].cast<double>();
+  t.thickness = d["thickness"].cast<double>();
+  t.pins = d["pins"].cast<std::vector<int>>();
+  t.gravity = d["external_acceleration"].cast<Eigen::Vector3d>();
+  if (d.contains("ground") && !d["ground"].is_none()) {
+    const py::dict g = d["ground"].cast<py::dict>();
+    t.ground = DatasetGround{g["friction"].cast<double>(), g["stiffness"].cast<double>(),
+                             g["thickness"].cast<double>()};
+  }
+  t.dt = d["dt"].cast<double>();
+  t.times = d["times"].cast<std::vector<double>>();
+  t.x = d["x"].cast<std::vector<Positions>>();
+  t.v = d["v"].cast<std::vector<Positions>>();
+  t.sample = d.contains("sample") ? nlohmann::json::parse(d["sample"].cast<std::string>()) : nlohmann::json::object();
+  return t;
+}
 
 }  // namespace
 
@@ -222,6 +277,28 @@ PYBIND11_MODULE(_impulse, m) {
           py::arg("t"), py::arg("x"), py::arg("v"), py::arg("candidate"),
           "Phi(candidate) and dPhi/dx (zero on pinned vertices)")
       .def(
+          "potential_and_gradient_batch",
+          [](StepProblem& p, const std::vector<double>& t,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& x,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& v,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& y) {
+            const py::ssize_t B = py::ssize_t(t.size()), V = p.model().vertex_count();
+            require_batch(x, "x", B, V);
+            require_batch(v, "v", B, V);
+            require_batch(y, "candidates", B, V);
+            Eigen::VectorXd values(B);
+            py::array_t<double> gradients({B, V, py::ssize_t(3)});
+            Eigen::VectorXd g;
+            for (py::ssize_t b = 0; b < B; ++b) {
+              values[b] = p.potential_and_gradient(make_state(t[b], sample_of(x, b), sample_of(v, b)), sample_of(y, b), &g);
+              std::copy(g.data(), g.data() + g.size(), gradients.mutable_data(b, 0, 0));
+            }
+            return py::make_tuple(values, gradients);
+          },
+          py::arg("t"), py::arg("x"), py::arg("v"), py::arg("candidates"),
+          "Phi and dPhi/dx for B samples of this problem at once: t (B,), x, v, candidates (B, V, 3); "
+          "each sample's momentum step comes from its start state (t, x, v). Returns (values (B,), gradients (B, V, 3))")
+      .def(
           "solve",
           [](StepProblem& p, double t, const Positions& x, const Positions& v, double tol) {
             const State n = p.solve(make_state(t, x, v), tol, nullptr);
@@ -241,6 +318,42 @@ PYBIND11_MODULE(_impulse, m) {
     out["trajectories"] = ts;
     return out;
   });
+  m.def(
+      "write_dataset",
+      [](const std::string& path, const py::dict& dataset) {
+        // Each trajectory as a part file, then the assembler (as `impulse dataset` does).
+        const std::filesystem::path parts = path + ".parts";
+        std::filesystem::create_directories(parts);
+        std::vector<std::filesystem::path> files;
+        for (const auto& item : dataset["trajectories"].cast<py::list>()) {
+          const DatasetTrajectory t = trajectory_from_dict(item.cast<py::dict>());
+          files.push_back(parts / (std::to_string(t.index) + ".h5"));
+          write_trajectory_part(files.back(), t);
+        }
+        const DatasetHeader header{dataset["kind"].cast<std::string>(), "impulse python bindings",
+                                   dataset["config"].cast<std::string>(), dataset["seed"].cast<unsigned long>(),
+                                   int(files.size()), ""};
+        assemble_dataset(path, header, files);
+        std::filesystem::remove_all(parts);
+      },
+      py::arg("path"), py::arg("dataset"),
+      "Write a dataset file from a dict shaped like read_dataset's (kind, config, seed, trajectories)");
+  m.def(
+      "write_trajectory",
+      [](const std::string& path, const PyScene& s, const std::vector<double>& times,
+         const std::vector<Positions>& positions, const std::vector<Positions>& velocities,
+         const std::string& stepper, const std::string& stepper_options) {
+        if (times.size() != positions.size() || times.size() != velocities.size())
+          throw std::invalid_argument("times, positions and velocities need one entry per frame");
+        TrajectoryMetadata meta{s.scene->spec.source.dump(), s.scene->spec.file.string(), stepper, stepper_options,
+                                s.model->dt()};
+        TrajectoryWriter w(path, *s.model, meta, {});
+        for (size_t k = 0; k < times.size(); ++k) w.append_frame(long(k), State{times[k], positions[k], velocities[k]});
+        w.close();
+      },
+      py::arg("path"), py::arg("scene"), py::arg("times"), py::arg("positions"), py::arg("velocities"),
+      py::arg("stepper") = "", py::arg("stepper_options") = "{}",
+      "Write frames (for example a PyTorch rollout) as a trajectory file of the scene, frame k at step k");
   m.def("read_trajectory", [](const std::string& path) {
     const Trajectory t = read_trajectory(path);
     py::dict d;

@@ -315,3 +315,60 @@ def test_loss_after_contact_trains_on_the_separated_prediction(grounded, tmp_pat
     assert np.isfinite(float(with_contact)) and float(with_contact) != float(without)
     with_contact.backward()
     assert any(float(p.grad.abs().max()) > 0 for p in net.parameters() if p.grad is not None)
+
+
+def test_the_batch_potential_matches_one_sample_at_a_time(dataset):
+    p = _impulse.StepProblem.from_dataset(dataset, 1)
+    d = _impulse.read_dataset(dataset)["trajectories"][1]
+    rng = np.random.default_rng(2)
+    frames = [0, 2, 4]
+    t = [d["times"][f] for f in frames]
+    x = np.stack([np.asarray(d["x"][f]) for f in frames])
+    v = np.stack([np.asarray(d["v"][f]) for f in frames])
+    y = np.stack([p.momentum_step(t[k], x[k], v[k]) for k in range(3)]) + 1e-3 * rng.normal(size=x.shape)
+    values, grads = p.potential_and_gradient_batch(t, x, v, y)
+    assert values.shape == (3,) and grads.shape == x.shape
+    for k in range(3):
+        value, grad = p.potential_and_gradient(t[k], x[k], v[k], y[k])
+        assert values[k] == value and np.array_equal(grads[k], grad)
+        assert np.abs(grads[k]).max() > 0
+    assert len(set(values.tolist())) == 3
+    with pytest.raises(ValueError, match=r"candidates must be \(3, "):
+        p.potential_and_gradient_batch(t, x, v, y[:2])
+
+
+def test_datasets_written_from_python_read_back_the_same(grounded, tmp_path):
+    d = _impulse.read_dataset(grounded)
+    out = str(tmp_path / "copy.h5")
+    _impulse.write_dataset(out, d)
+    e = _impulse.read_dataset(out)
+    assert e["kind"] == d["kind"] and e["seed"] == d["seed"] and len(e["trajectories"]) == 2
+    for a, b in zip(d["trajectories"], e["trajectories"]):
+        assert a["index"] == b["index"] and a["ground"] == b["ground"] and a["ground"] is not None
+        for key in ("rest_positions", "masses", "tets", "x", "v", "times"):
+            assert np.array_equal(np.asarray(a[key]), np.asarray(b[key])), key
+    assert _impulse.StepProblem.all_from_dataset(out)[0].has_contact
+    assert not os.path.exists(out + ".parts")
+
+
+def test_trajectories_written_from_python_read_back_and_open_in_impulse_info(tmp_path):
+    scene_path = tmp_path / "cube.json"
+    scene_path.write_text(json.dumps({"time": {"dt": 0.01, "steps": 3}, "gravity": [0, -9.81, 0],
+                                      "bodies": [{"type": "solid", "mesh": {"primitive": "box", "size": [0.2, 0.2, 0.2],
+                                                                            "resolution": 0.1}}]}))
+    scene = _impulse.load_scene(str(scene_path))
+    ie = _impulse.make_stepper("ie")
+    t, x, v = 0.0, np.asarray(scene.x0), np.asarray(scene.v0)
+    times, xs, vs = [t], [x], [v]
+    for _ in range(3):
+        t, x, v = ie.step(scene, t, x, v)
+        times.append(t), xs.append(x), vs.append(v)
+    out = str(tmp_path / "trajectory.h5")
+    _impulse.write_trajectory(out, scene, times, xs, vs, stepper="ie")
+    back = _impulse.read_trajectory(out)
+    assert list(back["times"]) == times and back["attributes"]["stepper"] == "ie"
+    assert np.array_equal(np.asarray(back["positions"][3]), xs[3])
+    assert np.abs(xs[3] - xs[0]).max() > 1e-4  # it fell
+    assert subprocess.run([IMPULSE, "info", out], capture_output=True).returncode == 0
+    with pytest.raises(ValueError, match="one entry per frame"):
+        _impulse.write_trajectory(str(tmp_path / "bad.h5"), scene, times, xs[:2], vs)
