@@ -77,15 +77,10 @@ void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<d
       (*ratio)[e] = k == g.edge_tet_offset[e] ? J[g.edge_tet[k]] : std::min((*ratio)[e], J[g.edge_tet[k]]);
 }
 
-int volume_ratio_column(const NetworkWeights& w) {
-  const auto it = std::find(w.edge_features.begin(), w.edge_features.end(), kVolumeRatioFeature);
-  return it == w.edge_features.end() ? -1 : int(it - w.edge_features.begin());
-}
-
 MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
                                    const Positions& x_start, const Positions& x_m) {
   const bool shell = w.body == NetworkBody::Shell;
-  const int vr = volume_ratio_column(w);
+  const int vr = w.volume_ratio_column();
   std::vector<double> strain_m, strain_n, dihedral, ratio;
   edge_geometry(g, x_m, &strain_m, shell ? &dihedral : nullptr);
   edge_geometry(g, x_start, &strain_n, nullptr);

@@ -38,8 +38,6 @@ void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* 
 /// Per undirected edge, min over its tets of J = V(x) / V_rest (1 for edges
 /// without tets): negative where a tet around the edge is inside out.
 void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<double>* ratio);
-/// The column of kVolumeRatioFeature in the edge features (-1 if not read).
-int volume_ratio_column(const NetworkWeights& w);
 
 MatrixF mgn_node_features(const Model& model, const NetworkWeights& w,
                           const std::vector<char>& pinned, const Positions& v_start);

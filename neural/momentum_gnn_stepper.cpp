@@ -38,7 +38,7 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   network_->encode(momentum_gnn_node_features(model, w, pinned),
                    momentum_gnn_edge_features(g, w, start.x, *x));
   double decoder_flops = 0;
-  const int vr = volume_ratio_column(w);
+  const int vr = w.volume_ratio_column();
   auto normalized = [&w](double value, int column) {
     return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
   };

@@ -69,8 +69,9 @@ std::vector<std::string> expected_node_features(NetworkKind k, NetworkBody b) {
   return f;
 }
 
-bool NetworkWeights::reads_volume_ratio() const {
-  return std::find(edge_features.begin(), edge_features.end(), kVolumeRatioFeature) != edge_features.end();
+int NetworkWeights::volume_ratio_column() const {
+  const auto it = std::find(edge_features.begin(), edge_features.end(), kVolumeRatioFeature);
+  return it == edge_features.end() ? -1 : int(it - edge_features.begin());
 }
 
 std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio) {

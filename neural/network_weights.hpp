@@ -52,8 +52,10 @@ struct NetworkWeights {
   nlohmann::json provenance = nlohmann::json::object();  ///< data and code provenance
 
   int layer_count() const { return int(layers.size()); }
-  /// Whether the network reads kVolumeRatioFeature (MomentumGNN solids, optional).
-  bool reads_volume_ratio() const;
+  /// The column of kVolumeRatioFeature in the edge features, -1 when the
+  /// network does not read it (MomentumGNN solids, optional).
+  int volume_ratio_column() const;
+  bool reads_volume_ratio() const { return volume_ratio_column() >= 0; }
 };
 
 /// The optional orientation input of MomentumGNN solids: per edge, the smallest
