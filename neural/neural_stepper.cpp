@@ -96,10 +96,19 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   predict(model, state, pinned, &next->x);
   // 2b. Contact again on the network's output; its displacement is a contact
   //     impulse, so it joins the momentum step's for the projection's targets.
+  //     With contact_iterations > 1 the network runs again from the momentum
+  //     step plus that displacement, until no vertex needs separating.
+  int passes = 1;
   if (contact_ && options_.contact_after_network) {
-    const Positions predicted = next->x;
-    contact_->separate(state, t_end, pinned, &next->x);
-    x_m += next->x - predicted;
+    for (int& pass = passes;; ++pass) {
+      const Positions predicted = next->x;
+      contact_->separate(state, t_end, pinned, &next->x);
+      const Positions displacement = next->x - predicted;
+      x_m += displacement;
+      if (pass >= options_.contact_iterations || displacement.cwiseAbs().maxCoeff() == 0.0) break;
+      next->x = x_m;
+      predict(model, state, pinned, &next->x);
+    }
   }
   // 3. Velocities.
   next->v = (next->x - state.x) / dt;
@@ -114,7 +123,7 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
       project_velocities(model.masses(), next->x, begin, end, target, &next->v);
     }
   }
-  stats->iterations = weights_->layer_count();
+  stats->iterations = passes * weights_->layer_count();
 }
 
 }  // namespace impulse

@@ -34,6 +34,10 @@ struct NeuralOptions {
   /// Resolve contact a second time, per vertex and without friction, on the
   /// network's output (docs/neural.md, "Contact after the network").
   bool contact_after_network = true;
+  /// Network passes per step with contact after the network: pass k + 1 runs
+  /// the network again from the momentum step plus the contact displacements
+  /// of passes 1..k (docs/neural.md, "Coupled contact"). 1: a single pass.
+  int contact_iterations = 1;
 };
 
 class NeuralStepper : public Stepper {

@@ -98,10 +98,14 @@ NeuralOptions neural_options(const std::string& name, const nlohmann::json& opti
     } else if (key == "contact_after_network") {
       if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
       o.contact_after_network = value.get<bool>();
+    } else if (key == "contact_iterations") {
+      if (!value.is_number_integer() || value.get<int64_t>() < 1 || value.get<int64_t>() > 1000)
+        throw StepperConfigError(where + ": expected an integer from 1 to 1000, got " + value.dump());
+      o.contact_iterations = value.get<int>();
     } else {
       throw StepperConfigError(where + ": unknown option for the " + name +
                                " stepper (valid: weights, velocity_projection, allow_out_of_range, "
-                               "contact_after_network)");
+                               "contact_after_network, contact_iterations)");
     }
   }
   return o;

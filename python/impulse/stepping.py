@@ -1,7 +1,7 @@
 """One step of a PyTorch network on a StepProblem, exactly as the C++ neural
 steppers do it (neural/neural_stepper.cpp): momentum step (pins, contact) from
 C++, the network, with colliders the second contact solve (penalty only) on its
-output, finite-difference velocities and the velocity projection of every body
+output (repeated with the network contact_iterations times), finite-difference velocities and the velocity projection of every body
 without pins."""
 import numpy as np
 import torch
@@ -10,9 +10,11 @@ from .model import MeshGraphNet, material_columns, prepare_graph, project_veloci
 
 
 class TorchStepper:
-    def __init__(self, net, problem, velocity_projection=True, device="cpu", contact_after_network=True):
+    def __init__(self, net, problem, velocity_projection=True, device="cpu", contact_after_network=True,
+                 contact_iterations=1):
         self.net, self.problem, self.vp = net, problem, velocity_projection
         self.contact_after_network = contact_after_network
+        self.contact_iterations = contact_iterations
         self.model = problem.model
         self.graph = prepare_graph(problem.graph, device)
         self.tensors = {
@@ -37,6 +39,16 @@ class TorchStepper:
     def step(self, t, x, v):
         x_m = self.problem.momentum_step(t, x, v)
         x_next = self.predict(t, x, v, x_m)
+        if self.contact_after_network and self.problem.has_contact:
+            # Coupled contact (contact_iterations): rerun the network from the
+            # momentum step plus the contact displacement so far.
+            for _ in range(self.contact_iterations - 1):
+                predicted = x_next.numpy()
+                displacement = self.problem.contact_after_network(t, x, v, predicted) - predicted
+                if not displacement.any():
+                    break
+                x_m = x_m + displacement
+                x_next = self.predict(t, x, v, x_m)
         return finish_step(self.problem, self.model, self.tensors["masses"], t, x, v, x_m, x_next, self.vp,
                            self.contact_after_network)
 

@@ -200,5 +200,44 @@ TEST(NeuralSteppers, ContactAfterTheNetworkKeepsItsOutputOutOfTheCollider) {
   EXPECT_TRUE(NeuralOptions{}.contact_after_network) << "on by default";
 }
 
+// Coupled contact (contact_iterations K): while the body is in the air no vertex
+// needs separating, so one network pass is taken and the step is the K = 1 step;
+// once it touches the ground, K passes are taken and the step changes.
+TEST(NeuralSteppers, ContactIterationsRerunTheNetworkOnlyWhileInContact) {
+  nlohmann::json scene = {
+      {"time", {{"dt", 0.01}, {"steps", 50}}},
+      {"bodies",
+       {{{"type", "solid"},
+         {"mesh", {{"primitive", "box"}, {"size", {0.3, 0.3, 0.3}}, {"resolution", 0.1}}},
+         {"transform", {{"translation", {0, 0.5, 0}}}}}}},
+      {"contact", {{"thickness", 0.005}, {"stiffness", 1e6}}},
+      {"colliders", {{{"type", "plane"}}}}};
+  const BuiltScene built = build_scene(parse_scene(scene, "t.json"));
+  auto w = std::make_shared<const NetworkWeights>(
+      random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 11, 0.1));
+  NeuralOptions single, coupled;
+  coupled.contact_iterations = 4;
+  MomentumGnnStepper one(w, single), four(w, coupled);
+  State s = built.initial, a, b;
+  int in_air = 0, in_contact = 0;
+  for (int n = 0; n < 50; ++n) {
+    one.step(built.model, s, &a);
+    four.step(built.model, s, &b);
+    const double difference = (a.x - b.x).cwiseAbs().maxCoeff();
+    if (four.last_stats().iterations == w->layer_count()) {
+      ++in_air;
+      EXPECT_EQ(difference, 0.0) << "step " << n << ": one pass must be the single-pass step";
+    } else {
+      ++in_contact;
+      EXPECT_LE(four.last_stats().iterations, 4 * w->layer_count()) << "step " << n << ": at most K passes";
+      EXPECT_GT(difference, 1e-9) << "step " << n << ": the extra passes must change the step";
+    }
+    std::swap(s, b);
+  }
+  EXPECT_GT(in_air, 0);
+  EXPECT_GT(in_contact, 0) << "the box must reach the ground";
+  EXPECT_EQ(NeuralOptions{}.contact_iterations, 1) << "the paper's single pass by default";
+}
+
 }  // namespace
 }  // namespace impulse::testing

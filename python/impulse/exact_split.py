@@ -1,0 +1,109 @@
+"""The neural steppers' contact splitting with a perfect network.
+
+A neural step (docs/neural.md) is: the momentum step with per-vertex contact
+(x_m), the network, then the per-vertex penalty solve on the network's output
+(`separate`), repeated `contact_iterations` times from x_m plus the contact
+displacement so far. This module runs that same scheme with the network
+replaced by what it is trained to return, the exact minimizer of eq. 9 about
+x_m with the internal energy only,
+
+    x_net = argmin_x 1/(2 dt^2) ||x - x_m||_M^2 + E_int(x),
+
+solved by Newton (StepProblem.solve on the scene without its colliders, with the
+start velocity shifted so that its collision-free momentum step is x_m). What it
+shows is the splitting's own error, apart from the network's: where a scene
+fails with this "network", no training can fix it; where it holds and the
+trained network does not, the network is the problem.
+
+    python3 -m impulse.exact_split scenes/paper/tennis_ball.json --contact-iterations 4 --steps 60
+
+prints, per step, the centre of mass's vertical velocity and height, and the
+inverted tets (count and smallest J = V / V_rest)."""
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+import _impulse
+from .inversion import scene_tets, volume_ratios
+
+
+def without_colliders(scene_path):
+    """The scene file with its colliders (and contact settings) removed, loaded."""
+    with open(scene_path) as f:
+        s = json.load(f)
+    s.pop("colliders", None)
+    s.pop("contact", None)
+    with tempfile.TemporaryDirectory() as d:
+        for b in s.get("bodies", []):  # mesh files resolve against the scene's folder
+            mesh = b.get("mesh", {})
+            if isinstance(mesh.get("file"), str):
+                mesh["file"] = os.path.join(os.path.dirname(os.path.abspath(scene_path)), mesh["file"])
+        path = os.path.join(d, os.path.basename(scene_path))
+        with open(path, "w") as f:
+            json.dump(s, f)
+        return _impulse.load_scene(path)
+
+
+class ExactSplitStepper:
+    """Steps a scene as the neural steppers do, with the exact eq. 9 minimizer as the network."""
+
+    def __init__(self, scene_path, contact_iterations=1, tolerance=1e-8):
+        self.scene = _impulse.load_scene(scene_path)
+        self.problem = _impulse.StepProblem.from_scene(self.scene)
+        self.free = _impulse.StepProblem.from_scene(without_colliders(scene_path))
+        self.dt = self.scene.model["dt"]
+        self.gravity = np.asarray(self.scene.model["gravity"], dtype=float)
+        self.contact_iterations, self.tolerance = contact_iterations, tolerance
+
+    def network(self, t, x, x_m):
+        """argmin 1/(2 dt^2)||y - x_m||_M^2 + E_int(y): the free problem's step from a
+        velocity whose collision-free momentum step x + dt v + dt^2 g is x_m."""
+        v_shifted = (x_m - x) / self.dt - self.dt * self.gravity
+        return np.asarray(self.free.solve(t, x, v_shifted, self.tolerance)[1])
+
+    def step(self, t, x, v):
+        x_m = self.problem.momentum_step(t, x, v)
+        for _ in range(self.contact_iterations):
+            predicted = self.network(t, x, x_m)
+            separated = self.problem.contact_after_network(t, x, v, predicted)
+            displacement = separated - predicted
+            x_m = x_m + displacement
+            if not displacement.any():
+                break
+        return t + self.dt, separated, (separated - x) / self.dt
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python3 -m impulse.exact_split", description=__doc__.split("\n\n")[0])
+    p.add_argument("scene", help="a scene with solid bodies and colliders")
+    p.add_argument("--contact-iterations", type=int, default=1)
+    p.add_argument("--steps", type=int, default=60)
+    a = p.parse_args(argv)
+    if a.contact_iterations < 1:
+        p.error("--contact-iterations must be at least 1")
+    try:
+        stepper = ExactSplitStepper(a.scene, a.contact_iterations)
+    except (_impulse.SceneError, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    model = stepper.scene.model
+    tets = scene_tets(stepper.scene)
+    rest = np.asarray(model["rest_positions"])
+    rest_volumes = volume_ratios(rest, tets, np.ones(len(tets)))
+    m = np.asarray(model["masses"])
+    t, x, v = 0.0, np.asarray(stepper.scene.x0), np.asarray(stepper.scene.v0)
+    print("step  com_vy (m/s)  com_y (m)  inverted  min J")
+    for n in range(a.steps):
+        t, x, v = stepper.step(t, x, v)
+        j = volume_ratios(x, tets, rest_volumes)
+        print(f"{n:4d}  {(m * v[:, 1]).sum() / m.sum():12.3f}  {(m * x[:, 1]).sum() / m.sum():9.4f}"
+              f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
