@@ -19,13 +19,15 @@ import json
 import math
 import os
 import sys
+import tempfile
 import time
 
 import numpy as np
 import torch
 import torch.distributed as dist
 
-from . import data, stepping
+import _impulse
+from . import data, split_dataset, stepping
 from .loss import contact_after_network, optimality_gap, step_potential
 from .model import MeshGraphNet, MomentumGNN
 from .weights import save_weights
@@ -41,6 +43,7 @@ DEFAULTS = {
     "dataset_weights": None, "progress_every": 50,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
     "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
+    "loss_without_contact": False,
 }
 
 
@@ -197,6 +200,30 @@ def own_rollout(net, c, traj, frame, steps):
     return t, x, v
 
 
+def attach_contact_free_problems(trajectories, path):
+    """loss_without_contact: each trajectory with a ground gets `free_problem`,
+    the StepProblem of its contact-free copy (impulse.split_dataset)."""
+    if not any(t.problem.has_contact for t in trajectories):
+        return
+    with tempfile.TemporaryDirectory() as d:
+        copy = os.path.join(d, "split.h5")
+        split_dataset.split_dataset(path, copy)
+        for traj, free in zip(trajectories, _impulse.StepProblem.all_from_dataset(copy)):
+            traj.free_problem = free
+
+
+def loss_problem(c, traj, x, x_m):
+    """The step problem the loss is taken on and the start velocity to pose it
+    with. With loss_without_contact, for a trajectory with a ground, eq. 9 about
+    the contact-resolved momentum step x_m with the internal energy only: the
+    contact-free problem from the velocity whose momentum step is x_m
+    (impulse.split_dataset explains why); else the trajectory's own problem."""
+    if c["loss_without_contact"] and traj.problem.has_contact:
+        dt = traj.model["dt"]
+        return traj.free_problem, (x_m - x) / dt - dt * np.asarray(traj.model["gravity"])
+    return traj.problem, None
+
+
 def sample_loss(net, c, traj, frame, noise_seed):
     """One sample's loss (differentiable in the network's parameters).
 
@@ -218,11 +245,14 @@ def sample_loss(net, c, traj, frame, noise_seed):
     x_pred = predict(net, traj, t, x, v, x_m, rotation)
     if c["loss_after_contact"] and traj.problem.has_contact:  # what the stepper returns
         x_pred = contact_after_network(x_pred, traj.problem, t, x, v)
-    phi_m = traj.problem.potential(t, x, v, x_m)
-    phi = step_potential(x_pred, traj.problem, t, x, v)
+    problem, v_loss = loss_problem(c, traj, x, x_m)
+    if v_loss is not None:
+        v = v_loss
+    phi_m = problem.potential(t, x, v, x_m)
+    phi = step_potential(x_pred, problem, t, x, v)
     if c["loss"] == "potential":
         return (phi - phi_m) / traj.scale
-    phi_ie = traj.problem.potential(t, x, v, traj.problem.solve(t, x, v, c["validation_tolerance"])[1])
+    phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, c["validation_tolerance"])[1])
     span = phi_m - phi_ie
     if not span > 1e-13 * abs(phi_m) + 1e-300:
         return (phi - phi_m) / traj.scale  # the momentum step is already optimal here
@@ -244,7 +274,7 @@ def learning_rate(c, iteration):
 
 
 @torch.no_grad()
-def validate(net, trajectories, samples, seed=1, tolerance=1e-9):
+def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
     """Optimality gaps on held-out frames (no noise) against IE steps re-solved at `tolerance`.
 
     The dataset's next frame is an IE step at the dataset's (looser) tolerance;
@@ -257,11 +287,15 @@ def validate(net, trajectories, samples, seed=1, tolerance=1e-9):
         f = int(rng.integers(traj.frames() - 1))
         t, x, v = traj.times[f], traj.x[f], traj.v[f]
         x_m = traj.problem.momentum_step(t, x, v)
-        phi_m = traj.problem.potential(t, x, v, x_m)
-        phi_ie = traj.problem.potential(t, x, v, traj.problem.solve(t, x, v, tolerance)[1])
+        x_pred = predict(net, traj, t, x, v, x_m).cpu().numpy()
+        problem, v_loss = loss_problem(c, traj, x, x_m) if c else (traj.problem, None)
+        if v_loss is not None:
+            v = v_loss
+        phi_m = problem.potential(t, x, v, x_m)
+        phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, tolerance)[1])
         if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
             continue  # the momentum step is already optimal here
-        phi = traj.problem.potential(t, x, v, predict(net, traj, t, x, v, x_m).cpu().numpy())
+        phi = problem.potential(t, x, v, x_pred)
         gaps.append(optimality_gap(phi, phi_ie, phi_m))
     g = np.asarray(gaps)
     return (float(np.median(g)), float(np.percentile(g, 90)), len(g)) if len(g) else (math.nan, math.nan, 0)
@@ -342,7 +376,12 @@ def train(c, resume=False, device="cpu", log=print):
         dist.init_process_group("gloo")
     torch.manual_seed(c["seed"])
     os.makedirs(c["output"], exist_ok=True)
-    trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
+    trajectories = []
+    for path in c["datasets"]:
+        loaded = data.load_trajectories(path)
+        if c["loss_without_contact"]:
+            attach_contact_free_problems(loaded, path)
+        trajectories += loaded
     train_set, val_set = split_held_out(trajectories, c["validation_fraction"],
                                         c["validation_split"] == "per_dataset")
     net = make_net(c)
@@ -395,7 +434,7 @@ def train(c, resume=False, device="cpu", log=print):
         row = {"iteration": it + 1, "loss": value, "gap_median": "", "gap_p90": "", "seconds": time.time() - t0}
         done = it + 1 == c["iterations"]
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
-            gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"])
+            gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c)
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
             export(net, c, ranges, c["output"], it + 1, gap)
             log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "

@@ -42,5 +42,26 @@ TEST(StepperFactory, BadOptionsNameTheirPath) {
   }
 }
 
+TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
+  const std::pair<nlohmann::json, std::string> cases[] = {
+      {{{"weights", "w.h5"}, {"contact_iterations", 0}},
+       "steppers.momentum-gnn.contact_iterations: expected an integer from 1 to 1000, got 0"},
+      {{{"weights", "w.h5"}, {"contact_iterations", 2.5}},
+       "steppers.momentum-gnn.contact_iterations: expected an integer from 1 to 1000"},
+      {{{"weights", "w.h5"}, {"contact_after_network", 1}},
+       "steppers.momentum-gnn.contact_after_network: expected true or false"},
+      {{{"weights", "w.h5"}, {"contact_iteration", 3}},
+       "steppers.momentum-gnn.contact_iteration: unknown option"},
+  };
+  for (const auto& [options, fragment] : cases) {
+    try {
+      make_stepper("momentum-gnn", options, "steppers.momentum-gnn");
+      FAIL() << fragment;
+    } catch (const StepperConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace impulse

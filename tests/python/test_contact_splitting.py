@@ -1,0 +1,127 @@
+"""The contact splitting's Python pieces: impulse.split_dataset poses the
+network's contact-free problem with the same momentum steps, and
+impulse.exact_split steps a scene with the exact eq. 9 minimizer as the network
+(internal forces only: it conserves the momentum of x_m)."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import _impulse
+from impulse import exact_split, split_dataset
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+IMPULSE = os.path.join(ROOT, "build", "bin", "impulse")
+
+
+@pytest.fixture(scope="module")
+def dropped(tmp_path_factory):
+    """Two small cubes dropped onto the ground, far enough to hit it hard."""
+    d = tmp_path_factory.mktemp("dropped")
+    cfg = {"kind": "solid", "trajectories": 2, "seed": 3, "dt": 0.01, "steps": 20, "record_every": 1,
+           "size_x": [0.1, 0.15], "size_y": [0.1, 0.15], "size_z": [0.1, 0.15], "resolution": [0.05, 0.06],
+           "ie_tolerance": 1e-8, "max_speed": 0.0, "max_spin": 0.0, "affine_amplitude": 0.0,
+           "gravity": [0, -9.81, 0], "ground": {"drop_height": [0.05, 0.08], "friction": 0.2}}
+    (d / "dropped.json").write_text(json.dumps(cfg))
+    subprocess.run([IMPULSE, "dataset", str(d / "dropped.json"), "--out", str(d / "dropped.h5"), "--quiet"],
+                   check=True)
+    return str(d / "dropped.h5")
+
+
+def test_the_split_dataset_has_no_ground_and_the_same_momentum_steps(dropped, tmp_path):
+    out = str(tmp_path / "split.h5")
+    assert split_dataset.main([dropped, "--out", out]) == 0
+    original, split = _impulse.read_dataset(dropped), _impulse.read_dataset(out)
+    p_original = _impulse.StepProblem.all_from_dataset(dropped)
+    p_split = _impulse.StepProblem.all_from_dataset(out)
+    contact_frames = 0
+    for r, s, po, ps in zip(original["trajectories"], split["trajectories"], p_original, p_split):
+        assert po.has_contact and not ps.has_contact and s["ground"] is None
+        for k in range(len(r["times"])):
+            t, x, v = r["times"][k], np.asarray(r["x"][k]), np.asarray(r["v"][k])
+            assert np.array_equal(np.asarray(s["x"][k]), x)
+            x_m = po.momentum_step(t, x, v)
+            free = x + 0.01 * v + 1e-4 * np.array([0, -9.81, 0])
+            contact_frames += np.abs(x_m - free).max() > 1e-6
+            assert np.abs(ps.momentum_step(t, x, np.asarray(s["v"][k])) - x_m).max() < 1e-12
+    assert contact_frames > 0, "the cubes must reach the ground (else the test shows nothing)"
+    # A dataset without a ground is refused.
+    with pytest.raises(SystemExit, match="no trajectory has a ground"):
+        split_dataset.split_dataset(out, str(tmp_path / "again.h5"))
+
+
+def ball_on_table(tmp_path, drop=0.03):
+    scene = {"time": {"dt": 0.01, "duration": 0.3}, "gravity": [0, -9.81, 0],
+             "contact": {"stiffness": 1e6, "thickness": 0.005},
+             "bodies": [{"name": "ball", "type": "solid",
+                         "mesh": {"primitive": "sphere", "radius": 0.1, "vertex_count": 120},
+                         "transform": {"translation": [0, 0.1 + drop, 0]},
+                         "material": {"youngs_modulus": 5e4, "poisson_ratio": 0.35, "density": 1000}}],
+             "colliders": [{"type": "plane"}]}
+    p = tmp_path / "ball.json"
+    p.write_text(json.dumps(scene))
+    return str(p)
+
+
+@pytest.mark.parametrize("passes", [1, 3])
+def test_the_exact_network_conserves_momentum_and_the_contact_stops_the_ball(tmp_path, passes):
+    stepper = exact_split.ExactSplitStepper(ball_on_table(tmp_path), contact_iterations=passes)
+    m = np.asarray(stepper.scene.model["masses"])[:, None]
+    t, x, v = 0.0, np.asarray(stepper.scene.x0), np.asarray(stepper.scene.v0)
+    lowest_speed = 0.0
+    for _ in range(30):
+        x_m = stepper.problem.momentum_step(t, x, v)
+        x_net = stepper.network(t, x, x_m)
+        correction = np.abs(x_net - x_m).max()
+        # Internal forces only: the minimizer keeps x_m's linear momentum.
+        assert np.abs((m * (x_net - x_m)).sum(0)).max() <= 1e-9 * max(correction, 1e-12) * m.sum() + 1e-15
+        t, x, v = stepper.step(t, x, v)
+        lowest_speed = min(lowest_speed, float((m[:, 0] * v[:, 1]).sum() / m.sum()))
+    assert correction > 1e-6, "the ball must be deformed by the impact"
+    assert x[:, 1].min() > -1e-3, "the ground holds the ball"
+    assert lowest_speed < -0.5, "the ball must fall onto the ground"
+    com_v = (m[:, 0] * v[:, 1]).sum() / m.sum()
+    assert abs(com_v) < 0.5 * abs(lowest_speed), "and the contact stops it"
+
+
+def contact_frame(trajectories):
+    """A (trajectory, frame) whose momentum step the ground changes."""
+    for traj in trajectories:
+        for k in range(traj.frames()):
+            t, x, v = traj.times[k], traj.x[k], traj.v[k]
+            free = x + 0.01 * v + 1e-4 * np.array([0, -9.81, 0])
+            if np.abs(traj.problem.momentum_step(t, x, v) - free).max() > 1e-6:
+                return traj, k
+    raise AssertionError("no frame touches the ground")
+
+
+def test_the_loss_without_contact_is_eq9_about_the_contact_resolved_momentum_step(dropped, tmp_path):
+    from impulse import data, train
+    trajectories = data.load_trajectories(dropped)
+    train.attach_contact_free_problems(trajectories, dropped)
+    traj, k = contact_frame(trajectories)
+    t, x, v = traj.times[k], traj.x[k], traj.v[k]
+    x_m = traj.problem.momentum_step(t, x, v)
+    problem, v_loss = train.loss_problem({"loss_without_contact": True}, traj, x, x_m)
+    assert problem is traj.free_problem and not problem.has_contact
+    assert np.abs(problem.momentum_step(t, x, v_loss) - x_m).max() < 1e-12
+    # Below x_m by 1 cm: without contact the net force is the inertia term's
+    # alone (the internal forces sum to zero); the contact problem adds the
+    # ground's push on the vertices moved into it.
+    y = x_m - np.array([0, 0.01, 0])
+    _, g_free = problem.potential_and_gradient(t, x, v_loss, y)
+    _, g_contact = traj.problem.potential_and_gradient(t, x, v, y)
+    inertia = -np.asarray(traj.model["masses"]).sum() / 0.01 ** 2 * 0.01
+    assert abs(g_free.sum(0)[1] - inertia) <= 1e-9 * abs(inertia)
+    assert abs(g_contact.sum(0)[1] - inertia) > 0.01 * abs(inertia)
+    assert train.loss_problem({"loss_without_contact": False}, traj, x, x_m) == (traj.problem, None)
+    # A short run with it, own rollouts included, trains and validates.
+    cfg = {"model": "momentum-gnn", "body": "solid", "latent": 8, "layers": 2, "datasets": [dropped],
+           "batch_size": 2, "learning_rate": 1e-3, "iterations": 3, "validate_every": 3, "checkpoint_every": 3,
+           "validation_samples": 4, "output": str(tmp_path / "run"), "seed": 3, "volume_ratio": True,
+           "loss_without_contact": True, "rollout_steps": 2}
+    (tmp_path / "run.json").write_text(json.dumps(cfg))
+    _, rows, gap = train.train(train.load_config(str(tmp_path / "run.json"), {}), log=lambda *a: None)
+    assert len(rows) == 3 and all(np.isfinite(r["loss"]) for r in rows) and gap[2] > 0
