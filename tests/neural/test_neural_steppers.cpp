@@ -167,16 +167,21 @@ TEST(NeuralSteppers, ContactInTheMomentumStepStopsAFallingCube) {
 // A network that pushes vertices into the ground (random decoders): without
 // the second contact solve some end the step below the ground; with it (the
 // default) none does.
-TEST(NeuralSteppers, ContactAfterTheNetworkKeepsItsOutputOutOfTheCollider) {
+// A 0.3 m box of tets, its centre `height` above the ground plane y = 0.
+BuiltScene box_over_ground(double height) {
   nlohmann::json scene = {
-      {"time", {{"dt", 0.01}, {"steps", 30}}},
+      {"time", {{"dt", 0.01}, {"steps", 50}}},
       {"bodies",
        {{{"type", "solid"},
          {"mesh", {{"primitive", "box"}, {"size", {0.3, 0.3, 0.3}}, {"resolution", 0.1}}},
-         {"transform", {{"translation", {0, 0.2, 0}}}}}}},
+         {"transform", {{"translation", {0, height, 0}}}}}}},
       {"contact", {{"thickness", 0.005}, {"stiffness", 1e6}}},
       {"colliders", {{{"type", "plane"}}}}};
-  const BuiltScene built = build_scene(parse_scene(scene, "t.json"));
+  return build_scene(parse_scene(scene, "t.json"));
+}
+
+TEST(NeuralSteppers, ContactAfterTheNetworkKeepsItsOutputOutOfTheCollider) {
+  const BuiltScene built = box_over_ground(0.2);
   auto w = std::make_shared<const NetworkWeights>(
       random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 11, 0.1));
   auto deepest_over_run = [&](bool contact_after_network) {
@@ -204,15 +209,7 @@ TEST(NeuralSteppers, ContactAfterTheNetworkKeepsItsOutputOutOfTheCollider) {
 // needs separating, so one network pass is taken and the step is the K = 1 step;
 // once it touches the ground, K passes are taken and the step changes.
 TEST(NeuralSteppers, ContactIterationsRerunTheNetworkOnlyWhileInContact) {
-  nlohmann::json scene = {
-      {"time", {{"dt", 0.01}, {"steps", 50}}},
-      {"bodies",
-       {{{"type", "solid"},
-         {"mesh", {{"primitive", "box"}, {"size", {0.3, 0.3, 0.3}}, {"resolution", 0.1}}},
-         {"transform", {{"translation", {0, 0.5, 0}}}}}}},
-      {"contact", {{"thickness", 0.005}, {"stiffness", 1e6}}},
-      {"colliders", {{{"type", "plane"}}}}};
-  const BuiltScene built = build_scene(parse_scene(scene, "t.json"));
+  const BuiltScene built = box_over_ground(0.5);
   auto w = std::make_shared<const NetworkWeights>(
       random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 11, 0.1));
   NeuralOptions single, coupled;

@@ -3,8 +3,6 @@ network's contact-free problem with the same momentum steps, and
 impulse.exact_split steps a scene with the exact eq. 9 minimizer as the network
 (internal forces only: it conserves the momentum of x_m)."""
 import json
-import os
-import subprocess
 
 import numpy as np
 import pytest
@@ -12,22 +10,16 @@ import pytest
 import _impulse
 from impulse import exact_split, split_dataset
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-IMPULSE = os.path.join(ROOT, "build", "bin", "impulse")
 
 
 @pytest.fixture(scope="module")
-def dropped(tmp_path_factory):
+def dropped(make_dataset):
     """Two small cubes dropped onto the ground, far enough to hit it hard."""
-    d = tmp_path_factory.mktemp("dropped")
-    cfg = {"kind": "solid", "trajectories": 2, "seed": 3, "dt": 0.01, "steps": 20, "record_every": 1,
-           "size_x": [0.1, 0.15], "size_y": [0.1, 0.15], "size_z": [0.1, 0.15], "resolution": [0.05, 0.06],
-           "ie_tolerance": 1e-8, "max_speed": 0.0, "max_spin": 0.0, "affine_amplitude": 0.0,
-           "gravity": [0, -9.81, 0], "ground": {"drop_height": [0.05, 0.08], "friction": 0.2}}
-    (d / "dropped.json").write_text(json.dumps(cfg))
-    subprocess.run([IMPULSE, "dataset", str(d / "dropped.json"), "--out", str(d / "dropped.h5"), "--quiet"],
-                   check=True)
-    return str(d / "dropped.h5")
+    return make_dataset("dropped", {
+        "kind": "solid", "trajectories": 2, "seed": 3, "dt": 0.01, "steps": 20, "record_every": 1,
+        "size_x": [0.1, 0.15], "size_y": [0.1, 0.15], "size_z": [0.1, 0.15], "resolution": [0.05, 0.06],
+        "ie_tolerance": 1e-8, "max_speed": 0.0, "max_spin": 0.0, "affine_amplitude": 0.0,
+        "gravity": [0, -9.81, 0], "ground": {"drop_height": [0.05, 0.08], "friction": 0.2}})
 
 
 def test_the_split_dataset_has_no_ground_and_the_same_momentum_steps(dropped, tmp_path):
@@ -125,3 +117,23 @@ def test_the_loss_without_contact_is_eq9_about_the_contact_resolved_momentum_ste
     (tmp_path / "run.json").write_text(json.dumps(cfg))
     _, rows, gap = train.train(train.load_config(str(tmp_path / "run.json"), {}), log=lambda *a: None)
     assert len(rows) == 3 and all(np.isfinite(r["loss"]) for r in rows) and gap[2] > 0
+
+
+def test_the_rollout_dataset_holds_the_network_s_own_states(dropped, tmp_path):
+    from impulse import rollout_dataset
+    from impulse.stepping import TorchStepper
+    from impulse.weights import load_weights
+    weights = str(tmp_path / "w.h5")
+    _impulse.write_random_weights(weights, "momentum-gnn", "solid", 8, 2, seed=2, scale=0.3)
+    out = str(tmp_path / "own.h5")
+    assert rollout_dataset.main([dropped, "--weights", weights, "--out", out]) == 0
+    original, own = _impulse.read_dataset(dropped)["trajectories"], _impulse.read_dataset(out)["trajectories"]
+    problem = _impulse.StepProblem.all_from_dataset(dropped)[0]
+    r, s = original[0], own[0]
+    assert len(s["times"]) == len(r["times"]) and s["ground"] == r["ground"]
+    assert np.array_equal(np.asarray(s["x"][0]), np.asarray(r["x"][0]))
+    t, x, v = TorchStepper(load_weights(weights), problem).step(r["times"][0], np.asarray(r["x"][0]),
+                                                                 np.asarray(r["v"][0]))
+    assert np.abs(np.asarray(s["x"][1]) - x).max() < 1e-12, "frame 1 is the network's step"
+    assert np.abs(np.asarray(s["x"][1]) - np.asarray(r["x"][1])).max() > 1e-6, "not the reference's"
+    assert rollout_dataset.main([dropped, "--weights", str(tmp_path / "missing.h5"), "--out", out]) == 2

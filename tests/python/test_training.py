@@ -264,16 +264,12 @@ def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, 
 
 
 @pytest.fixture(scope="module")
-def grounded(tmp_path_factory):
-    d = tmp_path_factory.mktemp("grounded")
-    cfg = {"kind": "solid", "trajectories": 2, "seed": 3, "dt": 0.01, "steps": 12, "record_every": 1,
-           "size_x": [0.1, 0.15], "size_y": [0.1, 0.15], "size_z": [0.1, 0.15], "resolution": [0.05, 0.06],
-           "ie_tolerance": 1e-8, "max_speed": 0.0, "max_spin": 0.0, "affine_amplitude": 0.0,
-           "gravity": [0, -9.81, 0], "ground": {"drop_height": [0.002, 0.004], "friction": 0.2}}
-    (d / "grounded.json").write_text(json.dumps(cfg))
-    subprocess.run([IMPULSE, "dataset", str(d / "grounded.json"), "--out", str(d / "grounded.h5"), "--quiet"],
-                   check=True)
-    return str(d / "grounded.h5")
+def grounded(make_dataset):
+    return make_dataset("grounded", {
+        "kind": "solid", "trajectories": 2, "seed": 3, "dt": 0.01, "steps": 12, "record_every": 1,
+        "size_x": [0.1, 0.15], "size_y": [0.1, 0.15], "size_z": [0.1, 0.15], "resolution": [0.05, 0.06],
+        "ie_tolerance": 1e-8, "max_speed": 0.0, "max_spin": 0.0, "affine_amplitude": 0.0,
+        "gravity": [0, -9.81, 0], "ground": {"drop_height": [0.002, 0.004], "friction": 0.2}})
 
 
 def test_the_loss_after_contact_passes_tangential_gradients_and_blocks_normal_ones(grounded):

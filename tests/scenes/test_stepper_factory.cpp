@@ -25,6 +25,20 @@ TEST(StepperFactory, UnknownNameListsTheValidOnes) {
   }
 }
 
+// Each (options, message fragment): make_stepper(name) refuses the options with
+// a message that contains the fragment (and names the JSON path steppers.<name>).
+template <size_t N>
+void expect_option_errors(const std::string& name, const std::pair<nlohmann::json, std::string> (&cases)[N]) {
+  for (const auto& [options, fragment] : cases) {
+    try {
+      make_stepper(name, options, "steppers." + name);
+      FAIL() << fragment;
+    } catch (const StepperConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(StepperFactory, BadOptionsNameTheirPath) {
   const std::pair<nlohmann::json, std::string> cases[] = {
       {{{"tolerance", -1}}, "steppers.ie.tolerance: expected a positive number"},
@@ -32,14 +46,7 @@ TEST(StepperFactory, BadOptionsNameTheirPath) {
       {{{"projection", "sometimes"}}, "steppers.ie.projection: expected"},
       {{{"tolerence", 1e-3}}, "steppers.ie.tolerence: unknown option"},
   };
-  for (const auto& [options, fragment] : cases) {
-    try {
-      make_stepper("ie", options, "steppers.ie");
-      FAIL() << fragment;
-    } catch (const StepperConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  }
+  expect_option_errors("ie", cases);
 }
 
 TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
@@ -53,14 +60,7 @@ TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
       {{{"weights", "w.h5"}, {"contact_iteration", 3}},
        "steppers.momentum-gnn.contact_iteration: unknown option"},
   };
-  for (const auto& [options, fragment] : cases) {
-    try {
-      make_stepper("momentum-gnn", options, "steppers.momentum-gnn");
-      FAIL() << fragment;
-    } catch (const StepperConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  }
+  expect_option_errors("momentum-gnn", cases);
 }
 
 }  // namespace
