@@ -29,6 +29,7 @@ import numpy as np
 
 import _impulse
 from .inversion import scene_tets, volume_ratios
+from .split_dataset import velocity_for_momentum_step
 
 
 def without_colliders(scene_path):
@@ -56,13 +57,13 @@ class ExactSplitStepper:
         self.problem = _impulse.StepProblem.from_scene(self.scene)
         self.free = _impulse.StepProblem.from_scene(without_colliders(scene_path))
         self.dt = self.scene.model["dt"]
-        self.gravity = np.asarray(self.scene.model["gravity"], dtype=float)
+        self.gravity = self.scene.model["gravity"]
         self.contact_iterations, self.tolerance = contact_iterations, tolerance
 
     def network(self, t, x, x_m):
         """argmin 1/(2 dt^2)||y - x_m||_M^2 + E_int(y): the free problem's step from a
         velocity whose collision-free momentum step x + dt v + dt^2 g is x_m."""
-        v_shifted = (x_m - x) / self.dt - self.dt * self.gravity
+        v_shifted = velocity_for_momentum_step(x, x_m, self.dt, self.gravity)
         return np.asarray(self.free.solve(t, x, v_shifted, self.tolerance)[1])
 
     def step(self, t, x, v):

@@ -33,18 +33,22 @@ import numpy as np
 import _impulse
 
 
+def velocity_for_momentum_step(x, x_m, dt, gravity):
+    """v' = (x_m - x) / dt - dt g: the velocity whose collision-free momentum
+    step x + dt v' + dt^2 g is x_m."""
+    return (x_m - x) / dt - dt * np.asarray(gravity, dtype=float)
+
+
 def split_trajectory(record, problem):
     """The record with no ground and velocities whose momentum steps are the
     contact-resolved ones of `problem` (the record's own StepProblem)."""
-    dt = record["dt"]
-    g = np.asarray(record["external_acceleration"], dtype=float)
     out = dict(record)
     out["ground"] = None
     velocities = []
     for t, x, v in zip(record["times"], record["x"], record["v"]):
         x, v = np.asarray(x), np.asarray(v)
         x_m = problem.momentum_step(t, x, v)
-        velocities.append((x_m - x) / dt - dt * g)
+        velocities.append(velocity_for_momentum_step(x, x_m, record["dt"], record["external_acceleration"]))
     out["v"] = velocities
     return out
 

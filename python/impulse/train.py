@@ -219,8 +219,8 @@ def loss_problem(c, traj, x, x_m):
     contact-free problem from the velocity whose momentum step is x_m
     (impulse.split_dataset explains why); else the trajectory's own problem."""
     if c["loss_without_contact"] and traj.problem.has_contact:
-        dt = traj.model["dt"]
-        return traj.free_problem, (x_m - x) / dt - dt * np.asarray(traj.model["gravity"])
+        return traj.free_problem, split_dataset.velocity_for_momentum_step(x, x_m, traj.model["dt"],
+                                                                           traj.model["gravity"])
     return traj.problem, None
 
 
@@ -287,15 +287,13 @@ def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
         f = int(rng.integers(traj.frames() - 1))
         t, x, v = traj.times[f], traj.x[f], traj.v[f]
         x_m = traj.problem.momentum_step(t, x, v)
-        x_pred = predict(net, traj, t, x, v, x_m).cpu().numpy()
         problem, v_loss = loss_problem(c, traj, x, x_m) if c else (traj.problem, None)
-        if v_loss is not None:
-            v = v_loss
-        phi_m = problem.potential(t, x, v, x_m)
-        phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, tolerance)[1])
+        v_problem = v if v_loss is None else v_loss
+        phi_m = problem.potential(t, x, v_problem, x_m)
+        phi_ie = problem.potential(t, x, v_problem, problem.solve(t, x, v_problem, tolerance)[1])
         if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
             continue  # the momentum step is already optimal here
-        phi = problem.potential(t, x, v, x_pred)
+        phi = problem.potential(t, x, v_problem, predict(net, traj, t, x, v, x_m).cpu().numpy())
         gaps.append(optimality_gap(phi, phi_ie, phi_m))
     g = np.asarray(gaps)
     return (float(np.median(g)), float(np.percentile(g, 90)), len(g)) if len(g) else (math.nan, math.nan, 0)
