@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "neural/contact_impulse_spread.hpp"
 #include "neural/velocity_projection.hpp"
 #include "sim/contact_system.hpp"
 #include "sim/momentum_step.hpp"
@@ -81,6 +82,9 @@ void NeuralStepper::do_prepare(const Model& model) {
     std::fprintf(stderr, "%s: warning: %s\n", name().c_str(), warning.c_str());
   graph_ = build_mesh_graph(model);
   contact_ = model.contact() ? model.contact()->make_momentum_step_contact(model) : nullptr;
+  spread_ = contact_ && options_.contact_spread_rings > 0
+                ? std::make_unique<ContactImpulseSpread>(graph_, model.masses(), options_.contact_spread_rings)
+                : nullptr;
   bind(model);
   bound_ = &model;
 }
@@ -89,23 +93,32 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   do_prepare(model);
   const double dt = model.dt(), t_end = state.t + dt;
   const std::vector<char> pinned = model.pinned_mask(t_end);
-  // 1. Momentum step with pins and contact.
+  // 1. Momentum step with pins and contact (its contact displacement spread
+  //    over the contact vertices' rings with contact_spread_rings).
   next->x = momentum_step(model, state, contact_.get());
+  if (spread_) {
+    const Positions x_free = momentum_step(model, state, nullptr);
+    next->x = x_free + spread_->spread(next->x - x_free, pinned);
+  }
   Positions x_m = next->x;
   // 2. Network.
   predict(model, state, pinned, &next->x);
   // 2b. Contact again on the network's output; its displacement is a contact
   //     impulse, so it joins the momentum step's for the projection's targets.
   //     With contact_iterations > 1 the network runs again from the momentum
-  //     step plus that displacement, until no vertex needs separating.
+  //     step plus that displacement (spread, with contact_spread_rings), until
+  //     no vertex needs separating; the last pass's stays per vertex.
   int passes = 1;
   if (contact_ && options_.contact_after_network) {
     for (int& pass = passes;; ++pass) {
       const Positions predicted = next->x;
       contact_->separate(state, t_end, pinned, &next->x);
       const Positions displacement = next->x - predicted;
-      x_m += displacement;
-      if (pass >= options_.contact_iterations || displacement.cwiseAbs().maxCoeff() == 0.0) break;
+      if (pass >= options_.contact_iterations || displacement.cwiseAbs().maxCoeff() == 0.0) {
+        x_m += displacement;
+        break;
+      }
+      x_m += spread_ ? spread_->spread(displacement, pinned) : displacement;
       next->x = x_m;
       predict(model, state, pinned, &next->x);
     }

@@ -6,7 +6,9 @@
 //   2. the network's prediction x_{n+1} from x_m (derived classes), and, with
 //      colliders and contact_after_network (the default), a second per-vertex
 //      contact solve, penalty only, on that prediction (a departure from the
-//      paper: docs/neural.md);
+//      paper: docs/neural.md), repeated contact_iterations times from x_m plus
+//      the contact displacement so far, optionally spread over the contact
+//      vertices' k-rings (contact_spread_rings);
 //   3. v_{n+1} = (x_{n+1} - x_n) / dt, and, when enabled, the velocity projection
 //      (eqs. 21-26) of every free body onto the momentum of its momentum step.
 //
@@ -22,6 +24,7 @@
 // (then a warning is printed once).
 #include <memory>
 
+#include "neural/contact_impulse_spread.hpp"
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
 #include "sim/stepper.hpp"
@@ -38,6 +41,11 @@ struct NeuralOptions {
   /// the network again from the momentum step plus the contact displacements
   /// of passes 1..k (docs/neural.md, "Coupled contact"). 1: a single pass.
   int contact_iterations = 1;
+  /// With colliders: spread every contact displacement the network's target
+  /// receives (the momentum step's and, between passes, the second contact
+  /// solve's) over the contact vertex's k-ring in proportion to mass
+  /// (neural/contact_impulse_spread.hpp; docs/neural.md). 0: per vertex.
+  int contact_spread_rings = 0;
 };
 
 class NeuralStepper : public Stepper {
@@ -69,6 +77,7 @@ class NeuralStepper : public Stepper {
   const Model* bound_ = nullptr;
   MeshGraph graph_;
   std::unique_ptr<class MomentumStepContact> contact_;
+  std::unique_ptr<ContactImpulseSpread> spread_;
 };
 
 }  // namespace impulse

@@ -102,10 +102,14 @@ NeuralOptions neural_options(const std::string& name, const nlohmann::json& opti
       if (!value.is_number_integer() || value.get<int64_t>() < 1 || value.get<int64_t>() > 1000)
         throw StepperConfigError(where + ": expected an integer from 1 to 1000, got " + value.dump());
       o.contact_iterations = value.get<int>();
+    } else if (key == "contact_spread_rings") {
+      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 20)
+        throw StepperConfigError(where + ": expected an integer from 0 to 20, got " + value.dump());
+      o.contact_spread_rings = value.get<int>();
     } else {
       throw StepperConfigError(where + ": unknown option for the " + name +
                                " stepper (valid: weights, velocity_projection, allow_out_of_range, "
-                               "contact_after_network, contact_iterations)");
+                               "contact_after_network, contact_iterations, contact_spread_rings)");
     }
   }
   return o;

@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "neural/contact_impulse_spread.hpp"
 #include "neural/mesh_graph.hpp"
 #include "scenes/step_problem.hpp"
 #include "scenes/dataset_file.hpp"
@@ -16,6 +17,7 @@
 #include "scenes/trajectory_file.hpp"
 #include "scenes/weights_file.hpp"
 #include "sim/diagnostics.hpp"
+#include "sim/momentum_step.hpp"
 
 namespace py = pybind11;
 using namespace impulse;
@@ -248,10 +250,12 @@ PYBIND11_MODULE(_impulse, m) {
            })
       .def(
           "momentum_step",
-          [](const StepProblem& p, double t, const Positions& x, const Positions& v) {
-            return p.momentum_step(make_state(t, x, v));
+          [](const StepProblem& p, double t, const Positions& x, const Positions& v, bool contact) {
+            return contact ? p.momentum_step(make_state(t, x, v))
+                           : impulse::momentum_step(p.model(), make_state(t, x, v), nullptr);
           },
-          py::arg("t"), py::arg("x"), py::arg("v"))
+          py::arg("t"), py::arg("x"), py::arg("v"), py::arg("contact") = true,
+          "x + dt v + dt^2 g with pins at t + dt, and contact per vertex unless contact=False")
       .def_property_readonly("has_contact", &StepProblem::has_contact)
       .def(
           "contact_after_network",
@@ -306,6 +310,25 @@ PYBIND11_MODULE(_impulse, m) {
           },
           py::arg("t"), py::arg("x"), py::arg("v"), py::arg("tolerance") = 1e-8,
           "The implicit-Euler step (reference)");
+
+  py::class_<ContactImpulseSpread>(m, "ContactImpulseSpread",
+                                   "A contact displacement shared over each contact vertex's k-ring in "
+                                   "proportion to mass, as the neural steppers' contact_spread_rings does")
+      .def(py::init([](const StepProblem& p, int rings) {
+             if (rings < 1) throw py::value_error("rings must be at least 1");
+             return ContactImpulseSpread(build_mesh_graph(p.model()), p.model().masses(), rings);
+           }),
+           py::arg("problem"), py::arg("rings"))
+      .def_property_readonly("rings", &ContactImpulseSpread::rings)
+      .def("ring", &ContactImpulseSpread::ring, py::arg("vertex"), "The closed k-ring of a vertex (it first)")
+      .def(
+          "spread",
+          [](const ContactImpulseSpread& c, const Positions& d, const std::vector<bool>& pinned) {
+            if (size_t(d.rows()) != pinned.size()) throw py::value_error("one pinned flag per vertex expected");
+            return c.spread(d, std::vector<char>(pinned.begin(), pinned.end()));
+          },
+          py::arg("displacement"), py::arg("pinned"),
+          "delta_j = sum_b m_b d_b / M_b over the rings holding j (pinned: StepProblem.pinned_mask(t + dt))");
 
   m.def("read_dataset", [](const std::string& path) {
     const Dataset d = read_dataset(path);

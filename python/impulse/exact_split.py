@@ -16,9 +16,25 @@ fails with this "network", no training can fix it; where it holds and the
 trained network does not, the network is the problem.
 
     python3 -m impulse.exact_split scenes/paper/tennis_ball.json --contact-iterations 4 --steps 60
+    python3 -m impulse.exact_split SCENE --from-trajectory out/ie/trajectory.h5 --frame 150 --steps 15
 
-prints, per step, the centre of mass's vertical velocity and height, and the
-inverted tets (count and smallest J = V / V_rest)."""
+prints, per step, the centre of mass's vertical velocity and height, the
+inverted tets of x_{n+1} (count and smallest J = V / V_rest), the contact passes
+taken and the smallest J of the last pass's target x_m + contact displacement
+(what a network would read). `--from-trajectory` starts from a frame of another
+stepper's rollout, e.g. implicit Euler's ball at rest.
+
+Why resting contact needs the passes: one pass moves a contact vertex by the
+displacement d_b the second contact solve gives it, whose impulse m_b d_b / dt
+is the support it gets that step. d_b cannot exceed about the height h of the
+layer above it (the free eq. 9 step relaxes that layer at most to its rest
+shape), so one pass supports at most about m_b h / dt^2 per contact vertex,
+h / (g dt^2) vertex weights (21 for the tennis ball's h = 21 mm at dt = 0.01 s).
+A body resting on fewer than N / 21 of its N vertices sinks into its bottom
+layer until enough touch, that layer crushed towards J = 0. Converged passes
+solve the contact-constrained eq. 9 instead (the accumulated displacement is
+the contact impulse), but their targets carry that impulse as a displacement
+of the contact vertices alone, so they are inverted (docs/scenes.md)."""
 import argparse
 import json
 import os
@@ -52,13 +68,15 @@ def without_colliders(scene_path):
 class ExactSplitStepper:
     """Steps a scene as the neural steppers do, with the exact eq. 9 minimizer as the network."""
 
-    def __init__(self, scene_path, contact_iterations=1, tolerance=1e-8):
+    def __init__(self, scene_path, contact_iterations=1, tolerance=1e-8, contact_spread_rings=0):
         self.scene = _impulse.load_scene(scene_path)
         self.problem = _impulse.StepProblem.from_scene(self.scene)
+        self.spread = _impulse.ContactImpulseSpread(self.problem, contact_spread_rings) if contact_spread_rings else None
         self.free = _impulse.StepProblem.from_scene(without_colliders(scene_path))
         self.dt = self.scene.model["dt"]
         self.gravity = self.scene.model["gravity"]
         self.contact_iterations, self.tolerance = contact_iterations, tolerance
+        self.last_passes, self.last_target = 0, None  # of the latest step: passes taken, last pass's x_m
 
     def network(self, t, x, x_m):
         """argmin 1/(2 dt^2)||y - x_m||_M^2 + E_int(y): the free problem's step from a
@@ -66,15 +84,25 @@ class ExactSplitStepper:
         v_shifted = velocity_for_momentum_step(x, x_m, self.dt, self.gravity)
         return np.asarray(self.free.solve(t, x, v_shifted, self.tolerance)[1])
 
+    def spread_or_not(self, displacement, t):
+        """A contact displacement as it joins the target: spread over k-rings (contact_spread_rings) or per vertex."""
+        if self.spread is None:
+            return displacement
+        return self.spread.spread(displacement, self.problem.pinned_mask(t + self.dt))
+
     def step(self, t, x, v):
         x_m = self.problem.momentum_step(t, x, v)
-        for _ in range(self.contact_iterations):
+        if self.spread is not None:
+            free = self.problem.momentum_step(t, x, v, contact=False)
+            x_m = free + self.spread_or_not(x_m - free, t)
+        for passes in range(1, self.contact_iterations + 1):
+            self.last_passes, self.last_target = passes, x_m
             predicted = self.network(t, x, x_m)
             separated = self.problem.contact_after_network(t, x, v, predicted)
             displacement = separated - predicted
-            x_m = x_m + displacement
             if not displacement.any():
                 break
+            x_m = x_m + self.spread_or_not(displacement, t)
         return t + self.dt, separated, (separated - x) / self.dt
 
 
@@ -82,13 +110,20 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog="python3 -m impulse.exact_split", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", help="a scene with solid bodies and colliders")
     p.add_argument("--contact-iterations", type=int, default=1)
+    p.add_argument("--contact-spread-rings", type=int, default=0,
+                   help="spread the contact displacements fed back over k-rings (the stepper option contact_spread_rings)")
     p.add_argument("--steps", type=int, default=60)
+    p.add_argument("--from-trajectory", metavar="TRAJECTORY", help="start from a frame of this trajectory.h5 of the scene")
+    p.add_argument("--frame", type=int, default=0, help="with --from-trajectory: the frame to start from")
     a = p.parse_args(argv)
     if a.contact_iterations < 1:
         p.error("--contact-iterations must be at least 1")
+    if a.contact_spread_rings < 0:
+        p.error("--contact-spread-rings must be 0 or more")
     try:
-        stepper = ExactSplitStepper(a.scene, a.contact_iterations)
-    except (_impulse.SceneError, OSError) as e:
+        stepper = ExactSplitStepper(a.scene, a.contact_iterations, contact_spread_rings=a.contact_spread_rings)
+        t, x, v = start_state(stepper.scene, a.from_trajectory, a.frame)
+    except (_impulse.SceneError, OSError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     model = stepper.scene.model
@@ -96,14 +131,28 @@ def main(argv=None):
     rest = np.asarray(model["rest_positions"])
     rest_volumes = volume_ratios(rest, tets, np.ones(len(tets)))
     m = np.asarray(model["masses"])
-    t, x, v = 0.0, np.asarray(stepper.scene.x0), np.asarray(stepper.scene.v0)
-    print("step  com_vy (m/s)  com_y (m)  inverted  min J")
+    print("step  com_vy (m/s)  com_y (m)  inverted  min J  passes  target min J")
     for n in range(a.steps):
         t, x, v = stepper.step(t, x, v)
         j = volume_ratios(x, tets, rest_volumes)
+        j_target = volume_ratios(stepper.last_target, tets, rest_volumes).min()
         print(f"{n:4d}  {(m * v[:, 1]).sum() / m.sum():12.3f}  {(m * x[:, 1]).sum() / m.sum():9.4f}"
-              f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}", flush=True)
+              f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}  {stepper.last_passes:6d}  {j_target:12.3f}", flush=True)
     return 0
+
+
+def start_state(scene, trajectory_path, frame):
+    """(t, x, v): the scene's initial state, or frame `frame` of a trajectory of it."""
+    if trajectory_path is None:
+        return 0.0, np.asarray(scene.x0), np.asarray(scene.v0)
+    tr = _impulse.read_trajectory(trajectory_path)
+    frames = len(tr["positions"])
+    if not 0 <= frame < frames:
+        raise ValueError(f"{trajectory_path}: --frame {frame} is outside its {frames} frames (0..{frames - 1})")
+    x = np.asarray(tr["positions"][frame])
+    if x.shape != np.asarray(scene.x0).shape:
+        raise ValueError(f"{trajectory_path}: {x.shape[0]} vertices, the scene has {np.asarray(scene.x0).shape[0]}")
+    return float(tr["times"][frame]), x, np.asarray(tr["velocities"][frame])
 
 
 if __name__ == "__main__":

@@ -1,20 +1,26 @@
 """One step of a PyTorch network on a StepProblem, exactly as the C++ neural
 steppers do it (neural/neural_stepper.cpp): momentum step (pins, contact) from
 C++, the network, with colliders the second contact solve (penalty only) on its
-output (repeated with the network contact_iterations times), finite-difference velocities and the velocity projection of every body
+output (repeated with the network contact_iterations times, the contact
+displacements fed back spread over k-rings with contact_spread_rings),
+finite-difference velocities and the velocity projection of every body
 without pins."""
 import numpy as np
 import torch
+
+import _impulse
 
 from .model import MeshGraphNet, material_columns, prepare_graph, project_velocities
 
 
 class TorchStepper:
     def __init__(self, net, problem, velocity_projection=True, device="cpu", contact_after_network=True,
-                 contact_iterations=1):
+                 contact_iterations=1, contact_spread_rings=0):
         self.net, self.problem, self.vp = net, problem, velocity_projection
         self.contact_after_network = contact_after_network
         self.contact_iterations = contact_iterations
+        self.spread = (_impulse.ContactImpulseSpread(problem, contact_spread_rings)
+                       if contact_spread_rings > 0 and problem.has_contact else None)
         self.model = problem.model
         self.graph = prepare_graph(problem.graph, device)
         self.tensors = {
@@ -35,19 +41,28 @@ class TorchStepper:
             return self.net(self.graph, self.tensors, xs, xm, pinned, torch.as_tensor(v), self.rest)
         return self.net(self.graph, self.tensors, xs, xm, pinned)
 
+    def momentum_step(self, t, x, v):
+        """x_m with contact; with contact_spread_rings its contact displacement spread."""
+        x_m = self.problem.momentum_step(t, x, v)
+        if self.spread is None:
+            return x_m
+        free = self.problem.momentum_step(t, x, v, contact=False)
+        return free + self.spread.spread(x_m - free, self.problem.pinned_mask(t + self.model["dt"]))
+
     @torch.no_grad()
     def step(self, t, x, v):
-        x_m = self.problem.momentum_step(t, x, v)
+        x_m = self.momentum_step(t, x, v)
         x_next = self.predict(t, x, v, x_m)
         if self.contact_after_network and self.problem.has_contact:
             # Coupled contact (contact_iterations): rerun the network from the
-            # momentum step plus the contact displacement so far.
+            # momentum step plus the contact displacement so far (spread).
+            pinned = self.problem.pinned_mask(t + self.model["dt"])
             for _ in range(self.contact_iterations - 1):
                 predicted = x_next.numpy()
                 displacement = self.problem.contact_after_network(t, x, v, predicted) - predicted
                 if not displacement.any():
                     break
-                x_m = x_m + displacement
+                x_m = x_m + (displacement if self.spread is None else self.spread.spread(displacement, pinned))
                 x_next = self.predict(t, x, v, x_m)
         return finish_step(self.problem, self.model, self.tensors["masses"], t, x, v, x_m, x_next, self.vp,
                            self.contact_after_network)

@@ -8,6 +8,7 @@
 #include "scenes/stepper_factory.hpp"
 #include "scenes/weights_file.hpp"
 #include "sim/diagnostics.hpp"
+#include "sim/momentum_step.hpp"
 #include "tests/support/temp_files.hpp"
 #include "tests/support/test_meshes.hpp"
 
@@ -234,6 +235,42 @@ TEST(NeuralSteppers, ContactIterationsRerunTheNetworkOnlyWhileInContact) {
   EXPECT_GT(in_air, 0);
   EXPECT_GT(in_contact, 0) << "the box must reach the ground";
   EXPECT_EQ(NeuralOptions{}.contact_iterations, 1) << "the paper's single pass by default";
+}
+
+// Spread contact impulses (contact_spread_rings): in the air there is no
+// contact impulse to spread, so the step is the per-vertex one exactly; on the
+// ground the spread changes it, and the body still ends out of the ground.
+TEST(NeuralSteppers, SpreadContactImpulsesActOnlyInContact) {
+  const BuiltScene built = box_over_ground(0.5);
+  auto w = std::make_shared<const NetworkWeights>(
+      random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 11, 0.1));
+  NeuralOptions per_vertex, spread;
+  per_vertex.contact_iterations = spread.contact_iterations = 3;
+  spread.contact_spread_rings = 2;
+  MomentumGnnStepper a_stepper(w, per_vertex), b_stepper(w, spread);
+  State s = built.initial, a, b;
+  int in_air = 0, in_contact = 0;
+  for (int n = 0; n < 50; ++n) {
+    a_stepper.step(built.model, s, &a);
+    b_stepper.step(built.model, s, &b);
+    const double difference = (a.x - b.x).cwiseAbs().maxCoeff();
+    // No contact impulse at all: the momentum step is clear of the ground's
+    // contact layer and the network's output needs no separating (one pass).
+    const bool clear = (momentum_step(built.model, s, nullptr).col(1).array() > 0.005).all() &&
+                       a_stepper.last_stats().iterations == w->layer_count();
+    if (clear) {
+      ++in_air;
+      EXPECT_EQ(difference, 0.0) << "step " << n << ": nothing to spread in the air";
+    } else {
+      ++in_contact;
+      EXPECT_GT(difference, 1e-9) << "step " << n << ": the spread must change a step in contact";
+      EXPECT_GE(b.x.col(1).minCoeff(), 0.0) << "step " << n << ": the last contact solve keeps it out";
+    }
+    std::swap(s, b);
+  }
+  EXPECT_GT(in_air, 0);
+  EXPECT_GT(in_contact, 0) << "the box must reach the ground";
+  EXPECT_EQ(NeuralOptions{}.contact_spread_rings, 0) << "per vertex by default";
 }
 
 }  // namespace

@@ -78,6 +78,59 @@ def test_the_exact_network_conserves_momentum_and_the_contact_stops_the_ball(tmp
     assert abs(com_v) < 0.5 * abs(lowest_speed), "and the contact stops it"
 
 
+def min_volume_ratio(scene, x):
+    from impulse.inversion import scene_tets, volume_ratios
+    tets = scene_tets(scene)
+    rest_volumes = volume_ratios(np.asarray(scene.model["rest_positions"]), tets, np.ones(len(tets)))
+    return volume_ratios(x, tets, rest_volumes).min()
+
+
+def ball_at_rest(tmp_path):
+    """The ball of ball_on_table settled on it by implicit Euler: (scene path, scene, t, x, v)."""
+    path = ball_on_table(tmp_path, drop=0.001)
+    scene, ie = _impulse.load_scene(path), _impulse.make_stepper("ie", "{}")
+    t, x, v = 0.0, np.asarray(scene.x0), np.asarray(scene.v0)
+    for _ in range(60):
+        t, x, v = ie.step(scene, t, x, v)
+    return path, scene, t, x, v
+
+
+def test_one_contact_pass_lets_a_resting_ball_sink_into_its_bottom_layer_and_converged_passes_hold_it(tmp_path):
+    """One pass supports a contact vertex by at most about h / (g dt^2) vertex
+    weights (exact_split's docstring, docs/scenes.md): the ball, resting on a
+    few of its 121 vertices, crushes its bottom layer; the passes converge to
+    the contact-constrained step and hold it about as implicit Euler does, with
+    targets x_m + displacement that are inverted (what a network would read)."""
+    path, scene, t0, x0, v0 = ball_at_rest(tmp_path)
+    j_ie = min_volume_ratio(scene, x0)
+    assert j_ie > 0.8, "implicit Euler holds the ball with its bottom layer barely compressed"
+    j_end, j_target = {}, {}
+    for passes in (1, 8):
+        stepper = exact_split.ExactSplitStepper(path, contact_iterations=passes)
+        t, x, v = t0, x0, v0
+        for _ in range(8):
+            t, x, v = stepper.step(t, x, v)
+        j_end[passes] = min_volume_ratio(scene, x)
+        j_target[passes] = min_volume_ratio(scene, stepper.last_target)
+        assert 1 <= stepper.last_passes <= passes
+    assert j_end[1] < 0.5 * j_ie, "one pass crushes the bottom layer"
+    assert j_end[8] > 0.8 * j_ie, "converged passes hold the ball"
+    assert j_target[8] < 0 < j_target[1], "the converged passes' targets are inverted"
+
+
+def test_exact_split_starts_from_a_frame_of_a_trajectory(tmp_path, capsys):
+    path, scene, t, x, v = ball_at_rest(tmp_path)
+    trajectory = str(tmp_path / "rest.h5")
+    _impulse.write_trajectory(trajectory, scene, [0.0, t], [np.asarray(scene.x0), x], [np.asarray(scene.v0), v])
+    assert exact_split.main([path, "--from-trajectory", trajectory, "--frame", "1", "--steps", "1"]) == 0
+    row = capsys.readouterr().out.splitlines()[1].split()
+    # From the rest state the centre of mass barely moves (from frame 0 it would fall).
+    com_y = (np.asarray(scene.model["masses"]) * x[:, 1]).sum() / np.asarray(scene.model["masses"]).sum()
+    assert abs(float(row[2]) - com_y) < 2e-3 and int(row[5]) == 1
+    assert exact_split.main([path, "--from-trajectory", trajectory, "--frame", "2"]) == 2
+    assert "rest.h5: --frame 2 is outside its 2 frames" in capsys.readouterr().err
+
+
 def contact_frame(trajectories):
     """A (trajectory, frame) whose momentum step the ground changes."""
     for traj in trajectories:

@@ -59,20 +59,22 @@ def test_torch_matches_cpp(tmp_path, kind, body, projection):
 
 
 @pytest.mark.parametrize("body", ["solid", "shell"])
-@pytest.mark.parametrize("contact_after_network,contact_iterations", [(True, 1), (False, 1), (True, 3)])
-def test_torch_matches_cpp_with_contact(tmp_path, body, contact_after_network, contact_iterations):
+@pytest.mark.parametrize("contact_after_network,contact_iterations,rings",
+                         [(True, 1, 0), (False, 1, 0), (True, 3, 0), (True, 3, 2), (False, 1, 1)])
+def test_torch_matches_cpp_with_contact(tmp_path, body, contact_after_network, contact_iterations, rings):
     weights = str(tmp_path / "w.h5")
     _impulse.write_random_weights(weights, "momentum-gnn", body, 16, 3, seed=4, scale=0.3)
     scene = impulse.load_scene(scene_file(tmp_path, body, ground=True))
     options = {"weights": weights, "contact_after_network": contact_after_network}
-    cpp = impulse.make_stepper("momentum-gnn", json.dumps({**options, "contact_iterations": contact_iterations}))
+    cpp = impulse.make_stepper("momentum-gnn", json.dumps({**options, "contact_iterations": contact_iterations,
+                                                            "contact_spread_rings": rings}))
     problem = impulse.StepProblem.from_scene(scene)
     assert problem.has_contact
     torch_stepper = TorchStepper(load_weights(weights), problem, contact_after_network=contact_after_network,
-                                 contact_iterations=contact_iterations)
+                                 contact_iterations=contact_iterations, contact_spread_rings=rings)
     t, x, v = 0.0, scene.x0, scene.v0
     t1, x1, v1 = cpp.step(scene, t, x, v)
-    if contact_iterations > 1:  # the extra passes change the step (else this case tests nothing new)
+    if contact_iterations > 1 or rings:  # passes and spread change the step (else this case tests nothing new)
         single = impulse.make_stepper("momentum-gnn", json.dumps(options)).step(scene, t, x, v)[1]
         assert np.abs(x1 - single).max() > 1e-6
     t2, x2, v2 = torch_stepper.step(t, x, v)

@@ -21,16 +21,10 @@ constexpr bool kFull = true;
 constexpr bool kFull = false;
 #endif
 
-// Outcomes that momentum-gnn misses with the shipped weights (docs/scenes.md
-// says by how much; since 2026-12-14 only tennis_ball): the checks stay and run
-// in the full build (label "paper", where they fail until the weights improve);
-// the short build, a regression check in CI, has them as disabled tests (gtest
-// lists them as DISABLED).
-#ifdef IMPULSE_PAPER_FULL
-#define MISSED_BY_SHIPPED_WEIGHTS(name) name
-#else
-#define MISSED_BY_SHIPPED_WEIGHTS(name) DISABLED_##name
-#endif
+// Every outcome holds with the shipped weights since 2026-12-16 (tennis_ball
+// with its contact options, docs/scenes.md). An outcome a change of weights
+// misses stays here and fails: mark it missed in docs/scenes.md, not by
+// disabling it.
 
 std::filesystem::path scene(const std::string& name) {
   return std::filesystem::path(IMPULSE_PAPER_SCENES_DIR) / (name + ".json");
@@ -51,7 +45,9 @@ void expect_no_lateral_drift(const std::string& stepper) {
   EXPECT_LT(worst, 1e-9) << stepper << ": horizontal centre-of-mass velocity (m/s)";
   // It falls: for the steppers that keep momentum exactly (the centre of mass
   // then moves as IE's: g dt^2 n (n + 1) / 2 = 4.954 m in 100 steps).
-  if (stepper != "mgn-vp") EXPECT_NEAR(r.com(0).y() - r.com(r.states.size() - 1).y(), 4.954, 0.01) << stepper;
+  if (stepper != "mgn-vp") {
+    EXPECT_NEAR(r.com(0).y() - r.com(r.states.size() - 1).y(), 4.954, 0.01) << stepper;
+  }
 }
 
 TEST(PaperScenes, ClothReleaseFallsWithoutLateralDrift_ie) { expect_no_lateral_drift("ie"); }
@@ -140,7 +136,7 @@ void expect_decreasing_bounces(const std::string& stepper) {
 }
 
 TEST(PaperScenes, TennisBallBouncesLowerEachTimeAndStaysOnTheTable_ie) { expect_decreasing_bounces("ie"); }
-TEST(PaperScenes, MISSED_BY_SHIPPED_WEIGHTS(TennisBallBouncesLowerEachTimeAndStaysOnTheTable_momentum_gnn)) {
+TEST(PaperScenes, TennisBallBouncesLowerEachTimeAndStaysOnTheTable_momentum_gnn) {
   expect_decreasing_bounces("momentum-gnn");
 }
 
