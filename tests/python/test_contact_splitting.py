@@ -97,25 +97,28 @@ def ball_at_rest(tmp_path):
 
 def test_one_contact_pass_lets_a_resting_ball_sink_into_its_bottom_layer_and_converged_passes_hold_it(tmp_path):
     """One pass supports a contact vertex by at most about h / (g dt^2) vertex
-    weights (exact_split's docstring, docs/scenes.md): the ball, resting on a
+    weights (exact_split's docstring, docs/neural.md): the ball, resting on a
     few of its 121 vertices, crushes its bottom layer; the passes converge to
     the contact-constrained step and hold it about as implicit Euler does, with
-    targets x_m + displacement that are inverted (what a network would read)."""
+    targets x_m + displacement that are inverted (what a network would read)
+    unless the displacements are spread over rings (contact_spread_rings)."""
     path, scene, t0, x0, v0 = ball_at_rest(tmp_path)
     j_ie = min_volume_ratio(scene, x0)
     assert j_ie > 0.8, "implicit Euler holds the ball with its bottom layer barely compressed"
     j_end, j_target = {}, {}
-    for passes in (1, 8):
-        stepper = exact_split.ExactSplitStepper(path, contact_iterations=passes)
+    for passes, rings in ((1, 0), (8, 0), (8, 2)):
+        stepper = exact_split.ExactSplitStepper(path, contact_iterations=passes, contact_spread_rings=rings)
         t, x, v = t0, x0, v0
         for _ in range(8):
             t, x, v = stepper.step(t, x, v)
-        j_end[passes] = min_volume_ratio(scene, x)
-        j_target[passes] = min_volume_ratio(scene, stepper.last_target)
+        j_end[passes, rings] = min_volume_ratio(scene, x)
+        j_target[passes, rings] = min_volume_ratio(scene, stepper.last_target)
         assert 1 <= stepper.last_passes <= passes
-    assert j_end[1] < 0.5 * j_ie, "one pass crushes the bottom layer"
-    assert j_end[8] > 0.8 * j_ie, "converged passes hold the ball"
-    assert j_target[8] < 0 < j_target[1], "the converged passes' targets are inverted"
+    assert j_end[1, 0] < 0.5 * j_ie, "one pass crushes the bottom layer"
+    assert j_end[8, 0] > 0.8 * j_ie, "converged passes hold the ball"
+    assert j_target[8, 0] < 0 < j_target[1, 0], "the converged passes' targets are inverted"
+    # Spread over 2 rings, the passes hold it too, and their targets stay upright.
+    assert j_end[8, 2] > 0.8 * j_ie and j_target[8, 2] > 0.5
 
 
 def test_exact_split_starts_from_a_frame_of_a_trajectory(tmp_path, capsys):
