@@ -46,6 +46,7 @@ import numpy as np
 import _impulse
 from .inversion import scene_tets, volume_ratios
 from .split_dataset import velocity_for_momentum_step
+from .stepping import contact_momentum_step, contact_spread, joined_displacement
 
 
 def without_colliders(scene_path):
@@ -71,7 +72,7 @@ class ExactSplitStepper:
     def __init__(self, scene_path, contact_iterations=1, tolerance=1e-8, contact_spread_rings=0):
         self.scene = _impulse.load_scene(scene_path)
         self.problem = _impulse.StepProblem.from_scene(self.scene)
-        self.spread = _impulse.ContactImpulseSpread(self.problem, contact_spread_rings) if contact_spread_rings else None
+        self.spread = contact_spread(self.problem, contact_spread_rings)
         self.free = _impulse.StepProblem.from_scene(without_colliders(scene_path))
         self.dt = self.scene.model["dt"]
         self.gravity = self.scene.model["gravity"]
@@ -84,17 +85,9 @@ class ExactSplitStepper:
         v_shifted = velocity_for_momentum_step(x, x_m, self.dt, self.gravity)
         return np.asarray(self.free.solve(t, x, v_shifted, self.tolerance)[1])
 
-    def spread_or_not(self, displacement, t):
-        """A contact displacement as it joins the target: spread over k-rings (contact_spread_rings) or per vertex."""
-        if self.spread is None:
-            return displacement
-        return self.spread.spread(displacement, self.problem.pinned_mask(t + self.dt))
-
     def step(self, t, x, v):
-        x_m = self.problem.momentum_step(t, x, v)
-        if self.spread is not None:
-            free = self.problem.momentum_step(t, x, v, contact=False)
-            x_m = free + self.spread_or_not(x_m - free, t)
+        pinned = self.problem.pinned_mask(t + self.dt)
+        x_m = contact_momentum_step(self.problem, self.spread, t, x, v, pinned)
         for passes in range(1, self.contact_iterations + 1):
             self.last_passes, self.last_target = passes, x_m
             predicted = self.network(t, x, x_m)
@@ -102,7 +95,7 @@ class ExactSplitStepper:
             displacement = separated - predicted
             if not displacement.any():
                 break
-            x_m = x_m + self.spread_or_not(displacement, t)
+            x_m = x_m + joined_displacement(self.spread, displacement, pinned)
         return t + self.dt, separated, (separated - x) / self.dt
 
 

@@ -19,8 +19,7 @@ class TorchStepper:
         self.net, self.problem, self.vp = net, problem, velocity_projection
         self.contact_after_network = contact_after_network
         self.contact_iterations = contact_iterations
-        self.spread = (_impulse.ContactImpulseSpread(problem, contact_spread_rings)
-                       if contact_spread_rings > 0 and problem.has_contact else None)
+        self.spread = contact_spread(problem, contact_spread_rings)
         self.model = problem.model
         self.graph = prepare_graph(problem.graph, device)
         self.tensors = {
@@ -41,31 +40,46 @@ class TorchStepper:
             return self.net(self.graph, self.tensors, xs, xm, pinned, torch.as_tensor(v), self.rest)
         return self.net(self.graph, self.tensors, xs, xm, pinned)
 
-    def momentum_step(self, t, x, v):
-        """x_m with contact; with contact_spread_rings its contact displacement spread."""
-        x_m = self.problem.momentum_step(t, x, v)
-        if self.spread is None:
-            return x_m
-        free = self.problem.momentum_step(t, x, v, contact=False)
-        return free + self.spread.spread(x_m - free, self.problem.pinned_mask(t + self.model["dt"]))
-
     @torch.no_grad()
     def step(self, t, x, v):
-        x_m = self.momentum_step(t, x, v)
+        pinned = self.problem.pinned_mask(t + self.model["dt"])
+        x_m = contact_momentum_step(self.problem, self.spread, t, x, v, pinned)
         x_next = self.predict(t, x, v, x_m)
         if self.contact_after_network and self.problem.has_contact:
             # Coupled contact (contact_iterations): rerun the network from the
             # momentum step plus the contact displacement so far (spread).
-            pinned = self.problem.pinned_mask(t + self.model["dt"])
             for _ in range(self.contact_iterations - 1):
                 predicted = x_next.numpy()
                 displacement = self.problem.contact_after_network(t, x, v, predicted) - predicted
                 if not displacement.any():
                     break
-                x_m = x_m + (displacement if self.spread is None else self.spread.spread(displacement, pinned))
+                x_m = x_m + joined_displacement(self.spread, displacement, pinned)
                 x_next = self.predict(t, x, v, x_m)
         return finish_step(self.problem, self.model, self.tensors["masses"], t, x, v, x_m, x_next, self.vp,
                            self.contact_after_network)
+
+
+def contact_spread(problem, rings):
+    """The contact_spread_rings spread of a problem (_impulse.ContactImpulseSpread),
+    or None for per-vertex contact (rings 0, or no colliders)."""
+    return _impulse.ContactImpulseSpread(problem, rings) if rings > 0 and problem.has_contact else None
+
+
+def joined_displacement(spread, displacement, pinned):
+    """A contact displacement (numpy, V x 3) as it joins the network's target x_m,
+    as neural/neural_stepper.cpp: spread over the contact vertices' rings, or per
+    vertex without a spread. `pinned`: problem.pinned_mask(t + dt)."""
+    return displacement if spread is None else spread.spread(displacement, pinned)
+
+
+def contact_momentum_step(problem, spread, t, x, v, pinned):
+    """x_m with the momentum step's per-vertex contact, its contact displacement
+    joined as joined_displacement does (numpy)."""
+    x_m = problem.momentum_step(t, x, v)
+    if spread is None:
+        return x_m
+    free = problem.momentum_step(t, x, v, contact=False)
+    return free + joined_displacement(spread, x_m - free, pinned)
 
 
 @torch.no_grad()
