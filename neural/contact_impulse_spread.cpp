@@ -36,7 +36,7 @@ std::vector<int> closed_ring(const std::vector<std::vector<int>>& next, int star
 }  // namespace
 
 ContactImpulseSpread::ContactImpulseSpread(const MeshGraph& graph, const Eigen::VectorXd& masses, int rings)
-    : rings_(rings), masses_(masses) {
+    : masses_(masses) {
   if (rings < 1) throw std::invalid_argument("ContactImpulseSpread: rings must be at least 1");
   if (masses.size() != graph.nodes)
     throw std::invalid_argument("ContactImpulseSpread: one mass per graph node expected");

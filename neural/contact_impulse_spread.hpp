@@ -30,14 +30,12 @@ class ContactImpulseSpread {
  public:
   /// rings >= 1; masses per vertex (kg), as Model::masses().
   ContactImpulseSpread(const MeshGraph& graph, const Eigen::VectorXd& masses, int rings);
-  int rings() const { return rings_; }
   /// The closed k-ring of vertex b (b first), pins included.
   const std::vector<int>& ring(int b) const { return rings_of_[b]; }
   /// delta for displacements d (#V by 3); pinned[i] != 0 marks pinned vertices.
   Positions spread(const Positions& d, const std::vector<char>& pinned) const;
 
  private:
-  int rings_;
   Eigen::VectorXd masses_;
   std::vector<std::vector<int>> rings_of_;
 };

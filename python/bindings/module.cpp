@@ -314,12 +314,10 @@ PYBIND11_MODULE(_impulse, m) {
   py::class_<ContactImpulseSpread>(m, "ContactImpulseSpread",
                                    "A contact displacement shared over each contact vertex's k-ring in "
                                    "proportion to mass, as the neural steppers' contact_spread_rings does")
-      .def(py::init([](const StepProblem& p, int rings) {
-             if (rings < 1) throw py::value_error("rings must be at least 1");
+      .def(py::init([](const StepProblem& p, int rings) {  // rings < 1: ValueError from the constructor
              return ContactImpulseSpread(build_mesh_graph(p.model()), p.model().masses(), rings);
            }),
            py::arg("problem"), py::arg("rings"))
-      .def_property_readonly("rings", &ContactImpulseSpread::rings)
       .def("ring", &ContactImpulseSpread::ring, py::arg("vertex"), "The closed k-ring of a vertex (it first)")
       .def(
           "spread",
