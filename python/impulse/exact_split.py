@@ -24,17 +24,9 @@ taken and the smallest J of the last pass's target x_m + contact displacement
 (what a network would read). `--from-trajectory` starts from a frame of another
 stepper's rollout, e.g. implicit Euler's ball at rest.
 
-Why resting contact needs the passes: one pass moves a contact vertex by the
-displacement d_b the second contact solve gives it, whose impulse m_b d_b / dt
-is the support it gets that step. d_b cannot exceed about the height h of the
-layer above it (the free eq. 9 step relaxes that layer at most to its rest
-shape), so one pass supports at most about m_b h / dt^2 per contact vertex,
-h / (g dt^2) vertex weights (21 for the tennis ball's h = 21 mm at dt = 0.01 s).
-A body resting on fewer than N / 21 of its N vertices sinks into its bottom
-layer until enough touch, that layer crushed towards J = 0. Converged passes
-solve the contact-constrained eq. 9 instead (the accumulated displacement is
-the contact impulse), but their targets carry that impulse as a displacement
-of the contact vertices alone, so they are inverted (docs/scenes.md)."""
+What the passes and the spread (`--contact-spread-rings`) do for a body resting
+on few vertices, and the bound one per-vertex pass puts on its support, is in
+docs/neural.md, "Spread contact impulses"."""
 import argparse
 import json
 import os
