@@ -9,12 +9,22 @@ DEGENERATE_HINGE = 1e-10
 
 
 def edge_vectors(x, edges):
-    """x_a - x_b for every undirected edge (a, b): (E, 3)."""
-    return x[edges[:, 0]] - x[edges[:, 1]]
+    """x_a - x_b for every undirected edge (a, b): (E, 3). (index_select, whose
+    backward is an index_add, rather than x[edges[:, 0]], whose backward is a
+    slower accumulating index_put in PyTorch 1.13.)"""
+    return x.index_select(0, edges[:, 0]) - x.index_select(0, edges[:, 1])
+
+
+def row_norm(d):
+    """|d_i| per row of (N, 3): sqrt(sum d^2). (torch.norm(dim=1) computes the
+    same, but its forward and its backward, which masks zero norms, took a
+    seventh of a training iteration in PyTorch 1.13 on CPU; docs/training.md.)"""
+    return torch.sqrt((d * d).sum(1))
 
 
 def strain(x, edges, rest_length):
-    return edge_vectors(x, edges).norm(dim=1) / rest_length - 1.0
+    """|x_a - x_b| / L - 1 per undirected edge: (E,)."""
+    return row_norm(edge_vectors(x, edges)) / rest_length - 1.0
 
 
 def signed_tet_volumes(x, tets):

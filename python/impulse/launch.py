@@ -3,7 +3,9 @@ torchrun sets (RANK, LOCAL_RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT), so
 impulse.train joins a gloo process group. Debian's torchrun (PyTorch 1.13) fails
 at start-up here (AttributeError in torch.distributed.elastic's redirects), so
 this is the supported way on Debian; with a working torchrun,
-`torchrun --nproc_per_node=2 -m impulse.train ...` is equivalent.
+`torchrun --nproc_per_node=2 -m impulse.train ...` is equivalent, except that
+this launcher also preloads tcmalloc into its trainers and gives each one
+OpenBLAS thread (impulse.threads; docs/training.md).
 
     python3 -m impulse.launch --nproc_per_node=2 --config CONFIG [trainer options]
 """
@@ -12,6 +14,8 @@ import os
 import socket
 import subprocess
 import sys
+
+from . import threads
 
 
 def free_port():
@@ -27,7 +31,7 @@ def main(argv=None):
     port = str(free_port())
     procs = []
     for rank in range(a.nproc_per_node):
-        env = dict(os.environ, RANK=str(rank), LOCAL_RANK=str(rank), WORLD_SIZE=str(a.nproc_per_node),
+        env = dict(threads.trainer_environment(os.environ), RANK=str(rank), LOCAL_RANK=str(rank), WORLD_SIZE=str(a.nproc_per_node),
                    MASTER_ADDR="127.0.0.1", MASTER_PORT=port)
         procs.append(subprocess.Popen([sys.executable, "-m", "impulse.train", *rest], env=env))
     codes = [q.wait() for q in procs]

@@ -52,7 +52,11 @@ class Mlp(nn.Module):
         self.norm = nn.LayerNorm(n_out, eps=1e-5) if norm else None
 
     def forward(self, x):
-        y = self.output(nn.functional.gelu(self.hidden(x)))
+        return self.from_hidden_input(self.hidden(x))
+
+    def from_hidden_input(self, h):
+        """The MLP after its first Linear: h = hidden(x) (Linear -> here)."""
+        y = self.output(nn.functional.gelu(h))
         return self.norm(y) if self.norm is not None else y
 
 
@@ -100,17 +104,38 @@ class GraphNet(nn.Module):
         return (f - mean) / s
 
     def process(self, graph, R, S, l, geometry_f32):
-        """One message-passing layer; returns the new (R, S)."""
+        """One message-passing layer (eqs. 2-3); returns the new (R, S).
+
+        The edge MLP reads [S, R_recv, R_send, g]; its first Linear is applied
+        as edge_hidden_input does, projecting the node parts on V rows before
+        gathering them to the 2E directed edges (the same function)."""
         layer = self.layers[l]
         recv, send = graph["receiver"], graph["sender"]
-        inputs = [S, R[recv], R[send]]
-        if geometry_f32 is not None:
-            inputs.append(geometry_f32)
-        m = layer.edge(torch.cat(inputs, dim=1))
+        m = layer.edge.from_hidden_input(edge_hidden_input(layer.edge.hidden, S, R, recv, send, geometry_f32))
         S = S + m
         agg = torch.zeros_like(R).index_add_(0, recv, m)
         R = R + layer.node(torch.cat([R, agg], dim=1))
         return R, S
+
+
+def edge_hidden_input(linear, S, R, recv, send, geometry_f32=None):
+    """linear(cat([S, R[recv], R[send], g], 1)) without forming the (2E, 3H + g)
+    concatenation: W = [W_S | W_r | W_s | W_g] by input columns, and
+
+        linear(...) = S W_S^T + (R W_r^T)[recv] + (R W_s^T)[send] + g W_g^T + b.
+
+    The node parts are multiplied on V rows and then gathered, instead of
+    gathered to 2E rows (about 13 V for tets, 6 V for triangles) and then
+    multiplied: a third of the matrix products of the concatenated form, in the
+    forward pass and in the backward pass (docs/training.md, "Where an iteration
+    goes"). Shapes: S (2E, H), R (V, H), recv/send (2E,), g (2E, k) or None."""
+    H = S.shape[1]
+    W = linear.weight
+    out = torch.addmm(linear.bias, S, W[:, :H].t())
+    out = out + (R @ W[:, H:2 * H].t()).index_select(0, recv) + (R @ W[:, 2 * H:3 * H].t()).index_select(0, send)
+    if geometry_f32 is not None:
+        out = out + geometry_f32 @ W[:, 3 * H:].t()
+    return out
 
 
 def prepare_graph(graph, device="cpu"):
@@ -152,6 +177,18 @@ def material_columns(model, body, device="cpu"):
     return f
 
 
+def per_element(dt, first_vertex):
+    """The time step of each element (edge, hinge) from its first vertex's:
+    dt itself when it is one number (one sample), else dt[first_vertex] for a
+    per-vertex dt (V,) of a joined batch (impulse.batch)."""
+    return dt[first_vertex] if torch.is_tensor(dt) else dt
+
+
+def per_vertex_column(dt):
+    """dt broadcastable against (V, 3): a number, or a per-vertex (V,) as (V, 1)."""
+    return dt[:, None] if torch.is_tensor(dt) else dt
+
+
 class MomentumGNN(GraphNet):
     def __init__(self, body, latent=128, layers=10, volume_ratio=False):
         super().__init__("momentum-gnn", body, latent, layers, volume_ratio)
@@ -185,7 +222,8 @@ class MomentumGNN(GraphNet):
     def forward(self, graph, model_tensors, x_start, x_m, pinned):
         """End-of-step positions (V, 3) float64 from the momentum step x_m.
 
-        model_tensors: dict with masses (V,), materials (V, c) raw, dt (float).
+        model_tensors: dict with masses (V,), materials (V, c) raw, dt (float, or
+        (V,) per vertex for a joined batch, impulse.batch).
         pinned: (V,) bool. Differentiable with respect to the parameters.
         """
         dt = model_tensors["dt"]
@@ -199,13 +237,17 @@ class MomentumGNN(GraphNet):
         edge_mass = 0.5 * (masses[edges[:, 0]] + masses[edges[:, 1]])
         hinges = graph["hinges"]
         hinge_mass = masses[hinges].mean(dim=1) if hinges.shape[0] else None
+        edge_dt = per_element(dt, edges[:, 0])
+        hinge_dt = per_element(dt, hinges[:, 0]) if hinges.shape[0] else None
         free = (~pinned).to(torch.float64)[:, None]
         x = x_m
         def normalized(values, column):  # as the momentum-step column of the edge features
             std = self.edge_std[column] if self.edge_std[column] > 0 else torch.ones_like(self.edge_std[column])
             return (values.float() - self.edge_mean[column]) / std
         for l, layer in enumerate(self.layers):
-            g = [normalized(geometry.strain(x, edges, graph["rest_length"]), 1)]
+            d = geometry.edge_vectors(x, edges)
+            length = geometry.row_norm(d)
+            g = [normalized(length / graph["rest_length"] - 1.0, 1)]  # the strain at x^(l-1)
             if shell:
                 g.append(normalized(self._hinge_columns(graph, x)[0], 3))
             if self.volume_ratio:
@@ -213,18 +255,17 @@ class MomentumGNN(GraphNet):
             geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
             R, S = self.process(graph, R, S, l, geom)
             pooled = torch.maximum(S[0::2], S[1::2])
-            w = layer.stretch(pooled)[:, 0].double() * edge_mass * graph["rest_length"] / dt
-            d = geometry.edge_vectors(x, edges)
-            p = (w / d.norm(dim=1))[:, None] * d
+            w = layer.stretch(pooled)[:, 0].double() * edge_mass * graph["rest_length"] / edge_dt
+            p = (w / length)[:, None] * d
             impulse = torch.zeros_like(x).index_add(0, edges[:, 0], p).index_add(0, edges[:, 1], -p)
             if shell and hinges.shape[0]:
                 wb = layer.bend(pooled[graph["hinge_edge"]])[:, 0].double()
                 l0 = graph["rest_length"][graph["hinge_edge"]]
-                wb = wb * hinge_mass * l0 * l0 / dt
+                wb = wb * hinge_mass * l0 * l0 / hinge_dt
                 grad = geometry.dihedral_angle_gradient(x, hinges)  # (H, 4, 3)
                 contrib = (wb[:, None, None] * grad).reshape(-1, 3)
                 impulse = impulse.index_add(0, hinges.reshape(-1), contrib)
-            x = x + free * (dt / masses)[:, None] * impulse
+            x = x + free * (per_vertex_column(dt) / masses[:, None]) * impulse
         return x
 
 
@@ -234,12 +275,12 @@ class MeshGraphNet(GraphNet):
 
     def forward(self, graph, model_tensors, x_start, x_m, pinned, v_start, rest):
         dt = model_tensors["dt"]
-        node = torch.cat([v_start * dt, pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
+        node = torch.cat([v_start * per_vertex_column(dt), pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
         node = self._normalize(node.float(), self.node_mean, self.node_std)
         recv, send = graph["receiver"], graph["sender"]
-        dx = x_m[send] - x_m[recv]
-        dX = rest[send] - rest[recv]
-        edge = torch.cat([dx, dx.norm(dim=1, keepdim=True), dX, dX.norm(dim=1, keepdim=True)], dim=1)
+        dx = x_m.index_select(0, send) - x_m.index_select(0, recv)
+        dX = rest.index_select(0, send) - rest.index_select(0, recv)
+        edge = torch.cat([dx, geometry.row_norm(dx)[:, None], dX, geometry.row_norm(dX)[:, None]], dim=1)
         edge = self._normalize(edge.float(), self.edge_mean, self.edge_std)
         R, S = self.node_encoder(node), self.edge_encoder(edge)
         for l in range(len(self.layers)):

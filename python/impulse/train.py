@@ -27,7 +27,7 @@ import torch
 import torch.distributed as dist
 
 import _impulse
-from . import data, split_dataset, stepping
+from . import batch, data, split_dataset, stepping, threads
 from .loss import contact_after_network, optimality_gap, step_potential
 from .model import MeshGraphNet, MomentumGNN
 from .weights import save_weights
@@ -50,6 +50,13 @@ DEFAULTS = {
 def load_config(path, overrides):
     with open(path) as f:
         user = json.load(f)
+    return complete_config(user, path, overrides)
+
+
+def complete_config(user, path, overrides=None):
+    """A training config from the keys a user gave (`path`: the file they came
+    from, for messages and relative dataset paths), with every default filled in."""
+    overrides = overrides or {}
     unknown = set(user) - set(DEFAULTS)
     if unknown:
         raise SystemExit(f"{path}: unknown keys {sorted(unknown)} (valid: {sorted(DEFAULTS)})")
@@ -224,15 +231,19 @@ def loss_problem(c, traj, x, x_m):
     return traj.problem, None
 
 
-def sample_loss(net, c, traj, frame, noise_seed):
-    """One sample's loss (differentiable in the network's parameters).
+class Sample:
+    """One training sample, ready for the network: its trajectory, the start
+    state (t, x, v) after any own rollout and noise, the momentum step x_m and,
+    for MeshGraphNets, the random rotation of its inputs."""
 
-    "potential" (the paper's): (Phi(x_pred) - Phi(x_m)) / (sum(m) lbar^2 / dt^2).
-    "log_gap": log(gap + eps) with gap = (Phi(x_pred) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)),
-    x_IE the implicit-Euler step from the same (noised) start, solved here. Its
-    gradient is still dPhi/dx per sample, weighted by 1 / (Phi(x_pred) - Phi(x_IE) + ...),
-    so nearly rigid states, whose Phi(x_m) - Phi(x_IE) is 1e-9 of that of a noised
-    one, count as much as noised ones (docs/training.md)."""
+    def __init__(self, traj, t, x, v, x_m, rotation):
+        self.traj, self.t, self.x, self.v, self.x_m, self.rotation = traj, t, x, v, x_m, rotation
+
+
+def prepare_sample(net, c, traj, frame, noise_seed):
+    """The sample (trajectory, frame, noise seed) of batch_indices, drawn as the
+    paper's sec. 5.1 says: own rollout (rollout_steps), noise unless clean, then
+    the momentum step and (MeshGraphNets) a rotation, in that order of draws."""
     rng = np.random.default_rng(noise_seed)
     n = c["noise"]
     t, x, v = traj.times[frame], traj.x[frame], traj.v[frame]
@@ -242,13 +253,25 @@ def sample_loss(net, c, traj, frame, noise_seed):
         x = data.add_noise(x, traj, rng, n["sigma"], n["local_fraction"], n["local_magnitude"])
     x_m = traj.problem.momentum_step(t, x, v)
     rotation = data.random_rotation(rng) if c["rotations"] else None
-    x_pred = predict(net, traj, t, x, v, x_m, rotation)
+    return Sample(traj, t, x, v, x_m, rotation)
+
+
+def prediction_loss(c, s, x_pred):
+    """One sample's loss at the network's prediction x_pred (differentiable in it).
+
+    "potential" (the paper's): (Phi(x_pred) - Phi(x_m)) / (sum(m) lbar^2 / dt^2).
+    "log_gap": log(gap + eps) with gap = (Phi(x_pred) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)),
+    x_IE the implicit-Euler step from the same (noised) start, solved here. Its
+    gradient is still dPhi/dx per sample, weighted by 1 / (Phi(x_pred) - Phi(x_IE) + ...),
+    so nearly rigid states, whose Phi(x_m) - Phi(x_IE) is 1e-9 of that of a noised
+    one, count as much as noised ones (docs/training.md)."""
+    traj, t, x, v = s.traj, s.t, s.x, s.v
     if c["loss_after_contact"] and traj.problem.has_contact:  # what the stepper returns
         x_pred = contact_after_network(x_pred, traj.problem, t, x, v)
-    problem, v_loss = loss_problem(c, traj, x, x_m)
+    problem, v_loss = loss_problem(c, traj, x, s.x_m)
     if v_loss is not None:
         v = v_loss
-    phi_m = problem.potential(t, x, v, x_m)
+    phi_m = problem.potential(t, x, v, s.x_m)
     phi = step_potential(x_pred, problem, t, x, v)
     if c["loss"] == "potential":
         return (phi - phi_m) / traj.scale
@@ -257,6 +280,49 @@ def sample_loss(net, c, traj, frame, noise_seed):
     if not span > 1e-13 * abs(phi_m) + 1e-300:
         return (phi - phi_m) / traj.scale  # the momentum step is already optimal here
     return torch.log(torch.clamp(optimality_gap(phi, phi_ie, phi_m), min=0.0) + c["log_gap_epsilon"])
+
+
+def sample_loss(net, c, traj, frame, noise_seed):
+    """One sample's loss through its own graph (one network pass per sample)."""
+    s = prepare_sample(net, c, traj, frame, noise_seed)
+    return prediction_loss(c, s, predict(net, s.traj, s.t, s.x, s.v, s.x_m, s.rotation))
+
+
+def join_samples(samples, device):
+    """The joined graph and model tensors of the samples' trajectories (impulse.batch)."""
+    on = [s.traj.on(device) for s in samples]
+    return batch.join_graphs([g for g, _ in on]), batch.join_model_tensors([m for _, m in on])
+
+
+def predict_batch(net, samples, joined=None):
+    """The network's predictions for several samples in one pass over their
+    joined graph (`joined`: join_samples', made here if not given): a list of
+    (V_i, 3) float64 tensors, each the one predict() gives for that sample
+    alone, to float32 rounding."""
+    module = net.module if hasattr(net, "module") else net
+    dev = next(module.parameters()).device
+    graph, tensors = joined if joined is not None else join_samples(samples, dev)
+    counts = [s.x.shape[0] for s in samples]
+    pinned = torch.cat([torch.as_tensor(s.traj.problem.pinned_mask(s.t + s.traj.model["dt"])) for s in samples])
+    pinned = pinned.to(dev)
+    rotate = lambda a, s: a if s.rotation is None else a @ s.rotation.T  # rotated inputs; rotated back below
+    joined = lambda arrays: torch.as_tensor(np.concatenate([rotate(a, s) for a, s in zip(arrays, samples)]), device=dev)
+    xs, xm = joined([s.x for s in samples]), joined([s.x_m for s in samples])
+    if isinstance(module, MeshGraphNet):
+        vs, rest = joined([s.v for s in samples]), joined([s.traj.rest for s in samples])
+        out = net(graph, tensors, xs, xm, pinned, vs, rest)
+    else:
+        out = net(graph, tensors, xs, xm, pinned)
+    blocks = batch.split_rows(out, counts)
+    return [b if s.rotation is None else b @ torch.as_tensor(s.rotation, device=dev) for b, s in zip(blocks, samples)]
+
+
+def batch_loss(net, c, samples):
+    """The mean loss of (trajectory, frame, noise seed) samples, with one network
+    pass over their joined graph; equal to the mean of their sample_loss."""
+    prepared = [prepare_sample(net, c, traj, frame, seed) for traj, frame, seed in samples]
+    predictions = predict_batch(net, prepared)
+    return sum(prediction_loss(c, s, y) for s, y in zip(prepared, predictions)) / len(prepared)
 
 
 def learning_rate(c, iteration):
@@ -367,6 +433,23 @@ def progress_line(rows, start, iterations):
             f"(median of the last {len(recent)}), {per_iteration:.2f} s/iteration, about {left / 60:.0f} min left")
 
 
+def average_gradients(net, world):
+    """Data parallel: every rank's gradients replaced by their mean over the
+    ranks, in one all-reduce of all of them flattened (one call per parameter
+    cost a third of a 2-process iteration with gloo; docs/training.md)."""
+    params = list(net.parameters())
+    for p in params:
+        if p.grad is None:
+            p.grad = torch.zeros_like(p)
+    flat = torch.cat([p.grad.reshape(-1) for p in params])
+    dist.all_reduce(flat)
+    flat /= world
+    offset = 0
+    for p in params:
+        p.grad.copy_(flat[offset:offset + p.numel()].view_as(p.grad))
+        offset += p.numel()
+
+
 def train(c, resume=False, device="cpu", log=print):
     world = int(os.environ.get("WORLD_SIZE", "1"))
     rank = int(os.environ.get("RANK", "0"))
@@ -413,14 +496,10 @@ def train(c, resume=False, device="cpu", log=print):
         for group in opt.param_groups:
             group["lr"] = learning_rate(c, it)
         opt.zero_grad()
-        loss = sum(sample_loss(model, c, train_set[i], f, s) for i, f, s in mine) / len(mine)
+        loss = batch_loss(model, c, [(train_set[i], f, s) for i, f, s in mine])
         loss.backward()
         if world > 1:
-            for p in net.parameters():
-                if p.grad is None:
-                    p.grad = torch.zeros_like(p)
-                dist.all_reduce(p.grad)
-                p.grad /= world
+            average_gradients(net, world)
         if c["gradient_clip"]:
             torch.nn.utils.clip_grad_norm_(net.parameters(), c["gradient_clip"])
         opt.step()
@@ -462,6 +541,7 @@ def main(argv=None):
     if a.device.startswith("cuda") and not torch.cuda.is_available():
         raise SystemExit("--device cuda: no CUDA device is available to this PyTorch")
     c = load_config(a.config, {"iterations": a.iterations, "output": a.output})
+    threads.single_threaded_blas()  # docs/training.md, "Where an iteration goes"
     # Flushed, so a run's log file (nohup, a pipe) shows progress as it happens.
     train(c, resume=a.resume, device=a.device, log=lambda line: print(line, flush=True))
     return 0
