@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-torch python3-h5py python3-numpy
   python3-matplotlib python3-pytest
-  libopenblas0-pthread
+  libopenblas0-pthread libtcmalloc-minimal4
 )
 
 missing=()

@@ -1,7 +1,7 @@
 """Self-supervised training of MomentumGNN and MeshGraphNets (paper sec. 5.1).
 
     python3 -m impulse.train --config python/configs/momentum_gnn_solid.json [--resume]
-        [--iterations N] [--device cpu|cuda] [--output DIR]
+        [--iterations N] [--minutes M] [--device cpu|cuda] [--output DIR]
     torchrun --nproc_per_node=2 -m impulse.train --config ...     # data parallel (gloo on CPU)
 
 Loss: the eq. 9 potential at the network's output, from the C++ energies
@@ -40,7 +40,7 @@ DEFAULTS = {
     "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05},
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
     "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
-    "dataset_weights": None, "progress_every": 50,
+    "dataset_weights": None, "progress_every": 50, "minutes": None,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
     "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
     "loss_without_contact": False,
@@ -325,17 +325,22 @@ def batch_loss(net, c, samples):
     return sum(prediction_loss(c, s, y) for s, y in zip(prepared, predictions)) / len(prepared)
 
 
-def learning_rate(c, iteration):
+def learning_rate(c, iteration, seconds=None):
     """Cosine decay from learning_rate to learning_rate_final over the run (constant if
-    unset), ramped up linearly over the first warmup_iterations. The ramp matters when
-    fine-tuning: Adam's first steps move every parameter by about the learning rate
-    whatever its gradient, which took a trained 10-layer network's validation gap
-    from 5.7 to 30 in three steps at 1e-4 (docs/training.md)."""
+    unset), ramped up linearly over the first warmup_iterations. The run is
+    c["iterations"] iterations, or, with c["minutes"], that much training time
+    (`seconds` so far), so that runs with the same time budget decay alike. The ramp
+    matters when fine-tuning: Adam's first steps move every parameter by about the
+    learning rate whatever its gradient, which took a trained 10-layer network's
+    validation gap from 5.7 to 30 in three steps at 1e-4 (docs/training.md)."""
     lr0, lr1 = c["learning_rate"], c["learning_rate_final"]
     ramp = min(1.0, (iteration + 1) / c["warmup_iterations"]) if c["warmup_iterations"] else 1.0
     if lr1 is None:
         return ramp * lr0
-    s = min(1.0, iteration / max(1, c["iterations"]))
+    if c["minutes"] is not None and seconds is not None:
+        s = min(1.0, seconds / (60.0 * c["minutes"]))
+    else:
+        s = min(1.0, iteration / max(1, c["iterations"]))
     return ramp * (lr1 + 0.5 * (lr0 - lr1) * (1.0 + math.cos(math.pi * s)))
 
 
@@ -433,6 +438,23 @@ def progress_line(rows, start, iterations):
             f"(median of the last {len(recent)}), {per_iteration:.2f} s/iteration, about {left / 60:.0f} min left")
 
 
+def training_seconds(t0, world):
+    """Training time so far (t0: time.time() at its start, across resumes), as
+    rank 0 measures it, so that every rank takes the same learning rate and
+    stops at the same iteration."""
+    seconds = time.time() - t0
+    if world > 1:
+        shared = torch.tensor([seconds], dtype=torch.float64)
+        dist.broadcast(shared, 0)
+        seconds = float(shared.item())
+    return seconds
+
+
+def out_of_time(c, seconds):
+    """Whether `seconds` of training have reached c["minutes"] (None: no limit)."""
+    return c["minutes"] is not None and seconds >= 60.0 * c["minutes"]
+
+
 def average_gradients(net, world):
     """Data parallel: every rank's gradients replaced by their mean over the
     ranks, in one all-reduce of all of them flattened (one call per parameter
@@ -494,7 +516,7 @@ def train(c, resume=False, device="cpu", log=print):
         samples = batch_indices(c, it, train_set, world)
         mine = samples[rank * c["batch_size"]:(rank + 1) * c["batch_size"]]
         for group in opt.param_groups:
-            group["lr"] = learning_rate(c, it)
+            group["lr"] = learning_rate(c, it, training_seconds(t0, world))
         opt.zero_grad()
         loss = batch_loss(model, c, [(train_set[i], f, s) for i, f, s in mine])
         loss.backward()
@@ -508,8 +530,9 @@ def train(c, resume=False, device="cpu", log=print):
             t = torch.tensor([value])
             dist.all_reduce(t)
             value = float(t) / world
-        row = {"iteration": it + 1, "loss": value, "gap_median": "", "gap_p90": "", "seconds": time.time() - t0}
-        done = it + 1 == c["iterations"]
+        row = {"iteration": it + 1, "loss": value, "gap_median": "", "gap_p90": "",
+               "seconds": training_seconds(t0, world)}
+        done = it + 1 == c["iterations"] or out_of_time(c, row["seconds"])
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
             gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c)
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
@@ -527,6 +550,8 @@ def train(c, resume=False, device="cpu", log=print):
                 w.writeheader()
                 w.writerows(rows)
             plot_log(rows, os.path.join(c["output"], "loss.png"))
+        if done:
+            break
     return net, rows, gap
 
 
@@ -536,11 +561,12 @@ def main(argv=None):
     p.add_argument("--resume", action="store_true", help="continue from OUTPUT/checkpoint.pt")
     p.add_argument("--iterations", type=int)
     p.add_argument("--output")
+    p.add_argument("--minutes", type=float, help="stop (validate, export, checkpoint) after this much training time")
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     a = p.parse_args(argv)
     if a.device.startswith("cuda") and not torch.cuda.is_available():
         raise SystemExit("--device cuda: no CUDA device is available to this PyTorch")
-    c = load_config(a.config, {"iterations": a.iterations, "output": a.output})
+    c = load_config(a.config, {"iterations": a.iterations, "output": a.output, "minutes": a.minutes})
     threads.single_threaded_blas()  # docs/training.md, "Where an iteration goes"
     # Flushed, so a run's log file (nohup, a pipe) shows progress as it happens.
     train(c, resume=a.resume, device=a.device, log=lambda line: print(line, flush=True))

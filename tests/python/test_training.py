@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -106,6 +107,26 @@ def test_the_learning_rate_decays_by_a_cosine_from_first_to_final(dataset, tmp_p
     assert all(a > b for a, b in zip(rates, rates[1:]))
     constant = train.load_config(config(dataset, tmp_path / "run2", learning_rate=1e-3), {})
     assert train.learning_rate(constant, 7) == 1e-3
+
+
+def test_with_a_time_budget_the_cosine_runs_over_the_minutes(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=10 ** 6, learning_rate=1e-3,
+                                 learning_rate_final=1e-5, minutes=2), {})
+    assert train.learning_rate(c, 5, seconds=0) == pytest.approx(1e-3)
+    assert train.learning_rate(c, 5, seconds=60) == pytest.approx(0.5 * (1e-3 + 1e-5))
+    assert train.learning_rate(c, 5, seconds=500) == pytest.approx(1e-5)
+
+
+def test_a_time_budget_stops_the_run_with_its_weights_and_checkpoint(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=10 ** 6, checkpoint_every=10 ** 6,
+                                 validate_every=10 ** 6, minutes=0.03), {})
+    start = time.time()
+    _, rows, gap = train.train(c, log=lambda line: None)
+    assert 1.8 <= rows[-1]["seconds"] < 60 and time.time() - start < 120
+    assert len(rows) < 10 ** 6 and rows[-1]["gap_median"] == gap[0] and gap[2] > 0
+    state = torch.load(str(tmp_path / "run" / "checkpoint.pt"))
+    assert state["iteration"] == len(rows)
+    _impulse.validate_weights(str(tmp_path / "run" / "weights.h5"))
 
 
 def test_an_unknown_loss_is_an_error_naming_the_config(dataset, tmp_path):
