@@ -7,6 +7,7 @@ add_library(impulse_scenes
   frame_export.cpp
   gmsh_session.cpp
   hdf5_util.cpp
+  input_file.cpp
   json_reader.cpp
   isolated_call.cpp
   memory_guard.cpp

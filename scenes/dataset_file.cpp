@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/input_file.hpp"
 #include "scenes/isolated_call.hpp"
 
 namespace impulse {
@@ -155,8 +156,8 @@ void write_header(hid_t file, const DatasetHeader& h) {
 }
 
 Handle open_read(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw DatasetError(path.string() + ": no such dataset file");
+  if (const std::string why = input_file_problem(path, "no such dataset file"); !why.empty())
+    throw DatasetError(path.string() + ": " + why);
   return Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path.string() + ": not a readable HDF5 file"),
                 H5Fclose);
 }
@@ -243,6 +244,7 @@ static Dataset read_dataset_unguarded(const std::filesystem::path& path) {
 }
 
 bool is_dataset_file(const std::filesystem::path& path) {
+  if (!input_file_problem(path, "missing").empty()) return false;  // never open a FIFO or a device
   h5::QuietErrors quiet;
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return false;

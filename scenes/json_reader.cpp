@@ -1,4 +1,5 @@
 #include "scenes/json_reader.hpp"
+#include "scenes/input_file.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -220,8 +221,8 @@ void JsonObject::finish() const {
 }
 
 nlohmann::json read_json_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a file");
+  if (const std::string why = input_file_problem(path, "cannot open the file: it does not exist"); !why.empty())
+    throw SceneError(path + ": " + why);
   std::ifstream in(path);
   if (!in) throw SceneError(path + ": cannot open the file");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

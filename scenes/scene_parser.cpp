@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "scenes/collider_builder.hpp"
+#include "scenes/input_file.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/scene_spec.hpp"
 #include "scenes/stepper_factory.hpp"
@@ -104,11 +105,8 @@ MeshSpec parse_mesh(JsonObject m, BodyKind kind, const std::filesystem::path& sc
   if (file) {
     const std::filesystem::path p = m.string("file");
     s.file = p.is_absolute() ? p : scene_dir / p;
-    std::error_code ec;
-    if (std::filesystem::is_directory(s.file, ec))
-      m.fail("file", "'" + s.file.string() + "' is a directory, not a mesh file");
-    if (!std::filesystem::is_regular_file(s.file, ec))
-      m.fail("file", "mesh file '" + s.file.string() + "' does not exist");
+    if (const std::string why = input_file_problem(s.file, "does not exist"); !why.empty())
+      m.fail("file", "mesh file '" + s.file.string() + "' " + why);
     s.tet_size = m.number_in("tet_size", 0.0, 0.0, kInf, false, true);
   } else {
     s.primitive = parse_primitive(m, kind);

@@ -1,4 +1,5 @@
 #include "scenes/surface_mesh_io.hpp"
+#include "scenes/input_file.hpp"
 
 #include <map>
 
@@ -10,9 +11,8 @@ namespace impulse {
 
 TriMesh read_surface_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw MeshError(name + ": is a directory, not a mesh file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw MeshError(name + ": no such mesh file");
+  if (const std::string why = input_file_problem(path, "no such mesh file"); !why.empty())
+    throw MeshError(name + ": " + why);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);

@@ -8,6 +8,7 @@
 #include <gmsh.h>
 
 #include "scenes/gmsh_session.hpp"
+#include "scenes/input_file.hpp"
 #include "scenes/isolated_call.hpp"
 
 namespace impulse {
@@ -76,10 +77,8 @@ std::string read_with_gmsh(const std::string& name) {
 
 TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw MeshError(name + ": is a directory, not a mesh file");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw MeshError(name + ": no such mesh file");
+  if (const std::string why = input_file_problem(path, "no such mesh file"); !why.empty())
+    throw MeshError(name + ": " + why);
   std::vector<std::size_t> node_tags, tet_tags, tet_nodes;
   std::vector<double> coords;
   // Gmsh crashes on some malformed files; it reads in a child process.

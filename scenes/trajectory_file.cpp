@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/input_file.hpp"
 #include "scenes/isolated_call.hpp"
 
 namespace impulse {
@@ -182,8 +183,8 @@ void TrajectoryWriter::close() {
 static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
   h5::QuietErrors quiet;
   const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw TrajectoryError(name + ": no such file");
+  if (const std::string why = input_file_problem(path, "no such file"); !why.empty())
+    throw TrajectoryError(name + ": " + why);
   Trajectory t;
   try {
     Handle file(check(H5Fopen(name.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT),

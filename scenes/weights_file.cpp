@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/input_file.hpp"
 #include "scenes/isolated_call.hpp"
 
 namespace impulse {
@@ -148,9 +149,8 @@ void write_weights(const std::filesystem::path& path, const NetworkWeights& w) {
 
 static NetworkWeights read_weights_unguarded(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw WeightsError(name + ": is a directory");
-  if (!std::filesystem::is_regular_file(path, ec)) throw WeightsError(name + ": no such weights file");
+  if (const std::string why = input_file_problem(path, "no such weights file"); !why.empty())
+    throw WeightsError(name + ": " + why);
   h5::QuietErrors quiet;
   NetworkWeights w;
   try {

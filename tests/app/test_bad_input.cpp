@@ -7,6 +7,8 @@
 // Debian's HDF5 read out of bounds gives its clean error in a release build,
 // while under AddressSanitizer the child process that reads it first is
 // stopped and the error says the HDF5 library crashed.
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <fstream>
 
@@ -76,6 +78,25 @@ std::string case_name(const ::testing::TestParamInfo<BadInput>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInputCorpus, ::testing::ValuesIn(corpus()), case_name);
+
+// A FIFO cannot live in the corpus (git stores none), so it is made here. Opening
+// one for reading blocks until a writer comes: each command must refuse it by
+// what it is, before opening it (`timeout` turns a hang into exit 124).
+TEST(BadInputSpecialFiles, AFifoIsRefusedAsNotARegularFileWithoutBlocking) {
+  const auto dir = fresh_directory();
+  const auto fifo = dir / "pipe";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const auto scene = dir / "scene.json";
+  std::ofstream(scene) << R"({"time": {"dt": 0.01, "steps": 2}, "bodies": [{"type": "solid", "mesh": {"file": ")"
+                       << fifo.string() << R"("}}]})";
+  for (const std::string& args : {"validate " + fifo.string(), "validate " + scene.string(), "info " + fifo.string(),
+                                  "weights info " + fifo.string()}) {
+    const CliResult r = run_cli("timeout 30 " + kImpulse, args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("pipe"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("is not a regular file"), std::string::npos) << args << "\n" << r.output;
+  }
+}
 
 }  // namespace
 }  // namespace impulse::testing
