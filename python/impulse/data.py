@@ -34,7 +34,7 @@ class Trajectory:
         extent = self.rest.max(0) - self.rest.min(0)
         self.longest_edge = float(extent.max())
         masses = np.asarray(self.model["masses"])
-        lbar = float(np.mean(self.graph["rest_length"].numpy()))
+        self.mean_edge_length = lbar = float(np.mean(self.graph["rest_length"].numpy()))
         # Loss scale: sum m lbar^2 / dt^2 makes per-sample potentials comparable.
         self.scale = float(masses.sum() * lbar * lbar / self.model["dt"] ** 2)
 

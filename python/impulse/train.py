@@ -37,7 +37,7 @@ DEFAULTS = {
     "datasets": [], "validation_fraction": 0.1, "batch_size": 8, "learning_rate": 1e-4,
     "iterations": 1000, "seed": 0, "checkpoint_every": 100, "validate_every": 200,
     "validation_samples": 64, "gradient_clip": 1.0,
-    "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05},
+    "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05, "sigma_per_edge_length": None},
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
     "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
     "dataset_weights": None, "progress_every": 50, "minutes": None,
@@ -240,6 +240,15 @@ class Sample:
         self.traj, self.t, self.x, self.v, self.x_m, self.rotation = traj, t, x, v, x_m, rotation
 
 
+def noise_sigma(noise, traj):
+    """The global noise's standard deviation (m) for a trajectory: `sigma`, or with
+    `sigma_per_edge_length` that times the trajectory's mean rest edge length, so
+    that bodies meshed 10 times finer get 10 times less noise (the same strain)."""
+    if noise["sigma_per_edge_length"] is not None:
+        return noise["sigma_per_edge_length"] * traj.mean_edge_length
+    return noise["sigma"]
+
+
 def prepare_sample(net, c, traj, frame, noise_seed):
     """The sample (trajectory, frame, noise seed) of batch_indices, drawn as the
     paper's sec. 5.1 says: own rollout (rollout_steps), noise unless clean, then
@@ -250,7 +259,7 @@ def prepare_sample(net, c, traj, frame, noise_seed):
     if c["rollout_steps"]:
         t, x, v = own_rollout(net, c, traj, frame, int(rng.integers(c["rollout_steps"] + 1)))
     if rng.uniform() >= c["clean_fraction"]:  # the paper's noises; else the clean (or rolled-out) state
-        x = data.add_noise(x, traj, rng, n["sigma"], n["local_fraction"], n["local_magnitude"])
+        x = data.add_noise(x, traj, rng, noise_sigma(n, traj), n["local_fraction"], n["local_magnitude"])
     x_m = traj.problem.momentum_step(t, x, v)
     rotation = data.random_rotation(rng) if c["rotations"] else None
     return Sample(traj, t, x, v, x_m, rotation)
@@ -428,12 +437,15 @@ def split_held_out(trajectories, fraction, per_dataset=False):
     return train_set, (val_set or train_set)
 
 
-def progress_line(rows, start, iterations):
-    """'iteration i/N: loss (median of the last 50), s/iteration, time left' for long runs."""
+def progress_line(rows, start, iterations, minutes=None):
+    """'iteration i/N: loss (median of the last 50), s/iteration, time left' for long
+    runs; the time left is to the last iteration, or to the `minutes` budget if sooner."""
     recent = [r["loss"] for r in rows[-50:]]
     done_here = len(rows) - start
     per_iteration = (rows[-1]["seconds"] - (rows[start - 1]["seconds"] if start else 0.0)) / max(done_here, 1)
     left = (iterations - rows[-1]["iteration"]) * per_iteration
+    if minutes is not None:
+        left = min(left, max(0.0, 60.0 * minutes - rows[-1]["seconds"]))
     return (f"iteration {rows[-1]['iteration']}/{iterations}: loss {float(np.median(recent)):.4g} "
             f"(median of the last {len(recent)}), {per_iteration:.2f} s/iteration, about {left / 60:.0f} min left")
 
@@ -541,7 +553,7 @@ def train(c, resume=False, device="cpu", log=print):
                 f"p90 {gap[1]:.3f} ({gap[2]} states), {row['seconds']:.0f} s")
         rows.append(row)
         if rank == 0 and c["progress_every"] and (it + 1) % c["progress_every"] == 0 and not done:
-            log(progress_line(rows, start, c["iterations"]))
+            log(progress_line(rows, start, c["iterations"], c["minutes"]))
         if rank == 0 and ((it + 1) % c["checkpoint_every"] == 0 or done):
             save_atomic({"net": net.state_dict(), "optimizer": opt.state_dict(), "iteration": it + 1,
                          "log": rows, "config": c}, ckpt)

@@ -129,6 +129,18 @@ def test_a_time_budget_stops_the_run_with_its_weights_and_checkpoint(dataset, tm
     _impulse.validate_weights(str(tmp_path / "run" / "weights.h5"))
 
 
+def test_the_noise_can_be_relative_to_the_edge_length(dataset, tmp_path):
+    traj = data.load_trajectories(dataset)[0]
+    absolute = train.load_config(config(dataset, tmp_path / "a"), {})
+    relative = train.load_config(config(dataset, tmp_path / "r", noise={"sigma_per_edge_length": 0.01}), {})
+    assert train.noise_sigma(absolute["noise"], traj) == 6e-4
+    assert traj.mean_edge_length > 0.01
+    assert train.noise_sigma(relative["noise"], traj) == pytest.approx(0.01 * traj.mean_edge_length)
+    x = traj.x[0]
+    noised = data.add_noise(x, traj, np.random.default_rng(0), train.noise_sigma(relative["noise"], traj), 0.0, 0.0)
+    assert np.std(noised - x) == pytest.approx(0.01 * traj.mean_edge_length, rel=0.2)
+
+
 def test_an_unknown_loss_is_an_error_naming_the_config(dataset, tmp_path):
     path = config(dataset, tmp_path / "run", loss="l2")
     with pytest.raises(SystemExit, match="loss: expected 'potential' or 'log_gap'"):
