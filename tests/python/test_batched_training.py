@@ -1,6 +1,8 @@
 """The batched trainer (one pass over the batch's joined graph) computes the
 loss and the gradients the per-sample trainer (one pass per sample) does, for
 both networks and both body kinds, on a batch that mixes time steps."""
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -86,3 +88,19 @@ def test_joined_tets_keep_their_edge_pairs(datasets):
     assert T > 0 and P > 0
     assert torch.equal(joined["edge_tet"][P:], b.graph["edge_tet"] + torch.tensor([E, T]))
     assert torch.equal(joined["tets"][T:], b.graph["tets"] + a.x[0].shape[0])
+
+
+def test_the_profile_times_both_trainers_phase_by_phase(datasets, tmp_path, capsys):
+    from impulse import profile_training
+    cfg = tmp_path / "profile.json"
+    cfg.write_text(json.dumps({"model": "momentum-gnn", "body": "shell", "latent": 8, "layers": 2,
+                               "datasets": datasets["shell"], "batch_size": 3}))
+    assert profile_training.main(["--config", str(cfg), "--iterations", "2", "--ops", "5"]) == 0
+    out = capsys.readouterr().out
+    assert "per-sample trainer, momentum-gnn shell, latent 8, 2 layers, batch 3" in out
+    assert "batched trainer" in out and "per-sample / batched: " in out
+    for phase in ("sample", "graph", "forward", "potential", "backward", "optimizer"):
+        assert f"  {phase}" in out
+    assert "Self CPU" in out  # the operator table
+    with pytest.raises(SystemExit, match="--iterations must be at least 1"):
+        profile_training.main(["--config", str(cfg), "--iterations", "0"])
