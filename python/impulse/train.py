@@ -354,8 +354,8 @@ def learning_rate(c, iteration, seconds=None):
 
 
 @torch.no_grad()
-def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
-    """Optimality gaps on held-out frames (no noise) against IE steps re-solved at `tolerance`.
+def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
+    """[(dataset path, optimality gap)] on held-out frames (no noise) against IE steps re-solved at `tolerance`.
 
     The dataset's next frame is an IE step at the dataset's (looser) tolerance;
     on nearly rigid states Phi(x_m) - Phi(x_IE) is so small that the error of
@@ -374,9 +374,25 @@ def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
         if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
             continue  # the momentum step is already optimal here
         phi = problem.potential(t, x, v_problem, predict(net, traj, t, x, v, x_m).cpu().numpy())
-        gaps.append(optimality_gap(phi, phi_ie, phi_m))
-    g = np.asarray(gaps)
+        gaps.append((traj.path, optimality_gap(phi, phi_ie, phi_m)))
+    return gaps
+
+
+def gap_summary(gaps):
+    """(median, 90th percentile, count) of a list of gaps; NaNs for none."""
+    g = np.asarray(gaps, dtype=float)
     return (float(np.median(g)), float(np.percentile(g, 90)), len(g)) if len(g) else (math.nan, math.nan, 0)
+
+
+def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, per_dataset=None):
+    """(median, p90, count) of validation_gaps over all held-out trajectories;
+    with a dict `per_dataset`, also fills it with each dataset's summary of the
+    same samples (dataset path -> (median, p90, count))."""
+    gaps = validation_gaps(net, trajectories, samples, seed, tolerance, c)
+    if per_dataset is not None:
+        for path in dict.fromkeys(p for p, _ in gaps):
+            per_dataset[path] = gap_summary([g for p, g in gaps if p == path])
+    return gap_summary([g for _, g in gaps])
 
 
 def plot_log(rows, path):
@@ -546,11 +562,16 @@ def train(c, resume=False, device="cpu", log=print):
                "seconds": training_seconds(t0, world)}
         done = it + 1 == c["iterations"] or out_of_time(c, row["seconds"])
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
-            gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c)
+            per_dataset = {}
+            gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c,
+                           per_dataset=per_dataset)
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
             export(net, c, ranges, c["output"], it + 1, gap)
             log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "
                 f"p90 {gap[1]:.3f} ({gap[2]} states), {row['seconds']:.0f} s")
+            if len(per_dataset) > 1:
+                log("  by dataset: " + "; ".join(f"{os.path.basename(p)} median {m:.3f}, p90 {q:.3f} ({n} states)"
+                                                 for p, (m, q, n) in per_dataset.items()))
         rows.append(row)
         if rank == 0 and c["progress_every"] and (it + 1) % c["progress_every"] == 0 and not done:
             log(progress_line(rows, start, c["iterations"], c["minutes"]))

@@ -270,6 +270,22 @@ def test_per_dataset_validation_split_holds_out_each_datasets_tail(dataset, tmp_
         train.load_config(config(dataset, tmp_path / "bad", validation_split="random"), {})
 
 
+def test_validation_reports_each_datasets_gaps_from_the_same_samples(dataset, tmp_path):
+    import shutil
+    second = str(tmp_path / "second.h5")
+    shutil.copy(dataset, second)
+    trajectories = [t for p in (dataset, second) for t in data.load_trajectories(p)]
+    c = train.load_config(config(dataset, tmp_path / "run"), {})
+    net = train.make_net(c)
+    per_dataset = {}
+    overall = train.validate(net, trajectories, 12, c=c, per_dataset=per_dataset)
+    assert set(per_dataset) == {dataset, second}
+    assert sum(n for _, _, n in per_dataset.values()) == overall[2] > 0
+    pooled = [g for _, g in train.validation_gaps(net, trajectories, 12, c=c)]
+    assert overall[0] == pytest.approx(float(np.median(pooled)))
+    assert train.validate(net, trajectories, 12, c=c)[:2] == overall[:2]  # the same samples without the breakdown
+
+
 def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, tmp_path):
     from impulse.weights import save_weights
     trajectories = data.load_trajectories(dataset)
