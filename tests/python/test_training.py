@@ -417,3 +417,15 @@ def test_trajectories_written_from_python_read_back_and_open_in_impulse_info(tmp
     assert subprocess.run([IMPULSE, "info", out], capture_output=True).returncode == 0
     with pytest.raises(ValueError, match="one entry per frame"):
         _impulse.write_trajectory(str(tmp_path / "bad.h5"), scene, times, xs[:2], vs)
+
+
+def test_launched_trainers_get_one_blas_thread_and_tcmalloc_after_any_preload():
+    from impulse import threads
+    env = threads.trainer_environment({"LD_PRELOAD": "/lib/first.so", "PATH": "/bin"})
+    assert env["OPENBLAS_NUM_THREADS"] == "1" and env["PATH"] == "/bin"
+    if os.path.exists(threads.TCMALLOC):  # installed by tools/setup.sh
+        assert env["LD_PRELOAD"] == "/lib/first.so " + threads.TCMALLOC
+        assert threads.trainer_environment(env)["LD_PRELOAD"] == env["LD_PRELOAD"]  # not added twice
+    else:
+        assert env["LD_PRELOAD"] == "/lib/first.so"
+    assert threads.single_threaded_blas() >= 1  # Debian's OpenBLAS is what numpy and PyTorch call here
