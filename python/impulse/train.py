@@ -315,10 +315,10 @@ def predict_batch(net, samples, joined=None):
     pinned = torch.cat([torch.as_tensor(s.traj.problem.pinned_mask(s.t + s.traj.model["dt"])) for s in samples])
     pinned = pinned.to(dev)
     rotate = lambda a, s: a if s.rotation is None else a @ s.rotation.T  # rotated inputs; rotated back below
-    joined = lambda arrays: torch.as_tensor(np.concatenate([rotate(a, s) for a, s in zip(arrays, samples)]), device=dev)
-    xs, xm = joined([s.x for s in samples]), joined([s.x_m for s in samples])
+    stack = lambda arrays: torch.as_tensor(np.concatenate([rotate(a, s) for a, s in zip(arrays, samples)]), device=dev)
+    xs, xm = stack([s.x for s in samples]), stack([s.x_m for s in samples])
     if isinstance(module, MeshGraphNet):
-        vs, rest = joined([s.v for s in samples]), joined([s.traj.rest for s in samples])
+        vs, rest = stack([s.v for s in samples]), stack([s.traj.rest for s in samples])
         out = net(graph, tensors, xs, xm, pinned, vs, rest)
     else:
         out = net(graph, tensors, xs, xm, pinned)
