@@ -91,15 +91,11 @@ def feature_statistics(net, trajectories, samples_per_trajectory=4):
             x, v = t.x[f], t.v[f]
             x_m = torch.as_tensor(t.problem.momentum_step(t.times[f], x, v))
             pinned = torch.as_tensor(t.problem.pinned_mask(t.times[f] + t.model["dt"]))
-            mat = t.tensors["materials"]
             if isinstance(net, MeshGraphNet):
-                node = torch.cat([torch.as_tensor(v) * t.model["dt"], pinned.double()[:, None], mat], 1)
-                recv, send = t.graph["receiver"], t.graph["sender"]
-                rest = torch.as_tensor(t.rest)
-                dx, dX = x_m[send] - x_m[recv], rest[send] - rest[recv]
-                edge = torch.cat([dx, dx.norm(dim=1, keepdim=True), dX, dX.norm(dim=1, keepdim=True)], 1)
+                node = net.node_features_raw(t.tensors, pinned, torch.as_tensor(v))
+                edge = net.edge_features_raw(t.graph, x_m, torch.as_tensor(t.rest))
             else:
-                node = torch.cat([pinned.double()[:, None], mat], 1)
+                node = net.node_features_raw(t.tensors, pinned)
                 edge = net.edge_features_raw(t.graph, torch.as_tensor(x), x_m)
             nodes.append(node)
             edges.append(edge)

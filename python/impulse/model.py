@@ -219,6 +219,10 @@ class MomentumGNN(GraphNet):
             is_hinge = is_hinge.index_put((he,), torch.ones_like(theta))
         return dev, rest, is_hinge
 
+    def node_features_raw(self, model_tensors, pinned):
+        """(V, 1 + c) float64: pinned, then the material columns."""
+        return torch.cat([pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
+
     def forward(self, graph, model_tensors, x_start, x_m, pinned):
         """End-of-step positions (V, 3) float64 from the momentum step x_m.
 
@@ -228,8 +232,7 @@ class MomentumGNN(GraphNet):
         """
         dt = model_tensors["dt"]
         masses = model_tensors["masses"]
-        node = torch.cat([pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
-        node = self._normalize(node.float(), self.node_mean, self.node_std)
+        node = self._normalize(self.node_features_raw(model_tensors, pinned).float(), self.node_mean, self.node_std)
         edge = self._normalize(self.edge_features_raw(graph, x_start, x_m).float(), self.edge_mean, self.edge_std)
         R, S = self.node_encoder(node), self.edge_encoder(edge)
         edges, E = graph["edges"], graph["edges"].shape[0]
@@ -273,15 +276,25 @@ class MeshGraphNet(GraphNet):
     def __init__(self, body, latent=128, layers=10):
         super().__init__("mgn", body, latent, layers)
 
-    def forward(self, graph, model_tensors, x_start, x_m, pinned, v_start, rest):
-        dt = model_tensors["dt"]
-        node = torch.cat([v_start * per_vertex_column(dt), pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
-        node = self._normalize(node.float(), self.node_mean, self.node_std)
+    @staticmethod
+    def node_features_raw(model_tensors, pinned, v_start):
+        """(V, 4 + c) float64: v dt, pinned, then the material columns."""
+        dt = per_vertex_column(model_tensors["dt"])
+        return torch.cat([v_start * dt, pinned.to(torch.float64)[:, None], model_tensors["materials"]], dim=1)
+
+    @staticmethod
+    def edge_features_raw(graph, x_m, rest):
+        """(2E, 8) float64 per directed edge (receiver <- sender): dx, |dx|, dX, |dX|
+        with dx = x_m[sender] - x_m[receiver] and dX the same at rest."""
         recv, send = graph["receiver"], graph["sender"]
         dx = x_m.index_select(0, send) - x_m.index_select(0, recv)
         dX = rest.index_select(0, send) - rest.index_select(0, recv)
-        edge = torch.cat([dx, geometry.row_norm(dx)[:, None], dX, geometry.row_norm(dX)[:, None]], dim=1)
-        edge = self._normalize(edge.float(), self.edge_mean, self.edge_std)
+        return torch.cat([dx, geometry.row_norm(dx)[:, None], dX, geometry.row_norm(dX)[:, None]], dim=1)
+
+    def forward(self, graph, model_tensors, x_start, x_m, pinned, v_start, rest):
+        node = self._normalize(self.node_features_raw(model_tensors, pinned, v_start).float(), self.node_mean,
+                               self.node_std)
+        edge = self._normalize(self.edge_features_raw(graph, x_m, rest).float(), self.edge_mean, self.edge_std)
         R, S = self.node_encoder(node), self.edge_encoder(edge)
         for l in range(len(self.layers)):
             R, S = self.process(graph, R, S, l, None)
