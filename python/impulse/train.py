@@ -114,20 +114,12 @@ def make_net(c):
 
 
 def predict(net, traj, t, x, v, x_m, rotation=None):
-    """Network prediction of the end-of-step positions (float64 torch)."""
+    """Network prediction of the end-of-step positions (float64 torch), through the
+    trajectory's own graph (not a joined one: the reference the batched trainer is
+    tested against)."""
     module = net.module if hasattr(net, "module") else net
-    dev = next(module.parameters()).device
-    graph, tensors = traj.on(dev)
-    pinned = torch.as_tensor(traj.problem.pinned_mask(t + traj.model["dt"]), device=dev)
-    xs, xm = torch.as_tensor(x, device=dev), torch.as_tensor(x_m, device=dev)
-    if isinstance(module, MeshGraphNet):
-        rest, vs = torch.as_tensor(traj.rest, device=dev), torch.as_tensor(v, device=dev)
-        if rotation is not None:  # feed rotated inputs, rotate the prediction back
-            R = torch.as_tensor(rotation, device=dev)
-            out = net(graph, tensors, xs @ R.T, xm @ R.T, pinned, vs @ R.T, rest @ R.T)
-            return out @ R
-        return net(graph, tensors, xs, xm, pinned, vs, rest)
-    return net(graph, tensors, xs, xm, pinned)
+    own = traj.on(next(module.parameters()).device)
+    return predict_batch(net, [Sample(traj, t, x, v, x_m, rotation)], joined=own)[0]
 
 
 def initialize_from(net, path, train_set):
@@ -305,9 +297,11 @@ def join_samples(samples, device):
 
 def predict_batch(net, samples, joined=None):
     """The network's predictions for several samples in one pass over their
-    joined graph (`joined`: join_samples', made here if not given): a list of
-    (V_i, 3) float64 tensors, each the one predict() gives for that sample
-    alone, to float32 rounding."""
+    joined graph (`joined`: the (graph, model tensors) of join_samples, made here
+    if not given; or one trajectory's own, for one sample): a list of (V_i, 3)
+    float64 tensors, each the one predict() gives for that sample alone, to
+    float32 rounding. MeshGraphNets samples with a rotation get rotated inputs
+    and their prediction rotated back."""
     module = net.module if hasattr(net, "module") else net
     dev = next(module.parameters()).device
     graph, tensors = joined if joined is not None else join_samples(samples, dev)
