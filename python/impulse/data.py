@@ -37,6 +37,7 @@ class Trajectory:
         self.mean_edge_length = lbar = float(np.mean(self.graph["rest_length"].numpy()))
         # Loss scale: sum m lbar^2 / dt^2 makes per-sample potentials comparable.
         self.scale = float(masses.sum() * lbar * lbar / self.model["dt"] ** 2)
+        self.stiffness_ratio = stiffness_ratio(self.model, lbar)
 
     def frames(self):
         return len(self.times)
@@ -51,6 +52,18 @@ class Trajectory:
             self._moved = (move(self.graph), move(self.tensors))
             self._device = device
         return self._moved
+
+
+def stiffness_ratio(model, mean_edge_length):
+    """(c dt / lbar)^2 with c^2 = E / rho (the squared speed of sound, mass-weighted
+    over the bodies): how much larger the elastic term of the eq. 9 potential is
+    than the inertial one for a displacement of one edge length. It is ~0.3-8 on
+    solid.h5 and 35-1,800 on solid_fine.h5's millimetre edges (docs/training.md),
+    so with the inertial scale alone the stiff samples' losses swamp the others'."""
+    bodies = model["bodies"]
+    mass = np.array([b["density"] * b["vertex_count"] for b in bodies], dtype=float)
+    c2 = np.array([b["youngs_modulus"] / b["density"] for b in bodies], dtype=float)
+    return float((mass * c2).sum() / mass.sum() * model["dt"] ** 2 / mean_edge_length ** 2)
 
 
 def load_trajectories(path):

@@ -39,7 +39,7 @@ DEFAULTS = {
     "validation_samples": 64, "gradient_clip": 1.0,
     "noise": {"sigma": None, "local_fraction": None, "local_magnitude": 0.05, "sigma_per_edge_length": None},
     "rotations": None, "init_from": None, "output": None, "decoder_init_scale": 0.01,
-    "loss": "potential", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
+    "loss": "potential", "loss_scale": "inertia", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
     "dataset_weights": None, "progress_every": 50, "minutes": None,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
     "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
@@ -88,6 +88,8 @@ def complete_config(user, path, overrides=None):
         c["output"] = os.path.join("runs", os.path.splitext(os.path.basename(path))[0])
     if c["loss"] not in ("potential", "log_gap"):
         raise SystemExit(f"{path}: loss: expected 'potential' or 'log_gap', got {c['loss']!r}")
+    if c["loss_scale"] not in ("inertia", "inertia_and_stiffness"):
+        raise SystemExit(f"{path}: loss_scale: expected 'inertia' or 'inertia_and_stiffness', got {c['loss_scale']!r}")
     if not c["datasets"]:
         raise SystemExit(f"{path}: no datasets")
     w = c["dataset_weights"]
@@ -260,7 +262,9 @@ def prepare_sample(net, c, traj, frame, noise_seed):
 def prediction_loss(c, s, x_pred):
     """One sample's loss at the network's prediction x_pred (differentiable in it).
 
-    "potential" (the paper's): (Phi(x_pred) - Phi(x_m)) / (sum(m) lbar^2 / dt^2).
+    "potential" (the paper's): (Phi(x_pred) - Phi(x_m)) / scale, the scale
+    sum(m) lbar^2 / dt^2, times 1 + (c dt / lbar)^2 with loss_scale
+    "inertia_and_stiffness" (data.stiffness_ratio; see loss_scale()).
     "log_gap": log(gap + eps) with gap = (Phi(x_pred) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)),
     x_IE the implicit-Euler step from the same (noised) start, solved here. Its
     gradient is still dPhi/dx per sample, weighted by 1 / (Phi(x_pred) - Phi(x_IE) + ...),
@@ -275,12 +279,24 @@ def prediction_loss(c, s, x_pred):
     phi_m = problem.potential(t, x, v, s.x_m)
     phi = step_potential(x_pred, problem, t, x, v)
     if c["loss"] == "potential":
-        return (phi - phi_m) / traj.scale
+        return (phi - phi_m) / loss_scale(c, traj)
     phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, c["validation_tolerance"])[1])
     span = phi_m - phi_ie
     if not span > 1e-13 * abs(phi_m) + 1e-300:
-        return (phi - phi_m) / traj.scale  # the momentum step is already optimal here
+        return (phi - phi_m) / loss_scale(c, traj)  # the momentum step is already optimal here
     return torch.log(torch.clamp(optimality_gap(phi, phi_ie, phi_m), min=0.0) + c["log_gap_epsilon"])
+
+
+def loss_scale(c, traj):
+    """What a trajectory's potential difference is divided by. "inertia" (the
+    paper's): sum(m) lbar^2 / dt^2, the inertial term of a displacement of one
+    mean edge length lbar. "inertia_and_stiffness": that times 1 + (c dt / lbar)^2,
+    the elastic term of the same displacement added, so that samples of stiff or
+    finely meshed bodies (where the elastic term is up to 1,800x the inertial)
+    weigh about as much as soft ones when datasets are mixed."""
+    if c["loss_scale"] == "inertia":
+        return traj.scale
+    return traj.scale * (1.0 + traj.stiffness_ratio)
 
 
 def sample_loss(net, c, traj, frame, noise_seed):

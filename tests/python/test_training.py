@@ -141,6 +141,22 @@ def test_the_noise_can_be_relative_to_the_edge_length(dataset, tmp_path):
     assert np.std(noised - x) == pytest.approx(0.01 * traj.mean_edge_length, rel=0.2)
 
 
+def test_the_stiffness_aware_loss_scale_divides_by_the_elastic_term_too(dataset, tmp_path):
+    traj = data.load_trajectories(dataset)[0]
+    b = traj.model["bodies"][0]
+    expected_ratio = b["youngs_modulus"] / b["density"] * traj.model["dt"] ** 2 / traj.mean_edge_length ** 2
+    assert traj.stiffness_ratio == pytest.approx(expected_ratio) and traj.stiffness_ratio > 0.01
+    inertia = train.load_config(config(dataset, tmp_path / "a"), {})
+    stiff = train.load_config(config(dataset, tmp_path / "s", loss_scale="inertia_and_stiffness"), {})
+    net = train.make_net(inertia)
+    s = train.prepare_sample(net, inertia, traj, 2, 11)
+    x_pred = torch.as_tensor(s.x_m) + 1e-3
+    ratio = float(train.prediction_loss(inertia, s, x_pred) / train.prediction_loss(stiff, s, x_pred))
+    assert ratio == pytest.approx(1.0 + expected_ratio, rel=1e-9)
+    with pytest.raises(SystemExit, match="loss_scale: expected 'inertia' or 'inertia_and_stiffness'"):
+        train.load_config(config(dataset, tmp_path / "x", loss_scale="stiffness"), {})
+
+
 def test_an_unknown_loss_is_an_error_naming_the_config(dataset, tmp_path):
     path = config(dataset, tmp_path / "run", loss="l2")
     with pytest.raises(SystemExit, match="loss: expected 'potential' or 'log_gap'"):
