@@ -4,6 +4,7 @@ add_executable(impulse
   info_command.cpp
   main.cpp
   progress.cpp
+  recover_command.cpp
   run_command.cpp
   validate_command.cpp
   weights_command.cpp

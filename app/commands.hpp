@@ -13,6 +13,7 @@ enum ExitCode : int {
   kFailure = 1,        ///< an unexpected internal error
   kInvalidInput = 2,   ///< bad scene, mesh, option or file
   kSimulationFailed = 3,
+  kOutputFailed = 4,   ///< an output file could not be written (disk full, size limit, I/O error, removed)
   kInterrupted = 130,  ///< SIGINT (SIGTERM: 143)
 };
 
@@ -25,6 +26,16 @@ struct RunArgs {
 
 void add_run_command(CLI::App& app, RunArgs* args);
 int run_command(const RunArgs& args);
+
+struct RecoverArgs {
+  std::string file;
+  bool quiet = false;
+};
+void add_recover_command(CLI::App& app, RecoverArgs* args);
+int recover_command(const RecoverArgs& args);
+/// Runs `impulse recover --quiet FILE` as a new process (this process may still
+/// hold FILE open in HDF5 after an output fault); true if it recovered the file.
+bool recover_in_new_process(const std::string& file);
 
 void add_validate_command(CLI::App& app, std::string* scene);
 int validate_command(const std::string& scene);

@@ -6,8 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/wait.h>
+
 #include "app/commands.hpp"
 #include "scenes/comparison.hpp"
+#include "scenes/output_error.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/stepper_factory.hpp"
 
@@ -34,8 +37,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-void write_series(const std::filesystem::path& path, const std::vector<Rollout>& rollouts) {
-  std::ofstream f(path);
+std::string series_csv(const std::vector<Rollout>& rollouts) {
+  std::ostringstream f;
   f.precision(17);
   f << "label,step,t,px,py,pz,Lx,Ly,Lz,com_drift,rmse,penetration,ms\n";
   auto rows = [&](const Rollout& r) {
@@ -46,6 +49,7 @@ void write_series(const std::filesystem::path& path, const std::vector<Rollout>&
         << '\n';
   };
   for (const Rollout& r : rollouts) rows(r);
+  return f.str();
 }
 
 }  // namespace
@@ -111,7 +115,13 @@ int compare_command(const CompareArgs& a) {
   const std::filesystem::path dir = a.out;
   if (std::filesystem::exists(dir / "summary.json") && !a.force)
     return invalid((dir / "summary.json").string() + " exists; pass --force to overwrite it");
-  std::filesystem::create_directories(dir);
+  std::error_code made;
+  std::filesystem::create_directories(dir, made);
+  if (made) {
+    std::fprintf(stderr, "impulse compare: output failed: %s: creating the directory: %s\n", dir.c_str(),
+                 made.message().c_str());
+    return kOutputFailed;
+  }
 
   ComparisonOptions opt;
   opt.steps = a.steps.value_or(0);
@@ -131,8 +141,13 @@ int compare_command(const CompareArgs& a) {
                             {"reference", {{"stepper", "ie"}, {"tolerance", opt.reference_tolerance}}},
                             {"steppers", nlohmann::json::object()}};
   for (const Rollout& r : rollouts) summary["steppers"][r.label] = r.summary;
-  std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
-  write_series(dir / "series.csv", rollouts);
+  try {
+    write_text_atomically(dir / "summary.json", summary.dump(2) + "\n", "writing the summary");
+    write_text_atomically(dir / "series.csv", series_csv(rollouts), "writing the series");
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "impulse compare: output failed: %s; the comparison ran but is not saved\n", e.what());
+    return kOutputFailed;
+  }
 
   std::printf("%-22s %10s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
               "rmse all", "gap median", "finite");
@@ -146,7 +161,12 @@ int compare_command(const CompareArgs& a) {
   }
   const std::string cmd = "PYTHONPATH=\"" + std::string(IMPULSE_PYTHON_DIR) + "\" " + IMPULSE_PYTHON +
                           " -m impulse.report \"" + dir.string() + "\"";
-  if (std::system(cmd.c_str()) != 0) {
+  const int status = std::system(cmd.c_str());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kOutputFailed) {  // impulse.report said why, in one line
+    std::fprintf(stderr, "impulse compare: summary.json and series.csv are kept in %s\n", dir.c_str());
+    return kOutputFailed;
+  }
+  if (status != 0) {
     std::fprintf(stderr, "impulse compare: making the figures and report.md failed (%s)\n", cmd.c_str());
     return kFailure;
   }

@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "scenes/dataset_file.hpp"
 #include "scenes/json_reader.hpp"
+#include "scenes/output_error.hpp"
 
 namespace impulse::app {
 namespace {
@@ -14,6 +15,12 @@ namespace {
 int invalid(const std::string& m) {
   std::fprintf(stderr, "impulse dataset: %s\n", m.c_str());
   return kInvalidInput;
+}
+
+/// Exit 4 (docs/cli.md): the files finished before the fault are kept.
+int output_failed(const OutputError& e, const std::string& kept) {
+  std::fprintf(stderr, "impulse dataset: output failed: %s; %s\n", e.what(), kept.c_str());
+  return kOutputFailed;
 }
 
 std::string part_name(int i) {
@@ -48,6 +55,8 @@ int dataset_command(const CLI::App& app, const DatasetArgs& a) {
     try {
       std::vector<std::filesystem::path> in(a.merge_inputs.begin(), a.merge_inputs.end());
       merge_datasets(a.merge_out, in);
+    } catch (const OutputError& e) {
+      return output_failed(e, "nothing was written");
     } catch (const std::exception& e) {
       return invalid(e.what());
     }
@@ -81,7 +90,8 @@ int dataset_command(const CLI::App& app, const DatasetArgs& a) {
     return invalid(out.string() + " exists; pass --force to overwrite it");
   if (std::filesystem::exists(parts) && !a.resume)
     return invalid("an interrupted run left " + parts.string() + "; pass --resume to continue it or --force to start over");
-  std::filesystem::create_directories(parts);
+  std::filesystem::create_directories(parts, ec);
+  if (ec) return output_failed(OutputError(parts, "creating the parts directory", ec.message()), "nothing was written");
 
   std::vector<int> indices;
   for (int i = shard; i < config.trajectories; i += shards) indices.push_back(i);
@@ -115,7 +125,13 @@ int dataset_command(const CLI::App& app, const DatasetArgs& a) {
         std::fprintf(stderr, "\nimpulse dataset: trajectory %d failed: %s\n", i, e.what());
         return kSimulationFailed;
       }
-      write_trajectory_part(part, t);
+      try {
+        write_trajectory_part(part, t);
+      } catch (const OutputError& e) {
+        if (tty) std::fprintf(stderr, "\n");
+        return output_failed(e, std::to_string(k) + " finished trajectories are kept in " + parts.string() +
+                                    "; free space and run the same command with --resume");
+      }
     }
     part_files.push_back(part);
     frames += long(t.times.size());
@@ -130,6 +146,9 @@ int dataset_command(const CLI::App& app, const DatasetArgs& a) {
                        std::to_string(shard) + "/" + std::to_string(shards)};
   try {
     assemble_dataset(out, header, part_files);
+  } catch (const OutputError& e) {
+    return output_failed(e, "all " + std::to_string(part_files.size()) + " trajectories are kept in " + parts.string() +
+                                "; free space and run the same command with --resume");
   } catch (const std::exception& e) {
     return invalid(std::string("assembling the dataset failed: ") + e.what());
   }

@@ -6,6 +6,7 @@
 #include "app/commands.hpp"
 #include "scenes/dataset_file.hpp"
 #include "scenes/trajectory_file.hpp"
+#include "scenes/trajectory_recovery.hpp"
 
 namespace impulse::app {
 
@@ -69,6 +70,13 @@ int info_command(const std::string& file) {
   bool finite = true;
   for (const auto& x : t.positions) finite = finite && x.allFinite();
   std::printf("finite     %s\n", finite ? "yes" : "NO");
+  const TrajectoryOpenState open = trajectory_open_state(file);
+  if (open == TrajectoryOpenState::BeingWritten)
+    std::printf("state      being written by a running process (the frames above are those flushed so far)\n");
+  if (open == TrajectoryOpenState::LeftOpen)
+    std::printf("state      left open by a run that did not finish (killed, crashed or an output fault): impulse "
+                "reads every frame above, other HDF5 readers (h5py, h5dump, ParaView) refuse the file until "
+                "`impulse recover %s`\n", file.c_str());
   return kOk;
 }
 

@@ -4,9 +4,11 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "scenes/hdf5_program.hpp"
 
 int main(int argc, char** argv) {
   using namespace impulse::app;
+  impulse::configure_hdf5_for_program();
   CLI::App app{"impulse: deformable-body simulation with implicit-Euler and neural steppers"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("impulse 0.1.0"));
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
   add_dataset_command(app, &dataset);
   CompareArgs compare;
   add_compare_command(app, &compare);
+  RecoverArgs recover;
+  add_recover_command(app, &recover);
 
   try {
     app.parse(argc, argv);
@@ -36,6 +40,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("weights")) return weights_command(app, weights);
     if (app.got_subcommand("dataset")) return dataset_command(app, dataset);
     if (app.got_subcommand("compare")) return compare_command(compare);
+    if (app.got_subcommand("recover")) return recover_command(recover);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse: internal error: %s\n", e.what());
     return kFailure;

@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/progress.hpp"
 #include "scenes/json_reader.hpp"
+#include "scenes/output_error.hpp"
 #include "scenes/recorder.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
@@ -60,6 +61,30 @@ void print_summary(long steps, const std::vector<double>& ms, const std::vector<
     std::fprintf(stderr, "impulse run: warning: the solver stopped at its iteration cap without converging at "
                  "step%s %s (diagnostics.csv: converged = 0)\n", unconverged > 1 ? "s" : "",
                  list_steps(unconverged_steps).c_str());
+}
+
+/// The one line of an output fault (exit 4): the file, frame and reason, and
+/// what is kept. A trajectory the fault left open for writing is recovered
+/// (scenes/trajectory_recovery.hpp) in a new process, or named for `impulse recover`.
+int output_failed(const OutputError& e, Recorder& rec) {
+  try {
+    rec.finish();
+  } catch (const OutputError&) {
+  }
+  std::string kept;
+  std::error_code ec;
+  if (!std::filesystem::exists(rec.trajectory_path(), ec)) {
+    kept = "nothing is kept: " + rec.trajectory_path().string() + " no longer exists";
+  } else {
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "kept: %ld frames (t = 0 .. %g s) in trajectory.h5 and trajectory.xdmf, "
+                  "diagnostics.csv to step %ld", rec.frames(), rec.last_frame_time(), rec.last_diagnostics_step());
+    kept = buf;
+    if (rec.trajectory_needs_recovery() && !recover_in_new_process(rec.trajectory_path().string()))
+      kept += "; run `impulse recover " + rec.trajectory_path().string() + "` for readers other than impulse";
+  }
+  std::fprintf(stderr, "impulse run: output failed: %s; %s\n", e.what(), kept.c_str());
+  return kOutputFailed;
 }
 
 }  // namespace
@@ -136,8 +161,9 @@ int run_command(const RunArgs& a) {
   std::unique_ptr<Recorder> rec;
   try {
     rec = std::make_unique<Recorder>(dir, scene, stepper_name, options);
-  } catch (const std::exception& e) {
-    return invalid(std::string("cannot write the output: ") + e.what());
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "impulse run: output failed: %s; nothing was simulated\n", e.what());
+    return kOutputFailed;
   }
   g_signal = 0;
   std::signal(SIGINT, on_signal);
@@ -147,7 +173,11 @@ int run_command(const RunArgs& a) {
   State state = scene.initial, next;
   const bool exchanges = !model.pin_groups().empty() || model.contact() != nullptr;
   MomentumDriftTracker drift(model, state, exchanges);
-  rec->record(0, state, StepStats{});
+  try {
+    rec->record(0, state, StepStats{});
+  } catch (const OutputError& e) {
+    return output_failed(e, *rec);
+  }
   if (!a.quiet)
     std::fprintf(stderr, "%s: %d vertices, %d steps of %g s with %s -> %s\n", spec.name.c_str(),
                  model.vertex_count(), spec.steps, spec.dt, stepper_name.c_str(), dir.c_str());
@@ -160,7 +190,11 @@ int run_command(const RunArgs& a) {
       stepper->step(model, state, &next);
     } catch (const std::exception& e) {
       progress.finish();
-      rec->finish();
+      try {
+        rec->finish();
+      } catch (const OutputError& fault) {
+        return output_failed(fault, *rec);
+      }
       std::fprintf(stderr, "impulse run: simulation failed at step %ld (t = %g s): %s\n", n,
                    state.t, e.what());
       std::fprintf(stderr, "impulse run: %ld frames before the failure are in %s\n", rec->frames(),
@@ -173,18 +207,31 @@ int run_command(const RunArgs& a) {
     iterations.push_back(st.iterations);
     if (!st.converged) unconverged.push_back(n);
     drift.add(state);
-    rec->record(n, state, st);
+    try {
+      rec->record(n, state, st);
+    } catch (const OutputError& e) {
+      progress.finish();
+      return output_failed(e, *rec);
+    }
     progress.update(n);
     if (const int sig = g_signal.load()) {
       progress.finish();
-      rec->finish();
+      try {
+        rec->finish();
+      } catch (const OutputError& e) {
+        return output_failed(e, *rec);
+      }
       std::fprintf(stderr, "impulse run: interrupted by %s after step %ld; %ld frames saved in %s\n",
                    sig == SIGINT ? "SIGINT" : "SIGTERM", n, rec->frames(), dir.c_str());
       return sig == SIGINT ? kInterrupted : 128 + SIGTERM;
     }
   }
   progress.finish();
-  rec->finish();
+  try {
+    rec->finish();
+  } catch (const OutputError& e) {
+    return output_failed(e, *rec);
+  }
   print_summary(spec.steps, ms, iterations, unconverged, drift.drift(), *rec);
   return kOk;
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "scenes/output_error.hpp"
 #include "scenes/weights_file.hpp"
 
 namespace impulse::app {
@@ -67,6 +68,9 @@ int weights_command(const CLI::App& app, const WeightsArgs& a) {
     for (const auto& [k, r] : weights.ranges) std::printf("  %-16s [%g, %g]\n", k.c_str(), r.lo, r.hi);
     std::printf("recipe: %s\nprovenance: %s\n", weights.recipe.dump().c_str(), weights.provenance.dump().c_str());
     return kOk;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "impulse weights: output failed: %s; nothing was written\n", e.what());
+    return kOutputFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse weights: %s\n", e.what());
     return kInvalidInput;

@@ -11,6 +11,7 @@ add_library(impulse_scenes
   json_reader.cpp
   isolated_call.cpp
   memory_guard.cpp
+  output_error.cpp
   mesh_generation.cpp
   recorder.cpp
   scene_builder.cpp
@@ -21,6 +22,7 @@ add_library(impulse_scenes
   tet_mesh_io.cpp
   weights_file.cpp
   trajectory_file.cpp
+  trajectory_recovery.cpp
   xdmf_writer.cpp
 )
 add_library(impulse::scenes ALIAS impulse_scenes)

@@ -162,32 +162,14 @@ Handle open_read(const std::filesystem::path& path) {
                 H5Fclose);
 }
 
-/// Creates `out` through a temporary file renamed at the end.
-template <typename Fill>
-void write_atomically(const std::filesystem::path& out, Fill fill) {
-  const std::filesystem::path tmp = out.string() + ".tmp";
-  {
-    Handle file(check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp.string()),
-                H5Fclose);
-    fill(file.get());
-    H5Fflush(file, H5F_SCOPE_GLOBAL);
-  }
-  std::filesystem::rename(tmp, out);
-}
-
 }  // namespace
 
 void write_trajectory_part(const std::filesystem::path& path, const DatasetTrajectory& t) {
-  h5::QuietErrors quiet;
-  try {
-    write_atomically(path, [&](hid_t file) {
-      h5::write_string_attribute(file, "format", kPartFormat);
-      Handle g = group(file, "trajectory");
-      write_trajectory_group(g, t);
-    });
-  } catch (const std::runtime_error& e) {
-    throw DatasetError(path.string() + ": " + e.what());
-  }
+  h5::write_file_atomically(path, "writing trajectory " + std::to_string(t.index), [&](hid_t file) {
+    h5::write_string_attribute(file, "format", kPartFormat);
+    Handle g = group(file, "trajectory");
+    write_trajectory_group(g, t);
+  });
 }
 
 void assemble_dataset(const std::filesystem::path& out, const DatasetHeader& header,
@@ -200,7 +182,7 @@ void assemble_dataset(const std::filesystem::path& out, const DatasetHeader& hea
     indexed.emplace_back(int(h5::read_int_attribute(g, "index")), p);
   }
   std::sort(indexed.begin(), indexed.end());
-  write_atomically(out, [&](hid_t file) {
+  h5::write_file_atomically(out, "assembling the dataset", [&](hid_t file) {
     write_header(file, header);
     Handle all = group(file, "trajectories");
     for (const auto& [index, p] : indexed) {
@@ -279,7 +261,7 @@ void merge_datasets(const std::filesystem::path& out, const std::vector<std::fil
       throw DatasetError("trajectory " + std::to_string(groups[k].first) + " is in both " +
                          groups[k - 1].second.first.string() + " and " + groups[k].second.first.string());
   header.shard = "";
-  write_atomically(out, [&](hid_t file) {
+  h5::write_file_atomically(out, "merging datasets", [&](hid_t file) {
     write_header(file, header);
     Handle all = group(file, "trajectories");
     for (const auto& [index, src] : groups) {

@@ -1,6 +1,9 @@
 #include "scenes/frame_export.hpp"
 
+#include "scenes/output_error.hpp"
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -48,8 +51,15 @@ TriList model_surface(const Model& model) {
 namespace {
 FILE* open_for_writing(const std::filesystem::path& path) {
   FILE* f = std::fopen(path.string().c_str(), "w");
-  if (!f) throw std::runtime_error(path.string() + ": cannot write");
+  if (!f) throw OutputError(path, "creating the surface frame", system_reason(errno));
   return f;
+}
+
+/// Closes `f`, throwing OutputError if any of its writes or the close failed.
+void close_written(FILE* f, const std::filesystem::path& path) {
+  const bool failed = std::ferror(f) != 0 || std::fflush(f) != 0;
+  const int e = errno ? errno : EIO;
+  if (std::fclose(f) != 0 || failed) throw OutputError(path, "writing the surface frame", system_reason(e));
 }
 }  // namespace
 
@@ -58,7 +68,7 @@ void write_obj(const std::filesystem::path& path, const Positions& x, const TriL
   for (int i = 0; i < x.rows(); ++i) std::fprintf(f, "v %.9g %.9g %.9g\n", x(i, 0), x(i, 1), x(i, 2));
   for (int t = 0; t < faces.rows(); ++t)
     std::fprintf(f, "f %d %d %d\n", faces(t, 0) + 1, faces(t, 1) + 1, faces(t, 2) + 1);
-  std::fclose(f);
+  close_written(f, path);
 }
 
 void write_ply(const std::filesystem::path& path, const Positions& x, const TriList& faces) {
@@ -71,7 +81,7 @@ void write_ply(const std::filesystem::path& path, const Positions& x, const TriL
   for (int i = 0; i < x.rows(); ++i) std::fprintf(f, "%.9g %.9g %.9g\n", x(i, 0), x(i, 1), x(i, 2));
   for (int t = 0; t < faces.rows(); ++t)
     std::fprintf(f, "3 %d %d %d\n", faces(t, 0), faces(t, 1), faces(t, 2));
-  std::fclose(f);
+  close_written(f, path);
 }
 
 }  // namespace impulse

@@ -1,24 +1,48 @@
 #include "scenes/hdf5_util.hpp"
 
+#include "scenes/hdf5_program.hpp"
+#include "scenes/output_error.hpp"
+
 #include <cmath>
 #include <stdexcept>
+#include <typeinfo>
 
 namespace impulse::h5 {
 namespace {
 
+struct StackMessages {
+  std::string top;     ///< the first (outermost) message
+  std::string system;  ///< "error message = '...'" of the file driver, if any
+};
+
 herr_t collect_message(unsigned n, const H5E_error2_t* err, void* data) {
-  auto* out = static_cast<std::string*>(data);
-  if (n == 0 && err->desc) *out = err->desc;
+  auto* out = static_cast<StackMessages*>(data);
+  if (!err->desc) return 0;
+  const std::string desc = err->desc;
+  if (n == 0) out->top = desc;
+  // H5FDsec2.c: "file write failed: ..., errno = 28, error message = 'No space left on device', ..."
+  const std::string key = "error message = '";
+  const size_t at = desc.find(key);
+  if (at != std::string::npos && out->system.empty()) {
+    const size_t end = desc.find('\'', at + key.size());
+    out->system = desc.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+  }
   return 0;
 }
 
+}  // namespace
+
 std::string last_error() {
-  std::string msg;
+  StackMessages msg;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_message, &msg);
-  return msg.empty() ? "HDF5 error" : msg;
+  if (!msg.system.empty()) return msg.system;
+  return msg.top.empty() ? "HDF5 error" : msg.top;
 }
 
-}  // namespace
+void configure_library() {
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 QuietErrors::QuietErrors() {
   H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
@@ -219,6 +243,52 @@ std::vector<std::string> children(hid_t group) {
   return names;
 }
 
+namespace {
+/// h5::check's errors are exactly std::runtime_error; derived types are other components'.
+bool is_hdf5_failure(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const OutputError&) {
+    return false;
+  } catch (const std::runtime_error& r) {
+    return typeid(r) == typeid(std::runtime_error);
+  } catch (...) {
+    return false;
+  }
+}
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& out, const std::string& what,
+                           const std::function<void(hid_t)>& fill) {
+  QuietErrors quiet;
+  const std::filesystem::path tmp = out.string() + ".tmp";
+  hid_t file = -1;
+  try {
+    file = check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp.string());
+    fill(file);
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+    const hid_t closing = file;
+    file = -1;
+    check(H5Fclose(closing), "close");
+  } catch (...) {
+    const std::exception_ptr e = std::current_exception();
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);  // `file`, if still open, is left unclosed (Handle::release)
+    if (!is_hdf5_failure(e)) std::rethrow_exception(e);
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::runtime_error& r) {
+      throw OutputError(out, what, r.what());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, out, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw OutputError(out, what, "renaming " + tmp.string() + ": " + ec.message());
+  }
+}
+
 void require_finite(const std::vector<double>& values, const std::string& name, size_t row_size) {
   for (size_t k = 0; k < values.size(); ++k)
     if (!std::isfinite(values[k]))
@@ -233,3 +303,7 @@ void require_vertex_indices(const std::vector<long>& indices, const std::string&
 }
 
 }  // namespace impulse::h5
+
+namespace impulse {
+void configure_hdf5_for_program() { h5::configure_library(); }
+}  // namespace impulse

@@ -1,10 +1,16 @@
 #include "scenes/trajectory_file.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "scenes/hdf5_util.hpp"
 #include "scenes/input_file.hpp"
 #include "scenes/isolated_call.hpp"
+#include "scenes/output_error.hpp"
 
 namespace impulse {
 namespace {
@@ -31,6 +37,25 @@ Handle create_extendable(hid_t parent, const std::string& name, hid_t type,
   return Handle(check(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
                       "create dataset " + name),
                 H5Dclose);
+}
+
+/// /frames/committed: int64 (2,), the frames and diagnostics rows that were
+/// flushed whole, written after each frame's flush (16 bytes at a fixed place,
+/// allocated at creation). A flush that fails half-way can leave the row
+/// datasets one row longer than what was written; readers and recovery cut them
+/// back to these counts.
+Handle create_committed(hid_t frames) {
+  const hsize_t dims[1] = {2};
+  Handle space(check(H5Screate_simple(1, dims, nullptr), "committed space"), H5Sclose);
+  Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "committed"), H5Pclose);
+  H5Pset_layout(dcpl, H5D_CONTIGUOUS);
+  H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
+  Handle set(check(H5Dcreate2(frames, "committed", H5T_STD_I64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                   "create dataset committed"),
+             H5Dclose);
+  const long zero[2] = {0, 0};
+  check(H5Dwrite(set, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, zero), "write committed");
+  return set;
 }
 
 /// Writes one row at index `at` (growing the dataset to at + 1 rows).
@@ -63,11 +88,50 @@ std::string bodies_json(const Model& model) {
 }  // namespace
 
 struct TrajectoryWriter::Impl {
-  Handle file, positions, velocities, steps, times;
+  std::filesystem::path path;
+  Handle file, positions, velocities, steps, times, committed;
   std::vector<std::string> columns;
   std::vector<Handle> diagnostics;
   hsize_t vertices = 0, diagnostic_rows = 0;
+  int writer_lock = -1;  ///< our own descriptor of the file, holding the live-writer lock
+  unsigned long device = 0, inode = 0;
+  bool faulted = false;
+
+  /// Leaves the file as it was after its last successful flush (Handle::release).
+  void abandon() {
+    faulted = true;
+    for (Handle& h : diagnostics) h.release();
+    for (Handle* h : {&positions, &velocities, &steps, &times, &committed, &file}) h->release();
+    release_writer_lock();
+  }
+  void release_writer_lock() {
+    if (writer_lock >= 0) ::close(writer_lock);
+    writer_lock = -1;
+  }
+  /// Runs `write`; an HDF5 failure in it abandons the file and becomes an OutputError.
+  template <typename Write>
+  void guarded(const std::string& what, Write write) {
+    if (faulted) throw OutputError(path, what, "an earlier write to this file failed");
+    require_still_there(path, device, inode, what);
+    try {
+      write();
+    } catch (const std::runtime_error& e) {  // h5::check's "<call>: <system reason>"
+      abandon();
+      throw OutputError(path, what, e.what());
+    }
+  }
 };
+
+int take_writer_lock(const std::filesystem::path& path, unsigned long* device, unsigned long* inode) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  struct stat st {};
+  ::fstat(fd, &st);
+  *device = st.st_dev;
+  *inode = st.st_ino;
+  ::flock(fd, LOCK_SH | LOCK_NB);  // held while the run lives (trajectory_recovery.hpp)
+  return fd;
+}
 
 TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Model& model,
                                    const TrajectoryMetadata& meta,
@@ -75,6 +139,7 @@ TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Mode
     : impl_(std::make_unique<Impl>()) {
   h5::QuietErrors quiet;
   Impl& s = *impl_;
+  s.path = path;
   const std::string name = path.string();
   try {
     Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), name), H5Pclose);
@@ -114,6 +179,7 @@ TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Mode
     s.velocities = create_extendable(frames, "velocities", H5T_IEEE_F64LE, {nv, 3}, 1);
     s.steps = create_extendable(frames, "step", H5T_STD_I64LE, {}, 256);
     s.times = create_extendable(frames, "time", H5T_IEEE_F64LE, {}, 256);
+    s.committed = create_committed(frames);
 
     Handle diag(check(H5Gcreate2(s.file, "diagnostics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                       "create /diagnostics"),
@@ -125,8 +191,10 @@ TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Mode
       s.diagnostics.push_back(create_extendable(diag, c, H5T_IEEE_F64LE, {}, 256));
     check(H5Fstart_swmr_write(s.file), "start SWMR writing");
   } catch (const std::runtime_error& e) {
-    throw TrajectoryError(name + ": " + e.what());
+    s.abandon();
+    throw OutputError(path, "creating the trajectory", e.what());
   }
+  s.writer_lock = take_writer_lock(path, &s.device, &s.inode);
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
@@ -139,18 +207,19 @@ TrajectoryWriter::~TrajectoryWriter() {
 void TrajectoryWriter::append_frame(long step, const State& state) {
   h5::QuietErrors quiet;
   Impl& s = *impl_;
-  if (!s.file.valid()) throw TrajectoryError("trajectory file is closed");
+  if (!s.file.valid() && !s.faulted) throw TrajectoryError("trajectory file is closed");
   const hsize_t at = frames_;
-  try {
+  s.guarded("writing frame " + std::to_string(at) + " (step " + std::to_string(step) + ")", [&] {
     append_row(s.positions, at, H5T_NATIVE_DOUBLE, state.x.data(), {s.vertices, 3});
     append_row(s.velocities, at, H5T_NATIVE_DOUBLE, state.v.data(), {s.vertices, 3});
     append_row(s.steps, at, H5T_NATIVE_LONG, &step, {});
     append_row(s.times, at, H5T_NATIVE_DOUBLE, &state.t, {});  // last: it defines the frame count
-  } catch (const std::runtime_error& e) {
-    throw TrajectoryError(std::string("writing frame ") + std::to_string(at) + ": " + e.what());
-  }
+    check(H5Fflush(s.file, H5F_SCOPE_GLOBAL), "flush");
+    const long counts[2] = {long(at) + 1, long(s.diagnostic_rows)};
+    check(H5Dwrite(s.committed, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, counts), "mark the frame written");
+    check(H5Fflush(s.file, H5F_SCOPE_GLOBAL), "flush");
+  });
   ++frames_;
-  flush();
 }
 
 void TrajectoryWriter::append_diagnostics(const std::vector<double>& row) {
@@ -159,25 +228,35 @@ void TrajectoryWriter::append_diagnostics(const std::vector<double>& row) {
   if (row.size() != s.columns.size())
     throw TrajectoryError("diagnostics row has " + std::to_string(row.size()) + " values, expected " +
                           std::to_string(s.columns.size()));
-  for (size_t c = 0; c < row.size(); ++c)
-    append_row(s.diagnostics[c], s.diagnostic_rows, H5T_NATIVE_DOUBLE, &row[c], {});
+  s.guarded("writing the diagnostics of step " + std::to_string(long(row[0])), [&] {
+    for (size_t c = 0; c < row.size(); ++c)
+      append_row(s.diagnostics[c], s.diagnostic_rows, H5T_NATIVE_DOUBLE, &row[c], {});
+  });
   ++s.diagnostic_rows;
 }
 
 void TrajectoryWriter::flush() {
-  if (impl_->file.valid()) H5Fflush(impl_->file, H5F_SCOPE_GLOBAL);
+  Impl& s = *impl_;
+  if (s.file.valid()) s.guarded("flushing", [&] { check(H5Fflush(s.file, H5F_SCOPE_GLOBAL), "flush"); });
 }
 
+bool TrajectoryWriter::faulted() const { return impl_->faulted; }
+
 void TrajectoryWriter::close() {
+  h5::QuietErrors quiet;
   Impl& s = *impl_;
-  if (!s.file.valid()) return;
+  if (!s.file.valid()) return;  // closed, or abandoned after a fault
   flush();
-  s.diagnostics.clear();
-  s.positions.reset();
-  s.velocities.reset();
-  s.steps.reset();
-  s.times.reset();
-  s.file.reset();
+  s.guarded("closing", [&] {
+    const long counts[2] = {frames_, long(s.diagnostic_rows)};
+    check(H5Dwrite(s.committed, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, counts), "mark the rows written");
+    s.diagnostics.clear();
+    for (Handle* h : {&s.positions, &s.velocities, &s.steps, &s.times, &s.committed}) h->reset();
+    const hid_t file = s.file.get();
+    s.file.release();
+    check(H5Fclose(file), "close");
+  });
+  s.release_writer_lock();
 }
 
 static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
@@ -231,8 +310,12 @@ static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
     // A run killed mid-frame may have grown some datasets one row further than
     // `time`; the frame count is that of the shortest.
     const size_t frame_size = size_t(nv) * 3;
+    std::vector<long> committed{long(times.size()), std::numeric_limits<long>::max()};
+    if (h5::exists(file, "frames/committed")) h5::read_ints(file, "frames/committed", &committed);
+    if (committed.size() != 2 || committed[0] < 0 || committed[1] < 0)
+      throw std::runtime_error("frames/committed must be two non-negative counts");
     const size_t frames = std::min({times.size(), l.size(), pos.size() / frame_size,
-                                    vel.size() / frame_size});
+                                    vel.size() / frame_size, size_t(committed[0])});
     pos.resize(frames * frame_size);
     vel.resize(frames * frame_size);
     h5::require_finite(pos, "frames/positions (rows are frame * V + vertex)", 3);
@@ -246,7 +329,7 @@ static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
     Handle diag(check(H5Gopen2(file, "diagnostics", H5P_DEFAULT), "open /diagnostics"), H5Gclose);
     t.diagnostic_columns = nlohmann::json::parse(h5::read_string_attribute(diag, "columns"))
                                .get<std::vector<std::string>>();
-    size_t rows = std::numeric_limits<size_t>::max();
+    size_t rows = size_t(committed[1]);
     for (const auto& c : t.diagnostic_columns) {
       h5::read_doubles(diag, c, &t.diagnostics[c]);
       rows = std::min(rows, t.diagnostics[c].size());

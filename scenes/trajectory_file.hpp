@@ -5,6 +5,8 @@
 // frame in HDF5's single-writer/multiple-reader (SWMR) mode and flushed after
 // every frame, so an interrupted run leaves a readable file holding every
 // finished frame. Readers open the file in SWMR-read mode for the same reason.
+// While a writer lives it holds a shared flock(2) on the file, so that
+// trajectory_recovery.hpp can tell a live run from one that was killed.
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -39,11 +41,18 @@ class TrajectoryWriter {
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
 
   /// Appends one frame (state at a recorded step) and flushes.
+  /// Output faults (a full disk, the size limit, an I/O error, the file removed)
+  /// throw OutputError and leave the file as it was after the last frame that was
+  /// written whole; the writer is then `faulted()` and writes nothing more.
+  /// The file stays marked open for SWMR writing: `impulse recover` (or
+  /// recover_trajectory(), trajectory_recovery.hpp) makes it an ordinary file.
   void append_frame(long step, const State& state);
-  /// Appends one row of diagnostics (same order as the columns).
+  /// Appends one row of diagnostics (same order as the columns; row[0] is the step).
   void append_diagnostics(const std::vector<double>& row);
   void flush();
+  /// Closes the file (an ordinary HDF5 file from then on); nothing if faulted.
   void close();
+  bool faulted() const;
   long frame_count() const { return frames_; }
 
  private:

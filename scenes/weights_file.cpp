@@ -102,10 +102,7 @@ std::string json_attribute(hid_t file, const std::string& name) {
 
 void write_weights(const std::filesystem::path& path, const NetworkWeights& w) {
   validate_layout(w);
-  h5::QuietErrors quiet;
-  try {
-    Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create"),
-                H5Fclose);
+  h5::write_file_atomically(path, "writing the weights", [&](hid_t file) {
     h5::write_string_attribute(file, "format", kFormat);
     h5::write_int_attribute(file, "format_version", NetworkWeights::kFormatVersion);
     h5::write_string_attribute(file, "model", to_string(w.kind));
@@ -142,9 +139,7 @@ void write_weights(const std::filesystem::path& path, const NetworkWeights& w) {
       }
     }
     if (w.kind == NetworkKind::MeshGraphNet) write_mlp(file, "decoder", w.decoder);
-  } catch (const std::runtime_error& e) {
-    throw WeightsError(path.string() + ": " + e.what());
-  }
+  });
 }
 
 static NetworkWeights read_weights_unguarded(const std::filesystem::path& path, std::optional<NetworkKind> expected) {

@@ -12,6 +12,7 @@
 #include "scenes/step_problem.hpp"
 #include "scenes/dataset_file.hpp"
 #include "scenes/json_reader.hpp"
+#include "scenes/output_error.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
 #include "scenes/trajectory_file.hpp"
@@ -181,6 +182,7 @@ PYBIND11_MODULE(_impulse, m) {
   py::register_exception<WeightsError>(m, "WeightsError", PyExc_ValueError);
   py::register_exception<DatasetError>(m, "DatasetError", PyExc_ValueError);
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
 
   py::class_<PyScene>(m, "Scene", "A scene file built into a model and an initial state")
       .def_property_readonly("model", [](const PyScene& s) { return model_dict(*s.model); })

@@ -16,6 +16,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from .output_files import exit_on_output_failure, save_figure, write_text  # noqa: E402
+
 
 def load(directory):
     with open(os.path.join(directory, "summary.json")) as f:
@@ -49,7 +51,7 @@ def figures(directory, summary, series):
     ax[1].set(xlabel="t (s)", ylabel="|L| about the centre of mass (kg m^2/s)", title="angular momentum")
     ax[0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(directory, "momentum.png"), dpi=100)
+    save_figure(fig, os.path.join(directory, "momentum.png"), dpi=100)
     plt.close(fig)
 
     for name, key, ylabel in (("com_drift.png", "com_drift", "centre-of-mass drift (m)"),
@@ -63,7 +65,7 @@ def figures(directory, summary, series):
         ax.set(xlabel="t (s)", ylabel=ylabel)
         ax.legend(fontsize=8)
         fig.tight_layout()
-        fig.savefig(os.path.join(directory, name), dpi=100)
+        save_figure(fig, os.path.join(directory, name), dpi=100)
         plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -77,7 +79,7 @@ def figures(directory, summary, series):
     ax.set_yscale("log")
     ax.set(xlabel="ms per step (median)", ylabel="RMSE vs reference (all steps)", title="speed against error")
     fig.tight_layout()
-    fig.savefig(os.path.join(directory, "speed_error.png"), dpi=100)
+    save_figure(fig, os.path.join(directory, "speed_error.png"), dpi=100)
     plt.close(fig)
 
 
@@ -105,8 +107,7 @@ def report(directory, summary):
               "contact exchange momentum. Optimality gap: (Phi(x) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)).", "",
               "![momentum](momentum.png)", "", "![centre-of-mass drift](com_drift.png)", "",
               "![error](error.png)", "", "![speed against error](speed_error.png)", ""]
-    with open(os.path.join(directory, "report.md"), "w") as f:
-        f.write("\n".join(lines))
+    write_text(os.path.join(directory, "report.md"), "\n".join(lines))
 
 
 def main(argv=None):
@@ -115,9 +116,12 @@ def main(argv=None):
         print(__doc__)
         return 2
     summary, series = load(argv[0])
-    figures(argv[0], summary, series)
-    report(argv[0], summary)
-    return 0
+
+    def write():
+        figures(argv[0], summary, series)
+        report(argv[0], summary)
+        return 0
+    return exit_on_output_failure("impulse.report", write)
 
 
 if __name__ == "__main__":

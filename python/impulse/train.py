@@ -30,6 +30,7 @@ import _impulse
 from . import batch, data, split_dataset, stepping, threads
 from .loss import contact_after_network, optimality_gap, step_potential
 from .model import MeshGraphNet, MomentumGNN
+from .output_files import exit_on_output_failure, replace_atomically, save_figure
 from .weights import save_weights
 
 DEFAULTS = {
@@ -430,13 +431,14 @@ def plot_log(rows, path):
     ax[1].set_xlabel("iteration")
     ax[1].set_ylabel("validation optimality gap")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     plt.close(fig)
 
 
 def save_atomic(obj, path):
-    torch.save(obj, path + ".tmp")
-    os.replace(path + ".tmp", path)
+    """torch.save through PATH.tmp and a rename: a checkpoint is never truncated
+    (a fault raises OutputFailed and leaves the previous checkpoint)."""
+    replace_atomically(path, lambda tmp: torch.save(obj, tmp))
 
 
 def export(net, c, ranges, out, iteration, gap):
@@ -612,8 +614,10 @@ def main(argv=None):
     c = load_config(a.config, {"iterations": a.iterations, "output": a.output, "minutes": a.minutes})
     threads.single_threaded_blas()  # docs/training.md, "Where an iteration goes"
     # Flushed, so a run's log file (nohup, a pipe) shows progress as it happens.
-    train(c, resume=a.resume, device=a.device, log=lambda line: print(line, flush=True))
-    return 0
+    def run():
+        train(c, resume=a.resume, device=a.device, log=lambda line: print(line, flush=True))
+        return 0
+    return exit_on_output_failure("impulse.train", run)
 
 
 if __name__ == "__main__":

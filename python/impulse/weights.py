@@ -10,6 +10,8 @@ import torch
 
 from .model import VOLUME_RATIO, MeshGraphNet, MomentumGNN
 
+from .output_files import replace_atomically
+
 FORMAT, VERSION = "impulse.weights", 1
 
 
@@ -72,7 +74,18 @@ def load_weights(path):
 
 
 def save_weights(path, net, validate=True):
-    """Writes `net` in the weights format; with `validate`, reads it back with the C++ loader."""
+    """Writes `net` in the weights format, through PATH.tmp renamed at the end
+    (output_files: a fault raises OutputFailed and leaves the previous file);
+    with `validate`, reads it back with the C++ loader first."""
+    def write(tmp):
+        _write_weights(tmp, net)
+        if validate:
+            import _impulse
+            _impulse.validate_weights(str(tmp))
+    replace_atomically(path, write)
+
+
+def _write_weights(path, net):
     with h5py.File(path, "w") as f:
         f.attrs["format"] = FORMAT
         f.attrs["format_version"] = np.int64(VERSION)
@@ -102,6 +115,3 @@ def save_weights(path, net, validate=True):
                     _write_mlp(g.create_group("bend"), layer.bend)
         if net.kind == "mgn":
             _write_mlp(f.create_group("decoder"), net.decoder)
-    if validate:
-        import _impulse
-        _impulse.validate_weights(str(path))
