@@ -15,6 +15,7 @@ file is exported at every validation and at the end.
 """
 import argparse
 import csv
+import io
 import json
 import math
 import os
@@ -437,8 +438,16 @@ def plot_log(rows, path):
 
 def save_atomic(obj, path):
     """torch.save through PATH.tmp and a rename: a checkpoint is never truncated
-    (a fault raises OutputFailed and leaves the previous checkpoint)."""
-    replace_atomically(path, lambda tmp: torch.save(obj, tmp))
+    (a fault raises OutputFailed and leaves the previous checkpoint). It is
+    serialized in memory first: torch 1.13's file writer aborts the process
+    (std::terminate from its destructor) when a write to the file fails."""
+    buffer = io.BytesIO()
+    torch.save(obj, buffer)
+
+    def write(tmp):
+        with open(tmp, "wb") as f:
+            f.write(buffer.getbuffer())
+    replace_atomically(path, write)
 
 
 def export(net, c, ranges, out, iteration, gap):

@@ -1,10 +1,16 @@
 // Trajectory files: written frame by frame, read back intact; the XDMF sidecar
 // references datasets that exist.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <regex>
 
 #include <gtest/gtest.h>
 
 #include "scenes/hdf5_util.hpp"
+#include "scenes/output_error.hpp"
 #include "scenes/trajectory_file.hpp"
 #include "scenes/xdmf_writer.hpp"
 #include "tests/support/temp_files.hpp"
@@ -75,6 +81,61 @@ TEST(TrajectoryFile, XdmfReferencesDatasetsThatExist) {
   H5Fclose(f);
   EXPECT_GE(refs, 6);  // topology + positions + velocities, two frames
   EXPECT_NE(xml.find("<Time Value=\"0.01\"/>"), std::string::npos);
+}
+
+size_t count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// In a child under a 6,000-byte file-size limit (SIGXFSZ ignored, so writes fail
+// with EFBIG), frames are appended until one fails: the file must still end with
+// the closing tags and list exactly the frames appended before the failure.
+TEST(XdmfSidecar, AFailedAppendLeavesAValidFileListingTheFramesBefore) {
+  const auto dir = fresh_directory();
+  const auto path = dir / "trajectory.xdmf";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{6000, 6000};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    XdmfSidecar sidecar(path, "trajectory.h5", {8, 5, 0});
+    for (int f = 0; f < 200; ++f) {
+      try {
+        sidecar.append(0.01 * f);
+      } catch (const OutputError& e) {
+        const bool named = std::string(e.what()).find("File too large") != std::string::npos;
+        _exit(named ? f : 255);
+      }
+    }
+    _exit(254);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  const int appended = WEXITSTATUS(status);
+  ASSERT_GT(appended, 0);
+  ASSERT_LT(appended, 200);
+  const std::string xml = read_text(path);
+  EXPECT_EQ(xml.substr(xml.size() - 8), "</Xdmf>\n");
+  EXPECT_EQ(count(xml, "<Time Value="), size_t(appended));
+  EXPECT_EQ(count(xml, "<Xdmf "), 1u);
+  EXPECT_NE(xml.find("Name=\"frame_" + std::to_string(appended - 1) + "\""), std::string::npos);
+  EXPECT_EQ(xml.find("Name=\"frame_" + std::to_string(appended) + "\""), std::string::npos);
+}
+
+TEST(XdmfSidecar, FinishRewritesTheFramesWithTheFinalRowCount) {
+  const auto dir = fresh_directory();
+  XdmfSidecar sidecar(dir / "trajectory.xdmf", "trajectory.h5", {8, 5, 0});
+  for (int f = 0; f < 3; ++f) sidecar.append(0.5 * f);
+  EXPECT_NE(read_text(dir / "trajectory.xdmf").find("Dimensions=\"1 8 3\""), std::string::npos);
+  ASSERT_TRUE(sidecar.finish());
+  const std::string xml = read_text(dir / "trajectory.xdmf");
+  EXPECT_EQ(xml.find("Dimensions=\"1 8 3\""), std::string::npos);
+  EXPECT_EQ(count(xml, "Dimensions=\"3 8 3\""), 6u);  // positions and velocities of three frames
+  EXPECT_EQ(count(xml, "<Time Value="), 3u);
 }
 
 }  // namespace
