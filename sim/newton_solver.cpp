@@ -16,6 +16,7 @@ double ms_since(Clock::time_point t0) {
 void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
                             bool pattern_changed, Positions* x, StepStats* stats) {
   stats->residual_history.reserve(options_.max_iterations + 1);
+  stats->newton_trace.reserve(options_.max_iterations + 1);
   stats->converged = false;
   if (potential->free_dof_count() == 0) {
     stats->converged = true;
@@ -47,7 +48,11 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     potential->mark_inverted(*x, &inverted_before_);
     double alpha = 1.0, phi_trial = phi;
     bool accepted = false;
+    NewtonIteration trace;
+    trace.exact = use_exact;
+    trace.gradient_inf = gradient_.lpNorm<Eigen::Infinity>();
     for (int ls = 0; ls < options_.max_line_search; ++ls, alpha *= 0.5) {
+      trace.halvings = ls;
       potential->apply_step(*x, direction_, alpha, &trial_);
       phi_trial = potential->value(trial_);
       if (!std::isfinite(phi_trial)) continue;
@@ -61,10 +66,14 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     const double step_inf = direction_.lpNorm<Eigen::Infinity>();
     stats->residual = step_inf / dt;
     stats->residual_history.push_back(stats->residual);
+    trace.step_inf = step_inf;
     if (accepted) {
       x->swap(trial_);
+      trace.alpha = alpha;
+      trace.decrease = phi - phi_trial;
       phi = phi_trial;
     }
+    stats->newton_trace.push_back(trace);
     if (stats->residual < stop) {
       stats->converged = true;
       break;

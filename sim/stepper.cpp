@@ -34,6 +34,7 @@ void Stepper::step(const Model& model, const State& state, State* next) {
   stats_.assembly_ms = stats_.factorization_ms = stats_.solve_ms = 0.0;
   stats_.line_search_ms = stats_.analysis_ms = stats_.contact_impulse = 0.0;
   stats_.residual_history.clear();
+  stats_.newton_trace.clear();
   do_step(model, state, next, &stats_);
   stats_.total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

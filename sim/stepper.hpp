@@ -12,6 +12,16 @@
 namespace impulse {
 
 /// What one step cost and how it ended.
+/// One Newton iteration, as NewtonSolver records it (docs/physics.md).
+struct NewtonIteration {
+  double step_inf = 0.0;      ///< ||dx||_inf of the full Newton step (m)
+  double gradient_inf = 0.0;  ///< ||grad Phi||_inf at the iterate before the step (N)
+  double alpha = 0.0;         ///< step length accepted (0: none)
+  double decrease = 0.0;      ///< Phi before - Phi after (J)
+  bool exact = false;         ///< the exact (not SPD-projected) Hessian was used
+  int halvings = 0;           ///< line-search halvings
+};
+
 struct StepStats {
   int iterations = 0;       ///< Newton iterations (IE) or message-passing layers (GNN)
   double residual = 0.0;    ///< final ||dx||_inf / dt (m/s) for Newton; 0 otherwise
@@ -26,6 +36,7 @@ struct StepStats {
   /// ||dx||_inf / dt of every Newton iteration (for convergence-rate checks).
   /// Capacity reserved up front.
   std::vector<double> residual_history;
+  std::vector<NewtonIteration> newton_trace;  ///< per iteration (IE only)
 };
 
 /// A step that could not be completed (non-finite state, solver failure).

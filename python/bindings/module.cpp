@@ -210,6 +210,18 @@ PYBIND11_MODULE(_impulse, m) {
         d["residual"] = s.residual;
         d["converged"] = s.converged;
         d["ms"] = s.total_ms;
+        py::list trace;
+        for (const NewtonIteration& it : s.newton_trace) {
+          py::dict row;
+          row["step_inf"] = it.step_inf;
+          row["gradient_inf"] = it.gradient_inf;
+          row["alpha"] = it.alpha;
+          row["decrease"] = it.decrease;
+          row["exact"] = it.exact;
+          row["halvings"] = it.halvings;
+          trace.append(row);
+        }
+        d["newton_trace"] = trace;
         return d;
       });
   m.def(

@@ -82,6 +82,22 @@ TEST(ImplicitEuler, NewtonConvergesQuadraticallyOnStiffBar) {
   }
   EXPECT_TRUE(quadratic) << history;
   EXPECT_TRUE(ie.last_stats().converged);
+
+  // The per-iteration trace (docs/physics.md): one entry per iteration, each
+  // accepted step lowers the potential, the gradient falls by orders of
+  // magnitude, and the exact Hessian is in use by the end (the Adaptive switch).
+  const auto& trace = ie.last_stats().newton_trace;
+  ASSERT_EQ(trace.size(), r.size());
+  for (size_t k = 0; k < trace.size(); ++k) {
+    EXPECT_DOUBLE_EQ(trace[k].step_inf / model.dt(), r[k]);
+    if (trace[k].alpha > 0) EXPECT_GE(trace[k].decrease, 0.0) << k;
+  }
+  EXPECT_GT(trace.front().gradient_inf, 0.0);
+  EXPECT_GT(trace.front().decrease, 0.0);
+  EXPECT_EQ(trace.front().alpha, 1.0);
+  EXPECT_FALSE(trace.front().exact);
+  EXPECT_TRUE(trace.back().exact);
+  EXPECT_LT(trace.back().gradient_inf, 1e-4 * trace.front().gradient_inf);
 }
 
 TEST(ImplicitEuler, SpinningCubeKeepsLinearMomentum) {
