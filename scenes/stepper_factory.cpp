@@ -42,8 +42,9 @@ NewtonOptions newton_options(const nlohmann::json& options, const std::string& p
       if (p == "always") o.projection = HessianProjection::Always;
       else if (p == "never") o.projection = HessianProjection::Never;
       else if (p == "adaptive") o.projection = HessianProjection::Adaptive;
+      else if (p == "shifted") o.projection = HessianProjection::Shifted;
       else
-        throw StepperConfigError(where + ": expected \"always\", \"adaptive\" or \"never\", got " +
+        throw StepperConfigError(where + ": expected \"always\", \"adaptive\", \"never\" or \"shifted\", got " +
                                  value.dump());
     } else {
       throw StepperConfigError(where + ": unknown option for the ie stepper (valid: tolerance, "

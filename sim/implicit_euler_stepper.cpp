@@ -18,6 +18,7 @@ void ImplicitEulerStepper::bind(const Model& model) {
   if (model.contact()) step_terms_ = model.contact()->make_step_terms(model);
   for (const auto& t : step_terms_) terms.push_back(&t->energy());
   potential_ = std::make_unique<Potential>(terms, model.vertex_count());
+  newton_.set_masses(model.masses());
   bound_model_ = &model;
 }
 

@@ -11,7 +11,92 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+/// Index in the upper-CSC value array of each diagonal entry.
+std::vector<int> diagonal_entries(const UpperPattern& p) {
+  std::vector<int> diagonal(p.n, -1);
+  for (int j = 0; j < p.n; ++j)
+    for (int k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k)
+      if (p.row_idx[k] == j) diagonal[j] = k;
+  return diagonal;
+}
+
+/// d^T A d for the symmetric matrix whose upper triangle is (p, values).
+double quadratic_form(const UpperPattern& p, const std::vector<double>& values, const Eigen::VectorXd& d) {
+  double sum = 0.0;
+  for (int j = 0; j < p.n; ++j)
+    for (int k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k) {
+      const int i = p.row_idx[k];
+      sum += (i == j ? 1.0 : 2.0) * values[k] * d[i] * d[j];
+    }
+  return sum;
+}
+
 }  // namespace
+
+void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop, double phi, int first,
+                                    Positions* x, StepStats* stats) {
+  const UpperPattern& pattern = potential->pattern();
+  const std::vector<int> diagonal = diagonal_entries(pattern);
+  Eigen::VectorXd metric(potential->free_dof_count());
+  for (int v = 0; v < int(masses_.size()); ++v)
+    if (potential->free_dof(v) >= 0) metric.segment<3>(potential->free_dof(v)).setConstant(masses_[v] / (dt * dt));
+  std::vector<double> exact;
+  for (int it = first; it < options_.max_iterations; ++it) {
+    auto t0 = Clock::now();
+    potential->gradient_and_hessian(*x, false, &gradient_, &exact);
+    stats->assembly_ms += ms_since(t0);
+    t0 = Clock::now();
+    for (;;) {  // the smallest tried shift that makes the matrix positive definite
+      hessian_ = exact;
+      for (int j = 0; j < pattern.n; ++j) hessian_[diagonal[j]] += shift_ * metric[j];
+      if (cholmod_.factorize(hessian_)) break;
+      shift_ = std::max(4.0 * shift_, 1e-2);
+      if (shift_ > 1e8) throw SimulationError("Newton: no shift makes the Hessian positive definite");
+    }
+    stats->factorization_ms += ms_since(t0);
+    t0 = Clock::now();
+    rhs_ = -gradient_;
+    cholmod_.solve(rhs_, &direction_);
+    stats->solve_ms += ms_since(t0);
+    stats->iterations = it + 1;
+
+    // Ratio of the actual decrease to the quadratic model's (exact Hessian).
+    t0 = Clock::now();
+    const double predicted = -(gradient_.dot(direction_) + 0.5 * quadratic_form(pattern, exact, direction_));
+    potential->mark_inverted(*x, &inverted_before_);
+    potential->apply_step(*x, direction_, 1.0, &trial_);
+    const double phi_trial = potential->value(trial_);
+    const bool valid = std::isfinite(phi_trial) && potential->newly_inverted(trial_, inverted_before_) == 0;
+    const double actual = phi - phi_trial;
+    const double rho = valid && predicted > 0 ? actual / predicted : -1.0;
+    stats->line_search_ms += ms_since(t0);
+
+    NewtonIteration trace;
+    trace.exact = shift_ == 0.0;
+    trace.shift = shift_;
+    trace.gradient_inf = gradient_.lpNorm<Eigen::Infinity>();
+    trace.step_inf = direction_.lpNorm<Eigen::Infinity>();
+    const bool accepted = valid && actual > 0.0;
+    if (accepted) {
+      x->swap(trial_);
+      phi = phi_trial;
+      trace.alpha = 1.0;
+      trace.decrease = actual;
+    }
+    if (rho > 0.75) shift_ = shift_ < 1e-6 ? 0.0 : shift_ / 3.0;
+    else if (rho < 0.25) shift_ = std::max(2.0 * shift_, 1e-2);
+    stats->newton_trace.push_back(trace);
+    stats->residual = trace.step_inf / dt;
+    stats->residual_history.push_back(stats->residual);
+    // A step shifted by lambda is 1/(1 + lambda) of the Newton step or less along
+    // the inertia-dominated modes: only a nearly unshifted step tests convergence.
+    // (Converged also when the decrease is lost in rounding: the step is below tolerance.)
+    if (trace.shift <= 1e-2 && stats->residual < stop) {
+      stats->converged = true;
+      return;
+    }
+  }
+}
 
 void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
                             bool pattern_changed, Positions* x, StepStats* stats) {
@@ -32,8 +117,13 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
   if (!std::isfinite(phi))
     throw SimulationError("Newton: the potential is not finite at the initial guess");
 
+  if (options_.projection == HessianProjection::Shifted) {
+    minimize_shifted(potential, dt, stop, phi, 0, x, stats);
+    return;
+  }
   bool use_exact = options_.projection == HessianProjection::Never;
   double first_residual = 0.0;
+  int slow = 0;  // consecutive projected iterations that shrank the step by less than half
   for (int it = 0; it < options_.max_iterations; ++it) {
     assemble_and_factorize(potential, *x, &use_exact, stats);
     auto t0 = Clock::now();
@@ -50,6 +140,7 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     bool accepted = false;
     NewtonIteration trace;
     trace.exact = use_exact;
+    trace.shift = use_exact ? 0.0 : -1.0;
     trace.gradient_inf = gradient_.lpNorm<Eigen::Infinity>();
     for (int ls = 0; ls < options_.max_line_search; ++ls, alpha *= 0.5) {
       trace.halvings = ls;
@@ -79,10 +170,17 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
       break;
     }
     if (it == 0) first_residual = stats->residual;
-    if (options_.projection == HessianProjection::Adaptive &&
-        stats->residual < options_.adaptive_switch * first_residual)
-      use_exact = true;
-    if (!accepted) break;  // no decrease possible along the Newton direction
+    if (options_.projection != HessianProjection::Adaptive) {
+      if (!accepted) break;  // no decrease possible along the Newton direction
+      continue;
+    }
+    if (stats->residual < options_.adaptive_switch * first_residual) use_exact = true;
+    const size_t k = stats->residual_history.size();
+    slow = !use_exact && k >= 2 && stats->residual_history[k - 1] > 0.5 * stats->residual_history[k - 2] ? slow + 1 : 0;
+    if (!accepted || slow >= options_.stall_iterations) {  // stalled or blocked: follow the curvature
+      minimize_shifted(potential, dt, stop, phi, it + 1, x, stats);
+      return;
+    }
   }
 }
 

@@ -18,6 +18,9 @@ enum class HessianProjection {
   Adaptive,  ///< projected until the Newton step has shrunk below adaptive_switch
              ///< times the first step of the solve, then exact while CHOLMOD
              ///< accepts the exact matrix as positive definite
+  Shifted,   ///< exact Hessian plus lambda M/dt^2, lambda adapted from the ratio of
+             ///< actual to predicted decrease (Levenberg-Marquardt, a trust region
+             ///< in the mass metric): follows negative curvature (docs/physics.md)
 };
 
 struct NewtonOptions {
@@ -26,6 +29,10 @@ struct NewtonOptions {
   HessianProjection projection = HessianProjection::Adaptive;
   double adaptive_switch = 1e-2;
   double armijo = 1e-4;      ///< sufficient-decrease constant
+  /// Adaptive: after this many projected iterations in a row that each shrink
+  /// the step by less than half (a long descent through negative curvature,
+  /// docs/physics.md), the rest of the solve runs in the Shifted mode.
+  int stall_iterations = 5;
   int max_line_search = 40;  ///< halvings before giving up
 };
 
@@ -39,8 +46,14 @@ class NewtonSolver {
   /// converged, times). Re-analyzes the pattern when `pattern_changed`.
   void minimize(Potential* potential, double dt, double scene_size, bool pattern_changed,
                 Positions* x, StepStats* stats);
+  /// Vertex masses (kg), the metric of the Shifted mode's shift lambda M/dt^2.
+  void set_masses(const Eigen::VectorXd& masses) { masses_ = masses; }
 
  private:
+  /// The Shifted mode's iterations first .. max_iterations - 1 from *x
+  /// (potential value phi there).
+  void minimize_shifted(Potential* potential, double dt, double stop, double phi, int first, Positions* x,
+                        StepStats* stats);
   /// Assembles and factorizes the Newton matrix at x; projects element
   /// Hessians as the mode and *use_exact say, and falls back to projection
   /// when the exact matrix is not positive definite.
@@ -52,6 +65,8 @@ class NewtonSolver {
   Eigen::VectorXd gradient_, direction_, rhs_;
   std::vector<double> hessian_;
   Positions trial_;
+  Eigen::VectorXd masses_;
+  double shift_ = 0.0;  ///< the Shifted mode's lambda, carried from step to step
   std::vector<std::vector<char>> inverted_before_;
 };
 

@@ -18,7 +18,8 @@ struct NewtonIteration {
   double gradient_inf = 0.0;  ///< ||grad Phi||_inf at the iterate before the step (N)
   double alpha = 0.0;         ///< step length accepted (0: none)
   double decrease = 0.0;      ///< Phi before - Phi after (J)
-  bool exact = false;         ///< the exact (not SPD-projected) Hessian was used
+  bool exact = false;         ///< the exact (not SPD-projected) Hessian was used, unshifted
+  double shift = 0.0;         ///< Shifted mode: lambda of H + lambda M/dt^2 (-1: projected)
   int halvings = 0;           ///< line-search halvings
 };
 

@@ -218,6 +218,7 @@ PYBIND11_MODULE(_impulse, m) {
           row["alpha"] = it.alpha;
           row["decrease"] = it.decrease;
           row["exact"] = it.exact;
+          row["shift"] = it.shift;
           row["halvings"] = it.halvings;
           trace.append(row);
         }

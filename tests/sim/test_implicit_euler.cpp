@@ -6,6 +6,7 @@
 
 #include "sim/diagnostics.hpp"
 #include "sim/implicit_euler_stepper.hpp"
+#include "sim/model_builder.hpp"
 #include "tests/support/test_meshes.hpp"
 
 namespace impulse::testing {
@@ -98,6 +99,47 @@ TEST(ImplicitEuler, NewtonConvergesQuadraticallyOnStiffBar) {
   EXPECT_FALSE(trace.front().exact);
   EXPECT_TRUE(trace.back().exact);
   EXPECT_LT(trace.back().gradient_inf, 1e-4 * trace.front().gradient_inf);
+}
+
+// A sheet squeezed to 90 % in-plane, with out-of-plane noise: the compressed
+// StVK membrane has negative curvature along its buckling modes, where the
+// projected Newton takes only gradient-like steps (docs/physics.md, "Why the
+// reference stalls from network states"). The adaptive mode's fallback to the
+// shifted (Levenberg-Marquardt) iterations must converge where projection alone
+// does not.
+TEST(ImplicitEuler, TheShiftedFallbackConvergesOnACompressedSheet) {
+  const TriMesh sheet = grid_sheet(24, 24, 1.0, 1.0);
+  ModelBuilder b;
+  b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+  b.set_time_step(0.01);
+  const Model model = b.build();
+  State s = model.rest_state(), next;
+  const Vec3 c = s.x.colwise().mean();
+  const Eigen::VectorXd noise = random_vector(int(s.x.rows()), 7, 1e-3);
+  for (int i = 0; i < s.x.rows(); ++i) {
+    s.x(i, 0) = c.x() + 0.9 * (s.x(i, 0) - c.x());
+    s.x(i, 2) = c.z() + 0.9 * (s.x(i, 2) - c.z());
+    s.x(i, 1) += noise[i];
+  }
+  NewtonOptions opt;
+  opt.tolerance = 1e-6;
+  opt.max_iterations = 200;
+  ImplicitEulerStepper adaptive(opt);
+  adaptive.step(model, s, &next);
+  const StepStats& a = adaptive.last_stats();
+  EXPECT_TRUE(a.converged) << a.iterations << " iterations, residual " << a.residual;
+  int shifted = 0;
+  for (const NewtonIteration& it : a.newton_trace) shifted += it.shift >= 0.0 && !it.exact;
+  EXPECT_GT(shifted, 0) << "the fallback never ran";
+  std::cout << "  adaptive with the shifted fallback: " << a.iterations << " iterations (" << shifted
+            << " shifted)\n";
+
+  opt.projection = HessianProjection::Always;
+  opt.max_iterations = a.iterations;
+  ImplicitEulerStepper projected(opt);
+  projected.step(model, s, &next);
+  EXPECT_FALSE(projected.last_stats().converged)
+      << "projection alone converged in " << projected.last_stats().iterations << " iterations";
 }
 
 TEST(ImplicitEuler, SpinningCubeKeepsLinearMomentum) {
