@@ -13,6 +13,8 @@ TEST(StepperFactory, MakesTheImplicitEulerStepperWithOptions) {
   EXPECT_EQ(ie.options().tolerance, 1e-7);
   EXPECT_EQ(ie.options().max_iterations, 7);
   EXPECT_EQ(ie.options().projection, HessianProjection::Always);
+  auto shifted = make_stepper("ie", {{"projection", "shifted"}});
+  EXPECT_EQ(dynamic_cast<const ImplicitEulerStepper&>(*shifted).options().projection, HessianProjection::Shifted);
 }
 
 TEST(StepperFactory, UnknownNameListsTheValidOnes) {
