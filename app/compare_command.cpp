@@ -11,8 +11,10 @@
 #include "app/commands.hpp"
 #include "scenes/comparison.hpp"
 #include "scenes/output_error.hpp"
+#include "scenes/pareto.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/stepper_factory.hpp"
+#include "scenes/stepper_settings.hpp"
 
 #ifndef IMPULSE_PYTHON
 #define IMPULSE_PYTHON "/usr/bin/python3"
@@ -52,12 +54,68 @@ std::string series_csv(const std::vector<Rollout>& rollouts) {
   return f.str();
 }
 
+/// The settings of --steppers (scenes/stepper_settings.hpp), each checked by
+/// building its stepper, plus ie's speed sweep unless --no-speed-sweep.
+std::vector<StepperSetting> compare_settings(const CompareArgs& a, const SceneSpec& spec, const BuiltScene& scene,
+                                             const std::map<std::string, std::string>& weights) {
+  std::vector<StepperSetting> settings;
+  auto add = [&](const StepperSetting& s) {
+    for (const StepperSetting& t : settings)
+      if (t.label == s.label) throw std::invalid_argument("the setting '" + s.label + "' is listed twice");
+    settings.push_back(s);
+  };
+  for (const SettingSpec& spec_of : parse_stepper_settings(a.steppers, stepper_names())) {
+    const std::string& name = spec_of.name;
+    const auto w = weights.find(name);
+    nlohmann::json options =
+        scene_stepper_options(spec.stepper_options, scene.model, name, w == weights.end() ? "" : w->second);
+    options.update(spec_of.options);
+    try {
+      make_stepper(name, options, "steppers." + name)->prepare(scene.model);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(spec_of.label + ": " + e.what());
+    }
+    add({spec_of.label, name, options, false, name});
+    if (name == "ie" && spec_of.options.empty() && !a.no_sweep) {
+      for (double tol : {1e-2, 1e-3, 1e-4}) {
+        std::ostringstream label;
+        label << "ie (tol " << tol << ")";
+        nlohmann::json o = options;
+        o["tolerance"] = tol;
+        add({label.str(), "ie", o, true, "ie"});
+      }
+      nlohmann::json o = options;
+      o["max_iterations"] = 2;
+      add({"ie (2 iterations)", "ie", o, true, "ie"});
+    }
+  }
+  return settings;
+}
+
+/// summary.json's "pareto": per error measure, the labels on the front of
+/// ms/step (median) against it.
+nlohmann::json pareto_lists(const std::vector<Rollout>& rollouts) {
+  nlohmann::json out = nlohmann::json::object();
+  const auto value = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+  for (const auto& [key, field] : {std::pair<std::string, std::string>{"rmse_vs_reference", "all"},
+                                   {"optimality_gap", "median"}}) {
+    std::vector<SpeedError> points;
+    for (const Rollout& r : rollouts)
+      points.push_back({value(r.summary["ms_per_step"]["median"]), value(r.summary[key][field])});
+    nlohmann::json labels = nlohmann::json::array();
+    for (size_t i : pareto_front(points)) labels.push_back(rollouts[i].label);
+    out[key + "_" + field] = labels;
+  }
+  return out;
+}
+
 }  // namespace
 
 void add_compare_command(CLI::App& app, CompareArgs* a) {
   CLI::App* c = app.add_subcommand("compare", "Run several steppers on a scene and compare momentum, error and speed");
   c->add_option("scene", a->scene, "Scene file (JSON)")->required();
-  c->add_option("--steppers", a->steppers, "Comma-separated steppers (default ie,momentum-gnn,mgn,mgn-vp)");
+  c->add_option("--steppers", a->steppers,
+                "Comma-separated settings NAME[:KEY=V1|V2...] (default ie,momentum-gnn,mgn,mgn-vp; docs/cli.md)");
   c->add_option("--steps", a->steps, "Steps (default: the scene's)");
   c->add_option("--reference", a->reference, "Reference stepper (only ie)");
   c->add_option("--weights", a->weights, "NAME=FILE[,NAME=FILE...]: weights per network stepper");
@@ -83,34 +141,11 @@ int compare_command(const CompareArgs& a) {
     if (eq == std::string::npos) return invalid("--weights: expected NAME=FILE, got '" + kv + "'");
     weights[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
-  const auto valid = stepper_names();
   std::vector<StepperSetting> settings;
-  for (const auto& name : split(a.steppers, ',')) {
-    if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
-      std::string list;
-      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
-      return invalid("unknown stepper '" + name + "' (valid: " + list + ")");
-    }
-    const nlohmann::json options =
-        scene_stepper_options(spec.stepper_options, scene.model, name, weights.count(name) ? weights[name] : "");
-    try {
-      make_stepper(name, options, "steppers." + name)->prepare(scene.model);
-    } catch (const std::invalid_argument& e) {
-      return invalid(name + ": " + e.what());
-    }
-    settings.push_back({name, name, options, false});
-    if (name == "ie" && !a.no_sweep) {
-      for (double tol : {1e-2, 1e-3, 1e-4}) {
-        std::ostringstream label;
-        label << "ie (tol " << tol << ")";
-        nlohmann::json o = options;
-        o["tolerance"] = tol;
-        settings.push_back({label.str(), "ie", o, true});
-      }
-      nlohmann::json o = options;
-      o["max_iterations"] = 2;
-      settings.push_back({"ie (2 iterations)", "ie", o, true});
-    }
+  try {
+    settings = compare_settings(a, spec, scene, weights);
+  } catch (const std::invalid_argument& e) {
+    return invalid(e.what());
   }
   const std::filesystem::path dir = a.out;
   if (std::filesystem::exists(dir / "summary.json") && !a.force)
@@ -141,6 +176,7 @@ int compare_command(const CompareArgs& a) {
                             {"reference", {{"stepper", "ie"}, {"tolerance", opt.reference_tolerance}}},
                             {"steppers", nlohmann::json::object()}};
   for (const Rollout& r : rollouts) summary["steppers"][r.label] = r.summary;
+  summary["pareto"] = pareto_lists(rollouts);
   try {
     write_text_atomically(dir / "summary.json", summary.dump(2) + "\n", "writing the summary");
     write_text_atomically(dir / "series.csv", series_csv(rollouts), "writing the series");
@@ -149,12 +185,12 @@ int compare_command(const CompareArgs& a) {
     return kOutputFailed;
   }
 
-  std::printf("%-22s %10s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
+  std::printf("%-34s %10s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
               "rmse all", "gap median", "finite");
   for (const Rollout& r : rollouts) {
     const auto& s = r.summary;
     auto show = [](const nlohmann::json& v) { return v.is_null() ? std::nan("") : v.get<double>(); };
-    std::printf("%-22s %10.3f %12.3e %12.3e %12.3e %12.3e %10s\n", r.label.c_str(), show(s["ms_per_step"]["median"]),
+    std::printf("%-34s %10.3f %12.3e %12.3e %12.3e %12.3e %10s\n", r.label.c_str(), show(s["ms_per_step"]["median"]),
                 show(s["linear_momentum_drift"]["max_rel"]), show(s["angular_momentum_drift"]["max_rel"]),
                 show(s["rmse_vs_reference"]["all"]), show(s["optimality_gap"]["median"]),
                 r.finite ? "yes" : "NO");

@@ -76,6 +76,19 @@ std::vector<std::string> NeuralStepper::check_model(const Model& model) const {
   return problems;
 }
 
+void NeuralStepper::refine(const Model& model, const State& state, Positions* x, StepStats* stats) {
+  if (!refiner_) refiner_ = std::make_unique<QuasiNewtonStepper>();
+  StepStats r;
+  refiner_->refine(model, state, options_.refine_iterations, x, &r);
+  stats->residual = r.residual;
+  stats->assembly_ms += r.assembly_ms;
+  stats->factorization_ms += r.factorization_ms;
+  stats->analysis_ms += r.analysis_ms;
+  stats->solve_ms += r.solve_ms;
+  stats->line_search_ms += r.line_search_ms;
+  stats->newton_trace = std::move(r.newton_trace);
+}
+
 void NeuralStepper::do_prepare(const Model& model) {
   if (bound_ == &model) return;
   for (const auto& warning : check_model(model))
@@ -123,6 +136,8 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
       predict(model, state, pinned, &next->x);
     }
   }
+  // 2c. Refinement: ie-qn iterations on the full eq. 9 potential.
+  if (options_.refine_iterations > 0) refine(model, state, &next->x, stats);
   // 3. Velocities.
   next->v = (next->x - state.x) / dt;
   next->t = t_end;

@@ -9,6 +9,10 @@
 //      paper: docs/neural.md), repeated contact_iterations times from x_m plus
 //      the contact displacement so far, optionally spread over the contact
 //      vertices' k-rings (contact_spread_rings);
+//   2c. with refine_iterations k > 0, k ie-qn iterations (L-BFGS on the full
+//      eq. 9 potential, contact and friction included) from that prediction: the
+//      speed-accuracy knob, k = 0 the pure network, large k implicit Euler
+//      (docs/neural.md, "Refinement");
 //   3. v_{n+1} = (x_{n+1} - x_n) / dt, and, when enabled, the velocity projection
 //      (eqs. 21-26) of every free body onto the momentum of its momentum step.
 //
@@ -27,6 +31,7 @@
 #include "neural/contact_impulse_spread.hpp"
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
+#include "sim/quasi_newton_stepper.hpp"
 #include "sim/stepper.hpp"
 
 namespace impulse {
@@ -46,6 +51,10 @@ struct NeuralOptions {
   /// solve's) over the contact vertex's k-ring in proportion to mass
   /// (neural/contact_impulse_spread.hpp; docs/neural.md). 0: per vertex.
   int contact_spread_rings = 0;
+  /// ie-qn iterations on the full step potential after the network (and its
+  /// contact solve), before the velocities (docs/neural.md, "Refinement").
+  /// 0: none, the stepper as without the option, bit for bit.
+  int refine_iterations = 0;
 };
 
 class NeuralStepper : public Stepper {
@@ -72,12 +81,16 @@ class NeuralStepper : public Stepper {
   double flops_ = 0;
 
  private:
+  /// Step 2c: options().refine_iterations ie-qn iterations from *x.
+  void refine(const Model& model, const State& state, Positions* x, StepStats* stats);
+
   std::shared_ptr<const NetworkWeights> weights_;
   NeuralOptions options_;
   const Model* bound_ = nullptr;
   MeshGraph graph_;
   std::unique_ptr<class MomentumStepContact> contact_;
   std::unique_ptr<ContactImpulseSpread> spread_;
+  std::unique_ptr<QuasiNewtonStepper> refiner_;  ///< with refine_iterations > 0
 };
 
 }  // namespace impulse

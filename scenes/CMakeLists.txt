@@ -12,12 +12,14 @@ add_library(impulse_scenes
   isolated_call.cpp
   memory_guard.cpp
   output_error.cpp
+  pareto.cpp
   mesh_generation.cpp
   recorder.cpp
   scene_builder.cpp
   scene_parser.cpp
   step_problem.cpp
   stepper_factory.cpp
+  stepper_settings.cpp
   surface_mesh_io.cpp
   tet_mesh_io.cpp
   weights_file.cpp

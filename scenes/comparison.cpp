@@ -174,6 +174,7 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
     };
     if (!r.failure.empty()) r.summary["failure"] = r.failure;
     if (setting.speed_only) r.summary["speed_error_only"] = true;
+    r.summary["family"] = setting.family.empty() ? setting.name : setting.family;
     out.push_back(std::move(r));
   }
   return out;

@@ -17,6 +17,7 @@ struct StepperSetting {
   std::string name;     ///< stepper name for the factory
   nlohmann::json options;
   bool speed_only = false;  ///< extra settings for the speed-error plot
+  std::string family;       ///< the curve it belongs to in the speed-error plot (the stepper name)
 };
 
 /// Per-step series of one rollout.

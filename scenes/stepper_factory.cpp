@@ -7,6 +7,7 @@
 #include "scenes/weights_file.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
 #include "sim/implicit_euler_stepper.hpp"
+#include "sim/quasi_newton_stepper.hpp"
 
 namespace impulse {
 namespace {
@@ -51,6 +52,31 @@ NewtonOptions newton_options(const nlohmann::json& options, const std::string& p
                                "max_iterations, projection)");
     }
   }
+  return o;
+}
+
+int integer_in(const nlohmann::json& v, const std::string& where, int lo, int hi) {
+  if (!v.is_number_integer() || v.get<int64_t>() < lo || v.get<int64_t>() > hi)
+    throw StepperConfigError(where + ": expected an integer from " + std::to_string(lo) + " to " +
+                             std::to_string(hi) + ", got " + v.dump());
+  return v.get<int>();
+}
+
+QuasiNewtonOptions quasi_newton_options(const nlohmann::json& options, const std::string& path) {
+  QuasiNewtonOptions o;
+  for (const auto& [key, value] : options.items()) {
+    const std::string where = at(path, key);
+    if (key == "iterations") o.iterations = integer_in(value, where, 1, 100000);
+    else if (key == "tolerance") o.tolerance = positive_number(value, where);
+    else if (key == "max_iterations") o.max_iterations = integer_in(value, where, 1, 100000);
+    else if (key == "window") o.window = integer_in(value, where, 0, 100);
+    else
+      throw StepperConfigError(where + ": unknown option for the ie-qn stepper (valid: iterations, tolerance, "
+                               "max_iterations, window)");
+  }
+  if (options.contains("iterations") && (options.contains("tolerance") || options.contains("max_iterations")))
+    throw StepperConfigError(at(path, "iterations") +
+                             ": a fixed iteration count excludes tolerance and max_iterations (give one or the other)");
   return o;
 }
 
@@ -107,10 +133,12 @@ NeuralOptions neural_options(const std::string& name, const nlohmann::json& opti
       if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 20)
         throw StepperConfigError(where + ": expected an integer from 0 to 20, got " + value.dump());
       o.contact_spread_rings = value.get<int>();
+    } else if (key == "refine_iterations") {
+      o.refine_iterations = integer_in(value, where, 0, 100000);
     } else {
       throw StepperConfigError(where + ": unknown option for the " + name +
                                " stepper (valid: weights, velocity_projection, allow_out_of_range, "
-                               "contact_after_network, contact_iterations, contact_spread_rings)");
+                               "contact_after_network, contact_iterations, contact_spread_rings, refine_iterations)");
     }
   }
   return o;
@@ -137,7 +165,7 @@ std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann:
 }  // namespace
 
 std::string default_weights(const std::string& stepper, const Model& model) {
-  if (stepper == "ie" || stepper == "ie-constrained" || model.bodies().empty()) return "";
+  if (stepper == "ie" || stepper == "ie-qn" || stepper == "ie-constrained" || model.bodies().empty()) return "";
   const std::string net = stepper == "momentum-gnn" ? "momentum_gnn" : "mgn";
   const std::string body = model.bodies()[0].kind == BodyKind::Solid ? "solid" : "cloth";
   const std::filesystem::path p = std::filesystem::path(IMPULSE_ASSETS_DIR) / "weights" / (net + "_" + body + ".h5");
@@ -167,7 +195,7 @@ void validate_stepper_options(const std::string& name, const nlohmann::json& opt
   make_stepper(name, options, json_path);
 }
 
-std::vector<std::string> stepper_names() { return {"ie", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }
+std::vector<std::string> stepper_names() { return {"ie", "ie-qn", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,
                                       const std::string& json_path) {
@@ -175,6 +203,7 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::j
     throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) +
                              ": expected an object, got " + options.dump());
   if (name == "ie") return std::make_unique<ImplicitEulerStepper>(newton_options(options, json_path));
+  if (name == "ie-qn") return std::make_unique<QuasiNewtonStepper>(quasi_newton_options(options, json_path));
   if (name == "ie-constrained")
     return std::make_unique<ConstrainedImplicitEulerStepper>(constrained_options(options, json_path));
   if (name == "momentum-gnn" || name == "mgn" || name == "mgn-vp")

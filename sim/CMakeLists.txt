@@ -1,6 +1,8 @@
 add_library(impulse_sim
+  blas_threads.cpp
   cholmod_solver.cpp
   constrained_implicit_euler_stepper.cpp
+  contact_system.cpp
   diagnostics.cpp
   dihedral_angle.cpp
   energy.cpp
@@ -16,9 +18,12 @@ add_library(impulse_sim
   momentum_step.cpp
   momentum_drift.cpp
   newton_solver.cpp
+  line_search.cpp
   potential.cpp
+  quasi_newton_solver.cpp
+  quasi_newton_stepper.cpp
   stepper.cpp
 )
 add_library(impulse::sim ALIAS impulse_sim)
 target_include_directories(impulse_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod impulse_ipopt)
+target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod impulse_ipopt ${CMAKE_DL_LIBS})

@@ -27,6 +27,9 @@ class StepTerm {
   virtual void begin_step(const State& start, double t_end) = 0;
 };
 
+/// |net force of the terms at x| dt (N s): a step's contact and friction impulse.
+double net_step_term_impulse(const std::vector<std::unique_ptr<StepTerm>>& terms, const Positions& x, double dt);
+
 /// Penetration statistics of a configuration against the colliders.
 struct ContactStats {
   double max_penetration = 0.0;   ///< max over vertices of max(0, -d) (m)

@@ -1,5 +1,6 @@
 #include "sim/implicit_euler_stepper.hpp"
 
+#include "sim/contact_system.hpp"
 #include "sim/momentum_step.hpp"
 
 namespace impulse {
@@ -44,13 +45,7 @@ void ImplicitEulerStepper::do_step(const Model& model, const State& state, State
                    stats);
   next->v = (next->x - state.x) / dt;
   next->t = t_end;
-  stats->contact_impulse = 0.0;
-  if (!step_terms_.empty()) {  // |net contact + friction force| dt at the solution
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(3 * model.vertex_count());
-    for (const auto& t : step_terms_) g += t->energy().gradient(next->x);
-    stats->contact_impulse = dt * Eigen::Map<const Positions>(g.data(), model.vertex_count(), 3)
-                                      .colwise().sum().norm();
-  }
+  stats->contact_impulse = net_step_term_impulse(step_terms_, next->x, dt);
 }
 
 }  // namespace impulse

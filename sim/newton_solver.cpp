@@ -1,5 +1,7 @@
 #include "sim/newton_solver.hpp"
 
+#include "sim/line_search.hpp"
+
 #include <chrono>
 #include <cmath>
 
@@ -41,14 +43,21 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
   for (int v = 0; v < int(masses_.size()); ++v)
     if (potential->free_dof(v) >= 0) metric.segment<3>(potential->free_dof(v)).setConstant(masses_[v] / (dt * dt));
   std::vector<double> exact;
+  bool moved = true;  // x changed since the last assembly (a rejected step keeps x, gradient and H)
+  double noise = 0.0;
   for (int it = first; it < options_.max_iterations; ++it) {
     auto t0 = Clock::now();
-    potential->gradient_and_hessian(*x, false, &gradient_, &exact);
+    if (moved) {
+      potential->gradient_and_hessian(*x, false, &gradient_, &exact);
+      noise = potential->value_noise(*x, phi);
+    }
     stats->assembly_ms += ms_since(t0);
     t0 = Clock::now();
+    NewtonIteration trace;
     for (;;) {  // the smallest tried shift that makes the matrix positive definite
       hessian_ = exact;
       for (int j = 0; j < pattern.n; ++j) hessian_[diagonal[j]] += shift_ * metric[j];
+      ++trace.factorizations;
       if (cholmod_.factorize(hessian_)) break;
       shift_ = std::max(4.0 * shift_, 1e-2);
       if (shift_ > 1e8) throw SimulationError("Newton: no shift makes the Hessian positive definite");
@@ -71,31 +80,36 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     const double rho = valid && predicted > 0 ? actual / predicted : -1.0;
     stats->line_search_ms += ms_since(t0);
 
-    NewtonIteration trace;
     trace.exact = shift_ == 0.0;
     trace.shift = shift_;
     trace.gradient_inf = gradient_.lpNorm<Eigen::Infinity>();
     trace.step_inf = direction_.lpNorm<Eigen::Infinity>();
-    const bool accepted = valid && actual > 0.0;
+    // A predicted decrease below Phi's rounding cannot be checked: accept any
+    // step that does not measurably increase Phi (and stop below, if unshifted).
+    const bool unresolvable = predicted < noise;
+    const bool accepted = valid && (unresolvable ? actual > -noise : actual > 0.0);
+    moved = accepted;
     if (accepted) {
       x->swap(trial_);
       phi = phi_trial;
       trace.alpha = 1.0;
       trace.decrease = actual;
     }
-    if (rho > 0.75) shift_ = shift_ < 1e-6 ? 0.0 : shift_ / 3.0;
+    if (rho > 0.75 || (unresolvable && accepted)) shift_ = shift_ < 1e-6 ? 0.0 : shift_ / 3.0;
     else if (rho < 0.25) shift_ = std::max(2.0 * shift_, 1e-2);
     stats->newton_trace.push_back(trace);
     stats->residual = trace.step_inf / dt;
     stats->residual_history.push_back(stats->residual);
     // A step shifted by lambda is 1/(1 + lambda) of the Newton step or less along
     // the inertia-dominated modes: only a nearly unshifted step tests convergence.
-    // (Converged also when the decrease is lost in rounding: the step is below tolerance.)
-    if (trace.shift <= 1e-2 && stats->residual < stop) {
+    // (Converged also when the model's decrease is lost in rounding.)
+    if (trace.shift <= 1e-2 && (stats->residual < stop || unresolvable)) {
       stats->converged = true;
+      stats->stop_reason = stats->residual < stop ? StopReason::Tolerance : StopReason::Rounding;
       return;
     }
   }
+  stats->stop_reason = StopReason::Cap;
 }
 
 void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
@@ -125,53 +139,56 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
   double first_residual = 0.0;
   int slow = 0;  // consecutive projected iterations that shrank the step by less than half
   for (int it = 0; it < options_.max_iterations; ++it) {
-    assemble_and_factorize(potential, *x, &use_exact, stats);
+    const int factorizations = assemble_and_factorize(potential, *x, &use_exact, stats);
     auto t0 = Clock::now();
     rhs_ = -gradient_;
     cholmod_.solve(rhs_, &direction_);
     stats->solve_ms += ms_since(t0);
     stats->iterations = it + 1;
 
-    // Backtracking line search on the potential.
-    t0 = Clock::now();
     const double slope = gradient_.dot(direction_);
-    potential->mark_inverted(*x, &inverted_before_);
-    double alpha = 1.0, phi_trial = phi;
-    bool accepted = false;
+    const double noise = potential->value_noise(*x, phi);
     NewtonIteration trace;
     trace.exact = use_exact;
     trace.shift = use_exact ? 0.0 : -1.0;
+    trace.factorizations = factorizations;
     trace.gradient_inf = gradient_.lpNorm<Eigen::Infinity>();
-    for (int ls = 0; ls < options_.max_line_search; ++ls, alpha *= 0.5) {
-      trace.halvings = ls;
-      potential->apply_step(*x, direction_, alpha, &trial_);
-      phi_trial = potential->value(trial_);
-      if (!std::isfinite(phi_trial)) continue;
-      if (phi_trial > phi + options_.armijo * alpha * slope) continue;
-      if (potential->newly_inverted(trial_, inverted_before_) > 0) continue;
-      accepted = true;
-      break;
-    }
-    stats->line_search_ms += ms_since(t0);
+    trace.step_inf = direction_.lpNorm<Eigen::Infinity>();
 
-    const double step_inf = direction_.lpNorm<Eigen::Infinity>();
-    stats->residual = step_inf / dt;
+    t0 = Clock::now();
+    const LineSearchResult ls = backtracking_line_search(potential, *x, direction_, phi, slope, noise,
+                                                         options_.armijo, options_.max_line_search, &trial_,
+                                                         &inverted_before_);
+    stats->line_search_ms += ms_since(t0);
+    trace.halvings = ls.halvings;
+    stats->residual = trace.step_inf / dt;
     stats->residual_history.push_back(stats->residual);
-    trace.step_inf = step_inf;
+    const bool accepted = ls.accepted;
     if (accepted) {
       x->swap(trial_);
-      trace.alpha = alpha;
-      trace.decrease = phi - phi_trial;
-      phi = phi_trial;
+      trace.alpha = ls.alpha;
+      trace.decrease = phi - ls.phi;
+      phi = ls.phi;
     }
     stats->newton_trace.push_back(trace);
+    // The quadratic model's decrease -g.d/2 below Phi's rounding: as converged as
+    // doubles can tell (docs/physics.md, "Stopping").
+    if (below_rounding(-0.5 * slope, noise, accepted, stats->residual_history)) {
+      stats->converged = true;
+      stats->stop_reason = StopReason::Rounding;
+      return;
+    }
     if (stats->residual < stop) {
       stats->converged = true;
-      break;
+      stats->stop_reason = StopReason::Tolerance;
+      return;
     }
     if (it == 0) first_residual = stats->residual;
     if (options_.projection != HessianProjection::Adaptive) {
-      if (!accepted) break;  // no decrease possible along the Newton direction
+      if (!accepted) {  // no decrease possible along the Newton direction
+        stats->stop_reason = StopReason::LineSearch;
+        return;
+      }
       continue;
     }
     if (stats->residual < options_.adaptive_switch * first_residual) use_exact = true;
@@ -182,10 +199,11 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
       return;
     }
   }
+  stats->stop_reason = StopReason::Cap;
 }
 
-void NewtonSolver::assemble_and_factorize(Potential* potential, const Positions& x,
-                                          bool* use_exact, StepStats* stats) {
+int NewtonSolver::assemble_and_factorize(Potential* potential, const Positions& x,
+                                         bool* use_exact, StepStats* stats) {
   auto t0 = Clock::now();
   potential->gradient_and_hessian(x, !*use_exact, &gradient_, &hessian_);
   stats->assembly_ms += ms_since(t0);
@@ -193,7 +211,7 @@ void NewtonSolver::assemble_and_factorize(Potential* potential, const Positions&
   t0 = Clock::now();
   bool ok = cholmod_.factorize(hessian_);
   stats->factorization_ms += ms_since(t0);
-  if (ok) return;
+  if (ok) return 1;
   if (options_.projection == HessianProjection::Never)
     throw SimulationError(
         "Newton: the exact Hessian is not positive definite (use projection 'always' or "
@@ -208,6 +226,7 @@ void NewtonSolver::assemble_and_factorize(Potential* potential, const Positions&
   ok = cholmod_.factorize(hessian_);
   stats->factorization_ms += ms_since(t0);
   if (!ok) throw SimulationError("Newton: the projected Hessian is not positive definite");
+  return 2;
 }
 
 }  // namespace impulse

@@ -56,9 +56,9 @@ class NewtonSolver {
                         StepStats* stats);
   /// Assembles and factorizes the Newton matrix at x; projects element
   /// Hessians as the mode and *use_exact say, and falls back to projection
-  /// when the exact matrix is not positive definite.
-  void assemble_and_factorize(Potential* potential, const Positions& x, bool* use_exact,
-                              StepStats* stats);
+  /// when the exact matrix is not positive definite. Returns the factorizations done (1 or 2).
+  int assemble_and_factorize(Potential* potential, const Positions& x, bool* use_exact,
+                             StepStats* stats);
 
   NewtonOptions options_;
   CholmodSolver cholmod_;

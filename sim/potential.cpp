@@ -1,6 +1,8 @@
 #include "sim/potential.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <tbb/parallel_for.h>
@@ -106,6 +108,30 @@ void Potential::gradient_and_hessian(const Positions& x, bool project_spd,
   for (size_t t = 0; t < terms_.size(); ++t)
     terms_[t]->evaluate_derivatives(x, project_spd, grads_.data() + grad_offset_[t],
                                     hess_.data() + hess_offset_[t]);
+  gather_gradient(gradient);
+  hessian_values->resize(pattern_.nonzeros());
+  double* out = hessian_values->data();
+  tbb::parallel_for(0, pattern_.nonzeros(), [&](int k) {
+    double sum = 0.0;
+    for (int64_t j = gather_ptr_[k]; j < gather_ptr_[k + 1]; ++j) sum += hess_[gather_idx_[j]];
+    out[k] = sum;
+  });
+}
+
+void Potential::gradient(const Positions& x, Eigen::VectorXd* gradient) {
+  for (size_t t = 0; t < terms_.size(); ++t)
+    terms_[t]->evaluate_derivatives(x, false, grads_.data() + grad_offset_[t], nullptr);
+  gather_gradient(gradient);
+}
+
+double Potential::value_noise(const Positions& x, double phi) const {
+  double g1 = 0.0;
+  for (double g : grads_) g1 += std::abs(g);
+  const double eps = std::numeric_limits<double>::epsilon();
+  return 4.0 * eps * (std::abs(phi) + x.cwiseAbs().maxCoeff() * g1);
+}
+
+void Potential::gather_gradient(Eigen::VectorXd* gradient) const {
   gradient->setZero(free_dofs_);
   for (size_t t = 0; t < terms_.size(); ++t) {
     const Energy& e = *terms_[t];
@@ -119,13 +145,6 @@ void Potential::gradient_and_hessian(const Positions& x, bool project_spd,
       }
     }
   }
-  hessian_values->resize(pattern_.nonzeros());
-  double* out = hessian_values->data();
-  tbb::parallel_for(0, pattern_.nonzeros(), [&](int k) {
-    double sum = 0.0;
-    for (int64_t j = gather_ptr_[k]; j < gather_ptr_[k + 1]; ++j) sum += hess_[gather_idx_[j]];
-    out[k] = sum;
-  });
 }
 
 void Potential::apply_step(const Positions& x0, const Eigen::VectorXd& dx, double alpha,

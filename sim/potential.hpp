@@ -39,6 +39,16 @@ class Potential {
   const std::vector<const Energy*>& terms() const { return terms_; }
 
   double value(const Positions& x);
+  /// A bound on the rounding error of value(x), from the last derivative
+  /// evaluation, which must have been at x: each stencil value is computed from
+  /// coordinates rounded to eps |x|, so it carries an error up to about
+  /// |g_s|_1 eps max|x|, and the sum adds eps |Phi|:
+  ///   noise = 4 eps (|Phi| + max|x| sum_s |g_s|_1).
+  /// Differences of Phi below it are rounding, not descent (the small-strain
+  /// energies lose their digits in C - I; docs/physics.md, "Stopping").
+  double value_noise(const Positions& x, double phi) const;
+  /// The reduced gradient (free_dof_count()) alone, without the Hessian.
+  void gradient(const Positions& x, Eigen::VectorXd* gradient);
   /// Reduced gradient (free_dof_count()) and Hessian values on pattern().
   void gradient_and_hessian(const Positions& x, bool project_spd, Eigen::VectorXd* gradient,
                             std::vector<double>* hessian_values);
@@ -52,6 +62,8 @@ class Potential {
 
  private:
   void build_layout();
+  /// Sums the per-stencil gradients in grads_ into the reduced gradient.
+  void gather_gradient(Eigen::VectorXd* gradient) const;
 
   std::vector<const Energy*> terms_;
   int vertex_count_;

@@ -1,6 +1,9 @@
 #include "sim/stepper.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 namespace impulse {
 namespace {
@@ -12,6 +15,18 @@ int first_non_finite_row(const Positions& p) {
 }
 
 }  // namespace
+
+const char* stop_reason_name(StopReason r) {
+  switch (r) {
+    case StopReason::Tolerance: return "tolerance";
+    case StopReason::Rounding: return "rounding";
+    case StopReason::LineSearch: return "line_search";
+    case StopReason::Cap: return "cap";
+    case StopReason::Fixed: return "fixed";
+    case StopReason::None: break;
+  }
+  return "";
+}
 
 void Stepper::step(const Model& model, const State& state, State* next) {
   const int n = model.vertex_count();
@@ -31,6 +46,7 @@ void Stepper::step(const Model& model, const State& state, State* next) {
   stats_.iterations = 0;
   stats_.residual = 0.0;
   stats_.converged = true;
+  stats_.stop_reason = StopReason::None;
   stats_.assembly_ms = stats_.factorization_ms = stats_.solve_ms = 0.0;
   stats_.line_search_ms = stats_.analysis_ms = stats_.contact_impulse = 0.0;
   stats_.residual_history.clear();

@@ -21,12 +21,28 @@ struct NewtonIteration {
   bool exact = false;         ///< the exact (not SPD-projected) Hessian was used, unshifted
   double shift = 0.0;         ///< Shifted mode: lambda of H + lambda M/dt^2 (-1: projected)
   int halvings = 0;           ///< line-search halvings
+  int factorizations = 0;     ///< numeric factorizations tried (Shifted: one per shift tried)
 };
+
+/// Why an iterative step solve stopped.
+enum class StopReason {
+  None,        ///< not an iterative solve (network steppers) or not run
+  Tolerance,   ///< ||dx||_inf / dt below tolerance * L
+  Rounding,    ///< the step's predicted decrease is below the rounding error of Phi
+               ///< (Potential::value_noise): the full step was taken and no line search
+               ///< could tell a better point (converged to the precision of doubles)
+  LineSearch,  ///< no decrease along a descent direction (not converged)
+  Cap,         ///< the iteration cap (not converged)
+  Fixed,       ///< a fixed iteration count (ie-qn's `iterations`) was run
+};
+/// "tolerance", "rounding", "line_search", "cap", "fixed" or "" (None).
+const char* stop_reason_name(StopReason r);
 
 struct StepStats {
   int iterations = 0;       ///< Newton iterations (IE) or message-passing layers (GNN)
   double residual = 0.0;    ///< final ||dx||_inf / dt (m/s) for Newton; 0 otherwise
   bool converged = true;    ///< false when Newton hit its cap or the line search failed
+  StopReason stop_reason = StopReason::None;
   double total_ms = 0.0;
   double assembly_ms = 0.0;       ///< gradient + Hessian assembly (incl. SPD projection)
   double factorization_ms = 0.0;  ///< CHOLMOD numeric factorization

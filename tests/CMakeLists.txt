@@ -15,6 +15,7 @@ add_executable(test_sim
   sim/test_energy_invariants.cpp
   sim/test_hard_starts.cpp
   sim/test_implicit_euler.cpp
+  sim/test_quasi_newton.cpp
   sim/test_model_builder.cpp
   sim/test_pins.cpp
 )
@@ -22,6 +23,7 @@ target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(test_scenes
+  scenes/test_compare_settings.cpp
   scenes/test_datasets.cpp
   scenes/test_meshes.cpp
   scenes/test_scene_validation.cpp
@@ -61,6 +63,7 @@ add_executable(test_neural
   neural/test_momentum_conservation.cpp
   neural/test_neural_geometry.cpp
   neural/test_neural_steppers.cpp
+  neural/test_refinement.cpp
   sim/test_constrained_implicit_euler.cpp
 )
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)

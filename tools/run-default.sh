@@ -25,5 +25,9 @@ for net in momentum-gnn mgn; do
   weights="$weights,$net=$file"
   [ "$net" = mgn ] && weights="$weights,mgn-vp=$file"
 done
-exec ./build/bin/impulse compare scenes/examples/spinning_cube.json --steppers ie,momentum-gnn,mgn,mgn-vp \
+# The families of the speed-error plot (docs/cli.md): ie (with its tolerance
+# sweep), ie-qn at fixed iteration counts, momentum-gnn refined by 0-5 ie-qn
+# iterations, and the MeshGraphNets baselines.
+exec ./build/bin/impulse compare scenes/examples/spinning_cube.json \
+  --steppers 'ie,ie-qn:iterations=1|2|5|10,momentum-gnn:refine_iterations=0|1|2|5,mgn,mgn-vp' \
   --steps 60 --weights "${weights#,}" --out "$out" --force

@@ -209,7 +209,12 @@ PYBIND11_MODULE(_impulse, m) {
         d["iterations"] = s.iterations;
         d["residual"] = s.residual;
         d["converged"] = s.converged;
+        d["stop_reason"] = stop_reason_name(s.stop_reason);
         d["ms"] = s.total_ms;
+        d["assembly_ms"] = s.assembly_ms;
+        d["factorization_ms"] = s.factorization_ms;
+        d["solve_ms"] = s.solve_ms;
+        d["line_search_ms"] = s.line_search_ms;
         py::list trace;
         for (const NewtonIteration& it : s.newton_trace) {
           py::dict row;
@@ -220,6 +225,7 @@ PYBIND11_MODULE(_impulse, m) {
           row["exact"] = it.exact;
           row["shift"] = it.shift;
           row["halvings"] = it.halvings;
+          row["factorizations"] = it.factorizations;
           trace.append(row);
         }
         d["newton_trace"] = trace;

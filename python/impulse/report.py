@@ -68,16 +68,45 @@ def figures(directory, summary, series):
         save_figure(fig, os.path.join(directory, name), dpi=100)
         plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    speed_error_figure(directory, summary)
+
+
+SPEED_ERROR_AXES = (("rmse_vs_reference", "all", "RMSE vs reference (all steps)"),
+                    ("optimality_gap", "median", "optimality gap (median)"))
+
+
+def families(summary):
+    """{family: [(ms, entry, label)] sorted by ms}: the curves of the speed-error plot."""
+    out = defaultdict(list)
     for lab, v in summary["steppers"].items():
-        ms, err = v["ms_per_step"]["median"], v["rmse_vs_reference"]["all"]
-        if ms is None or err is None:
-            continue
-        ax.scatter([ms], [max(err, 1e-18)], marker="o" if not v.get("speed_error_only") else "s")
-        ax.annotate(lab, (ms, max(err, 1e-18)), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set(xlabel="ms per step (median)", ylabel="RMSE vs reference (all steps)", title="speed against error")
+        ms = v["ms_per_step"]["median"]
+        if ms is not None:
+            out[v.get("family", v["name"])].append((ms, v, lab))
+    return {f: sorted(points, key=lambda p: p[0]) for f, points in out.items()}
+
+
+def speed_error_figure(directory, summary):
+    """ms/step against each error measure, one curve per stepper family, the
+    settings on summary.json's Pareto front ringed."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    front = summary.get("pareto", {})
+    for ax, (key, field, ylabel) in zip(axes, SPEED_ERROR_AXES):
+        on_front = set(front.get(f"{key}_{field}", []))
+        for family, points in families(summary).items():
+            pts = [(ms, v[key][field], lab) for ms, v, lab in points if v[key][field] is not None]
+            if not pts:
+                continue
+            xs, ys = [p[0] for p in pts], [max(p[1], 1e-18) for p in pts]
+            line, = ax.plot(xs, ys, marker="o", label=family)
+            for x, y, (_, _, lab) in zip(xs, ys, pts):
+                if lab in on_front:
+                    ax.scatter([x], [y], s=120, facecolors="none", edgecolors=line.get_color())
+                ax.annotate(lab[len(family):].strip() or lab, (x, y), fontsize=6, xytext=(3, 3),
+                            textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set(xlabel="ms per step (median)", ylabel=ylabel, title="speed against error (ringed: Pareto front)")
+        ax.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, os.path.join(directory, "speed_error.png"), dpi=100)
     plt.close(fig)
@@ -103,6 +132,12 @@ def report(directory, summary):
             fmt(v["rmse_vs_reference"]["all"], ".2e"), fmt(v["optimality_gap"]["median"]),
             fmt(v["optimality_gap"]["p90"]), fmt(v.get("optimality_gap_constrained", {}).get("median")),
             fmt(v["penetration_max"], ".2e"), "yes" if v["finite"] else "NO"]) + " |")
+    front = summary.get("pareto", {})
+    for key, field, name in SPEED_ERROR_AXES:
+        labels = front.get(f"{key}_{field}")
+        if labels is not None:
+            lines += ["", f"On the Pareto front of ms/step against {name}: " +
+                      (", ".join(f"`{lab}`" for lab in labels) or "none") + "."]
     lines += ["", "Drift is relative to M R/dt (linear) and M R^2/dt (angular); n/a where pins or "
               "contact exchange momentum. Optimality gap: (Phi(x) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)).", "",
               "![momentum](momentum.png)", "", "![centre-of-mass drift](com_drift.png)", "",

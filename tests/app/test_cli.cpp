@@ -203,7 +203,7 @@ TEST(Cli, CompareWritesSummaryFiguresAndReport) {
   EXPECT_NE(read_text(dir / "cmp/report.md").find("| momentum-gnn |"), std::string::npos);
   const Result bad = run("compare " + scene.string() + " --steppers ie,verlet --out " + (dir / "bad").string());
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.output.find("unknown stepper 'verlet' (valid: ie, momentum-gnn, mgn, mgn-vp"), std::string::npos)
+  EXPECT_NE(bad.output.find("unknown stepper 'verlet' (valid: ie, ie-qn, momentum-gnn, mgn, mgn-vp"), std::string::npos)
       << bad.output;
 }
 

@@ -162,6 +162,33 @@ TEST(ImplicitEuler, SpinningCubeKeepsLinearMomentum) {
   EXPECT_GT(compute_diagnostics(model, s).elastic, 0.0);
 }
 
+TEST(ImplicitEuler, ATolerancePastRoundingStopsAtRoundingNotAtTheCap) {
+  // At 1e-15 the stopping test asks for steps of 5e-18 m, below the rounding of
+  // the coordinates themselves; Phi's changes there are far below its rounding, so
+  // the Armijo test used to accept or reject noise until the cap. Now the full
+  // steps go on while they shrink, then the solve stops ("rounding").
+  const Model model = cube_model(3, 0.3, {5e4, 0.4, 1000.0}, 1.0 / 60.0, Vec3::Zero());
+  NewtonOptions options;
+  options.tolerance = 1e-15;
+  options.max_iterations = 50;
+  ImplicitEulerStepper ie(options);
+  State s = model.rest_state(), next;
+  spin(&s, model, Vec3(0.5, 0.2, -0.1), Vec3(1.0, 4.0, 2.0));
+  int worst = 0, rounding = 0;
+  for (int n = 0; n < 30; ++n) {
+    ie.step(model, s, &next);
+    const StepStats& st = ie.last_stats();
+    ASSERT_TRUE(st.converged) << "step " << n << " stopped: " << stop_reason_name(st.stop_reason) << " after "
+                              << st.iterations;
+    worst = std::max(worst, st.iterations);
+    rounding += st.stop_reason == StopReason::Rounding;
+    std::swap(s, next);
+  }
+  std::cout << "  most iterations in a step: " << worst << "; " << rounding << " of 30 stopped at rounding\n";
+  EXPECT_LE(worst, 10);
+  EXPECT_GT(rounding, 0) << "no step reached Phi's rounding: the test does not exercise the stop";
+}
+
 TEST(ImplicitEuler, ReleasedTwistedCubeLosesEnergy) {
   const Model model = cube_model(3, 0.3, {5e4, 0.4, 1000.0}, 1.0 / 60.0, Vec3::Zero());
   ImplicitEulerStepper ie;

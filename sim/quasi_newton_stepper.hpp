@@ -1,0 +1,47 @@
+#pragma once
+// `ie-qn`: implicit Euler (the paper's eq. 9, as `ie`) minimized by L-BFGS with
+// the prefactored rest-state Hessian (QuasiNewtonSolver; Liu, Bouaziz and Kavan
+// 2017). From the momentum step, either a fixed number of iterations per step
+// (the real-time use: cheap and approximate) or to a tolerance; many iterations
+// converge to `ie`'s solution. The network steppers' refinement
+// (refine_iterations) runs the same iterations from the network's output.
+#include <memory>
+
+#include "sim/inertia_energy.hpp"
+#include "sim/quasi_newton_solver.hpp"
+#include "sim/stepper.hpp"
+
+namespace impulse {
+
+class StepTerm;
+
+class QuasiNewtonStepper final : public Stepper {
+ public:
+  explicit QuasiNewtonStepper(QuasiNewtonOptions options = {});
+  ~QuasiNewtonStepper() override;
+  std::string name() const override { return "ie-qn"; }
+  const QuasiNewtonOptions& options() const { return solver_.options(); }
+
+  /// `iterations` L-BFGS iterations (0: to the tolerance) on the step from
+  /// `state`, starting from *x; pinned vertices are set to their targets at
+  /// t + dt first. Contact and friction terms are those of the step from `state`.
+  void refine(const Model& model, const State& state, int iterations, Positions* x, StepStats* stats);
+
+ protected:
+  void do_step(const Model& model, const State& state, State* next, StepStats* stats) override;
+
+ private:
+  void bind(const Model& model);
+  /// Refactors H0 when the pinned set at t_end differs from the factored one.
+  void update_pins(const Model& model, double t_end, StepStats* stats);
+
+  QuasiNewtonSolver solver_;
+  const Model* bound_model_ = nullptr;
+  std::unique_ptr<InertiaEnergy> inertia_;
+  std::vector<std::unique_ptr<StepTerm>> step_terms_;  ///< contact and friction
+  std::unique_ptr<Potential> potential_;               ///< inertia + internal + contact
+  std::unique_ptr<Potential> rest_potential_;          ///< inertia + internal: H0's terms
+  bool factored_ = false;
+};
+
+}  // namespace impulse
