@@ -64,7 +64,8 @@ struct CompareArgs {
   std::string scene, steppers = "ie,momentum-gnn,mgn,mgn-vp", reference = "ie", weights, out;
   std::optional<int> steps;
   int gap_samples = 20;
-  bool force = false, no_sweep = false;
+  int converged_substeps = 0;  ///< 0: chosen by halving
+  bool force = false, no_sweep = false, no_converged = false;
 };
 void add_compare_command(CLI::App& app, CompareArgs* args);
 int compare_command(const CompareArgs& args);

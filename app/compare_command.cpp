@@ -42,12 +42,12 @@ std::vector<std::string> split(const std::string& s, char sep) {
 std::string series_csv(const std::vector<Rollout>& rollouts) {
   std::ostringstream f;
   f.precision(17);
-  f << "label,step,t,px,py,pz,Lx,Ly,Lz,com_drift,rmse,penetration,ms\n";
+  f << "label,step,t,px,py,pz,Lx,Ly,Lz,com_drift,rmse,rmse_converged,penetration,ms\n";
   auto rows = [&](const Rollout& r) {
     for (size_t k = 0; k < r.t.size(); ++k)
       f << '"' << r.label << '"' << ',' << k << ',' << r.t[k] << ',' << r.P[k].x() << ',' << r.P[k].y() << ','
         << r.P[k].z() << ',' << r.L[k].x() << ',' << r.L[k].y() << ',' << r.L[k].z() << ',' << r.com_drift[k]
-        << ',' << r.rmse[k] << ',' << r.penetration[k] << ',' << (k > 0 && k - 1 < r.ms.size() ? r.ms[k - 1] : 0.0)
+        << ',' << r.rmse[k] << ',' << r.rmse_converged[k] << ',' << r.penetration[k] << ',' << (k > 0 && k - 1 < r.ms.size() ? r.ms[k - 1] : 0.0)
         << '\n';
   };
   for (const Rollout& r : rollouts) rows(r);
@@ -94,11 +94,12 @@ std::vector<StepperSetting> compare_settings(const CompareArgs& a, const SceneSp
 
 /// summary.json's "pareto": per error measure, the labels on the front of
 /// ms/step (median) against it.
-nlohmann::json pareto_lists(const std::vector<Rollout>& rollouts) {
+nlohmann::json pareto_lists(const std::vector<Rollout>& rollouts, bool with_converged) {
   nlohmann::json out = nlohmann::json::object();
   const auto value = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
-  for (const auto& [key, field] : {std::pair<std::string, std::string>{"rmse_vs_reference", "all"},
-                                   {"optimality_gap", "median"}}) {
+  std::vector<std::pair<std::string, std::string>> measures{{"rmse_vs_reference", "all"}, {"optimality_gap", "median"}};
+  if (with_converged) measures.push_back({"rmse_vs_converged", "all"});
+  for (const auto& [key, field] : measures) {
     std::vector<SpeedError> points;
     for (const Rollout& r : rollouts)
       points.push_back({value(r.summary["ms_per_step"]["median"]), value(r.summary[key][field])});
@@ -107,6 +108,28 @@ nlohmann::json pareto_lists(const std::vector<Rollout>& rollouts) {
     out[key + "_" + field] = labels;
   }
   return out;
+}
+
+/// summary.json's "converged_reference": the scheme, its sub-steps, the
+/// halving test, and how far implicit Euler at the scene's dt is from it.
+nlohmann::json converged_summary(const ConvergedReference& c, const ConvergedReferenceOptions& o) {
+  const auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  double ie_all = 0;
+  int counted = 0;
+  for (size_t k = 1; k < c.rmse_vs_ie.size(); ++k)
+    if (std::isfinite(c.rmse_vs_ie[k])) {
+      ie_all += c.rmse_vs_ie[k];
+      ++counted;
+    }
+  nlohmann::json j = {{"scheme", "implicit midpoint"},
+                      {"substeps", c.substeps},
+                      {"halving_change", number(c.halving_change)},
+                      {"halving_threshold", o.change},
+                      {"converged", c.converged},
+                      {"frames", int(c.states.size())},
+                      {"reference_rmse_vs_converged_all", number(counted ? ie_all / counted : NAN)}};
+  if (!c.failure.empty()) j["failure"] = c.failure;
+  return j;
 }
 
 }  // namespace
@@ -121,6 +144,10 @@ void add_compare_command(CLI::App& app, CompareArgs* a) {
   c->add_option("--weights", a->weights, "NAME=FILE[,NAME=FILE...]: weights per network stepper");
   c->add_option("--gap-samples", a->gap_samples, "Steps at which the optimality gap is measured (default 20)");
   c->add_flag("--no-speed-sweep", a->no_sweep, "Skip the extra IE tolerance settings of the speed-error plot");
+  c->add_option("--converged-substeps", a->converged_substeps,
+                "Sub-steps per frame of the converged reference (default: doubled from 2 until halving changes it < 1%)")
+      ->check(CLI::Range(1, 4096));
+  c->add_flag("--no-converged-reference", a->no_converged, "Skip the converged (implicit midpoint) reference");
   c->add_option("--out", a->out, "Output directory")->required();
   c->add_flag("--force", a->force, "Overwrite an existing comparison in the output directory");
 }
@@ -161,10 +188,13 @@ int compare_command(const CompareArgs& a) {
   ComparisonOptions opt;
   opt.steps = a.steps.value_or(0);
   opt.gap_samples = a.gap_samples;
+  opt.converged_reference = !a.no_converged;
+  opt.converged.substeps = a.converged_substeps;
   Rollout reference;
+  ConvergedReference converged;
   std::vector<Rollout> rollouts;
   try {
-    rollouts = compare_steppers(scene, settings, opt, &reference,
+    rollouts = compare_steppers(scene, settings, opt, &reference, &converged,
                                 [](const std::string& what) { std::fprintf(stderr, "running %s\n", what.c_str()); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse compare: %s\n", e.what());
@@ -176,7 +206,8 @@ int compare_command(const CompareArgs& a) {
                             {"reference", {{"stepper", "ie"}, {"tolerance", opt.reference_tolerance}}},
                             {"steppers", nlohmann::json::object()}};
   for (const Rollout& r : rollouts) summary["steppers"][r.label] = r.summary;
-  summary["pareto"] = pareto_lists(rollouts);
+  summary["pareto"] = pareto_lists(rollouts, opt.converged_reference);
+  if (opt.converged_reference) summary["converged_reference"] = converged_summary(converged, opt.converged);
   try {
     write_text_atomically(dir / "summary.json", summary.dump(2) + "\n", "writing the summary");
     write_text_atomically(dir / "series.csv", series_csv(rollouts), "writing the series");
@@ -185,14 +216,17 @@ int compare_command(const CompareArgs& a) {
     return kOutputFailed;
   }
 
-  std::printf("%-34s %10s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
-              "rmse all", "gap median", "finite");
+  if (opt.converged_reference)
+    std::printf("converged reference: implicit midpoint at dt/%d (halving changed it by %.2g of the motion)%s\n",
+                converged.substeps, converged.halving_change, converged.failure.empty() ? "" : " - FAILED, see summary.json");
+  std::printf("%-34s %10s %12s %12s %12s %12s %12s %10s\n", "stepper", "ms/step", "P drift rel", "L drift rel",
+              "rmse vs ie", "rmse vs conv", "gap median", "finite");
   for (const Rollout& r : rollouts) {
     const auto& s = r.summary;
     auto show = [](const nlohmann::json& v) { return v.is_null() ? std::nan("") : v.get<double>(); };
-    std::printf("%-34s %10.3f %12.3e %12.3e %12.3e %12.3e %10s\n", r.label.c_str(), show(s["ms_per_step"]["median"]),
+    std::printf("%-34s %10.3f %12.3e %12.3e %12.3e %12.3e %12.3e %10s\n", r.label.c_str(), show(s["ms_per_step"]["median"]),
                 show(s["linear_momentum_drift"]["max_rel"]), show(s["angular_momentum_drift"]["max_rel"]),
-                show(s["rmse_vs_reference"]["all"]), show(s["optimality_gap"]["median"]),
+                show(s["rmse_vs_reference"]["all"]), show(s["rmse_vs_converged"]["all"]), show(s["optimality_gap"]["median"]),
                 r.finite ? "yes" : "NO");
   }
   const std::string cmd = "PYTHONPATH=\"" + std::string(IMPULSE_PYTHON_DIR) + "\" " + IMPULSE_PYTHON +

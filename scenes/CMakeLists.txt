@@ -1,6 +1,7 @@
 add_library(impulse_scenes
   collider_builder.cpp
   comparison.cpp
+  converged_reference.cpp
   dataset_config.cpp
   dataset_file.cpp
   dataset_generator.cpp

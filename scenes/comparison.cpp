@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "scenes/step_problem.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
@@ -24,6 +25,22 @@ nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 
 double rmse(const Positions& a, const Positions& b) {
   return std::sqrt((a - b).rowwise().squaredNorm().mean());
+}
+
+/// {h1, h50, all} of an RMSE series (entry k after k steps; h50 is the last
+/// entry in runs shorter than 50 steps; all: the mean over steps 1..).
+nlohmann::json rmse_summary(const std::vector<double>& series) {
+  const auto at = [&](size_t k) { return k < series.size() ? series[k] : std::nan(""); };
+  double sum = 0;
+  int counted = 0;
+  for (size_t k = 1; k < series.size(); ++k)
+    if (std::isfinite(series[k])) {
+      sum += series[k];
+      ++counted;
+    }
+  return {{"h1", number(at(1))},
+          {"h50", number(series.empty() ? NAN : at(std::min<size_t>(50, series.size() - 1)))},
+          {"all", number(counted ? sum / counted : NAN)}};
 }
 
 /// Runs one stepper for `steps` steps, recording states and series.
@@ -53,6 +70,7 @@ Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vect
 
 std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector<StepperSetting>& settings,
                                       const ComparisonOptions& options, Rollout* reference,
+                                      ConvergedReference* converged,
                                       const std::function<void(const std::string&)>& progress) {
   const Model& m = scene.model;
   const int n = m.vertex_count();
@@ -62,11 +80,23 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
   const bool exchanges = !m.pin_groups().empty() || m.contact() != nullptr;
 
   // Reference: IE at a tight tolerance.
-  if (progress) progress("reference (ie, tolerance " + std::to_string(options.reference_tolerance) + ")");
+  if (progress) {
+    std::ostringstream what;
+    what << "reference (ie, tolerance " << options.reference_tolerance << ")";
+    progress(what.str());
+  }
   auto ref_stepper = make_stepper("ie", {{"tolerance", options.reference_tolerance}, {"max_iterations", 200}});
   std::vector<State> ref_states, ref_starts;
   *reference = roll_out(scene, ref_stepper.get(), steps, &ref_states, &ref_starts);
   reference->label = "reference";
+
+  *converged = ConvergedReference{};
+  if (options.converged_reference) {
+    *converged = converged_reference(scene, steps, options.converged, progress);
+    const std::vector<State>& c = converged->states;
+    for (size_t k = 0; k < c.size(); ++k)
+      converged->rmse_vs_ie.push_back(k < ref_states.size() ? rmse(c[k].x, ref_states[k].x) / diag : std::nan(""));
+  }
 
   StepProblem problem(std::shared_ptr<const Model>(&m, [](const Model*) {}));
   ConstrainedOptions constrained_options;
@@ -99,6 +129,8 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
       r.com_drift.push_back((c - expected).norm());
       worst_com = std::max(worst_com, r.com_drift.back());
       r.rmse.push_back(k < ref_states.size() ? rmse(s.x, ref_states[k].x) / diag : std::nan(""));
+      r.rmse_converged.push_back(k < converged->states.size() ? rmse(s.x, converged->states[k].x) / diag
+                                                              : std::nan(""));
       r.penetration.push_back(m.contact() ? m.contact()->statistics(s.x, s.t).max_penetration : 0.0);
       r.finite = r.finite && s.x.allFinite() && s.v.allFinite();
       if (k > 0) drift.add(s);
@@ -142,14 +174,6 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
       for (double y : v) x = std::max(x, std::isfinite(y) ? y : x);
       return x;
     };
-    const auto at = [&](size_t k) { return k < r.rmse.size() ? r.rmse[k] : std::nan(""); };
-    double rmse_all = 0;
-    int counted = 0;
-    for (size_t k = 1; k < r.rmse.size(); ++k)
-      if (std::isfinite(r.rmse[k])) {
-        rmse_all += r.rmse[k];
-        ++counted;
-      }
     const MomentumDrift& d = drift.drift();
     r.summary = {
         {"name", setting.name},
@@ -162,8 +186,8 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
         {"angular_momentum_drift", {{"max_abs", number(d.max_angular_abs)}, {"max_rel", number(d.max_angular_rel())}}},
         {"momentum_drift_applicable", d.applicable},
         {"com_drift_max", number(worst_com)},
-        {"rmse_vs_reference", {{"h1", number(at(1))}, {"h50", number(at(std::min<size_t>(50, r.rmse.size() - 1)))},
-                               {"all", number(counted ? rmse_all / counted : NAN)}}},
+        {"rmse_vs_reference", rmse_summary(r.rmse)},
+        {"rmse_vs_converged", rmse_summary(r.rmse_converged)},
         {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
                             {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped}}},
         {"optimality_gap_constrained",

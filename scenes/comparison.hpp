@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenes/converged_reference.hpp"
 #include "scenes/scene_builder.hpp"
 #include "sim/stepper.hpp"
 
@@ -24,6 +25,7 @@ struct StepperSetting {
 struct Rollout {
   std::string label;
   std::vector<double> t, ms, rmse, com_drift, penetration;
+  std::vector<double> rmse_converged;  ///< against the converged reference (NaN without one)
   std::vector<Vec3> P, L;       ///< linear momentum, angular momentum about the centre of mass
   std::vector<double> gap;      ///< optimality gap of sampled steps
   int gap_skipped = 0;          ///< samples whose IE optimum did not converge
@@ -38,11 +40,16 @@ struct ComparisonOptions {
   double reference_tolerance = 1e-8;
   int gap_samples = 20;         ///< steps at which the optimality gap is measured
   double gap_tolerance = 1e-6;  ///< IE tolerance of each gap's optimum
+  bool converged_reference = true;  ///< also measure against the converged reference
+  ConvergedReferenceOptions converged;
 };
 
-/// Runs the reference and every setting; fills each Rollout's series and summary.
+/// Runs the reference, the converged reference (unless disabled; its
+/// rmse_vs_ie series is filled) and every setting; fills each Rollout's series
+/// and summary.
 std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector<StepperSetting>& settings,
                                       const ComparisonOptions& options, Rollout* reference,
+                                      ConvergedReference* converged,
                                       const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace impulse

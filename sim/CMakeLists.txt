@@ -8,6 +8,7 @@ add_library(impulse_sim
   energy.cpp
   gravity_energy.cpp
   implicit_euler_stepper.cpp
+  implicit_midpoint_stepper.cpp
   inertia_energy.cpp
   materials/discrete_shell_bending.cpp
   materials/neo_hookean.cpp
@@ -22,6 +23,7 @@ add_library(impulse_sim
   potential.cpp
   quasi_newton_solver.cpp
   quasi_newton_stepper.cpp
+  step_potential.cpp
   stepper.cpp
 )
 add_library(impulse::sim ALIAS impulse_sim)

@@ -12,8 +12,8 @@
 // they are rebuilt only when the set of pinned vertices changes (a release).
 #include <memory>
 
-#include "sim/inertia_energy.hpp"
 #include "sim/newton_solver.hpp"
+#include "sim/step_potential.hpp"
 #include "sim/stepper.hpp"
 
 namespace impulse {
@@ -31,13 +31,9 @@ class ImplicitEulerStepper final : public Stepper {
   void do_step(const Model& model, const State& state, State* next, StepStats* stats) override;
 
  private:
-  void bind(const Model& model);
-
   NewtonSolver newton_;
   const Model* bound_model_ = nullptr;
-  std::unique_ptr<InertiaEnergy> inertia_;
-  std::vector<std::unique_ptr<StepTerm>> step_terms_;  ///< contact and friction
-  std::unique_ptr<Potential> potential_;
+  std::unique_ptr<StepPotential> step_;
 };
 
 }  // namespace impulse

@@ -1,33 +1,26 @@
 #include "sim/quasi_newton_stepper.hpp"
 
-#include "sim/contact_system.hpp"
 #include "sim/momentum_step.hpp"
 
 namespace impulse {
 
 QuasiNewtonStepper::QuasiNewtonStepper(QuasiNewtonOptions options) : solver_(options) {}
-QuasiNewtonStepper::~QuasiNewtonStepper() = default;
 
 void QuasiNewtonStepper::bind(const Model& model) {
-  inertia_ = std::make_unique<InertiaEnergy>(model.masses(), model.dt());
-  std::vector<const Energy*> terms{inertia_.get()};
+  step_ = std::make_unique<StepPotential>(model, model.dt());
+  rest_inertia_ = std::make_unique<InertiaEnergy>(model.masses(), model.dt());
+  rest_inertia_->set_target(model.rest_positions());
+  std::vector<const Energy*> terms{rest_inertia_.get()};
   for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
   rest_potential_ = std::make_unique<Potential>(terms, model.vertex_count());
-  step_terms_.clear();
-  if (model.contact()) step_terms_ = model.contact()->make_step_terms(model);
-  for (const auto& t : step_terms_) terms.push_back(&t->energy());
-  potential_ = std::make_unique<Potential>(terms, model.vertex_count());
   factored_ = false;
   bound_model_ = &model;
 }
 
 void QuasiNewtonStepper::update_pins(const Model& model, double t_end, StepStats* stats) {
-  const std::vector<char> pinned = model.pinned_mask(t_end);
-  if (factored_ && pinned == potential_->pinned()) return;
-  potential_->set_pinned(pinned);
-  rest_potential_->set_pinned(pinned);
-  // H0 = M/dt^2 + H_elastic(rest): the inertia Hessian does not depend on its target.
-  inertia_->set_target(model.rest_positions());
+  if (!step_->update_pins(model, t_end) && factored_) return;
+  rest_potential_->set_pinned(step_->pinned());
+  // H0 = M/dt^2 + H_elastic(rest), the free dofs numbered as in the step potential.
   Eigen::VectorXd unused_gradient;
   std::vector<double> values;
   rest_potential_->gradient_and_hessian(model.rest_positions(), true, &unused_gradient, &values);
@@ -37,13 +30,12 @@ void QuasiNewtonStepper::update_pins(const Model& model, double t_end, StepStats
 
 void QuasiNewtonStepper::refine(const Model& model, const State& state, int iterations, Positions* x,
                                 StepStats* stats) {
-  if (bound_model_ != &model || potential_ == nullptr) bind(model);
+  if (bound_model_ != &model || step_ == nullptr) bind(model);
   const double t_end = state.t + model.dt();
   update_pins(model, t_end, stats);
-  inertia_->set_target(free_momentum_step(model, state));
-  for (const auto& t : step_terms_) t->begin_step(state, t_end);
+  step_->begin_step(state, t_end, free_momentum_step(model, state));
   model.apply_pin_targets(t_end, x);
-  solver_.minimize(potential_.get(), model.dt(), model.characteristic_length(), iterations, x, stats);
+  solver_.minimize(&step_->potential(), model.dt(), model.characteristic_length(), iterations, x, stats);
 }
 
 void QuasiNewtonStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {
@@ -52,7 +44,7 @@ void QuasiNewtonStepper::do_step(const Model& model, const State& state, State* 
   refine(model, state, solver_.options().iterations, &next->x, stats);
   next->v = (next->x - state.x) / dt;
   next->t = state.t + dt;
-  stats->contact_impulse = net_step_term_impulse(step_terms_, next->x, dt);
+  stats->contact_impulse = step_->contact_impulse(next->x, dt);
 }
 
 }  // namespace impulse

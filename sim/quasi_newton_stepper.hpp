@@ -9,16 +9,14 @@
 
 #include "sim/inertia_energy.hpp"
 #include "sim/quasi_newton_solver.hpp"
+#include "sim/step_potential.hpp"
 #include "sim/stepper.hpp"
 
 namespace impulse {
 
-class StepTerm;
-
 class QuasiNewtonStepper final : public Stepper {
  public:
   explicit QuasiNewtonStepper(QuasiNewtonOptions options = {});
-  ~QuasiNewtonStepper() override;
   std::string name() const override { return "ie-qn"; }
   const QuasiNewtonOptions& options() const { return solver_.options(); }
 
@@ -37,10 +35,9 @@ class QuasiNewtonStepper final : public Stepper {
 
   QuasiNewtonSolver solver_;
   const Model* bound_model_ = nullptr;
-  std::unique_ptr<InertiaEnergy> inertia_;
-  std::vector<std::unique_ptr<StepTerm>> step_terms_;  ///< contact and friction
-  std::unique_ptr<Potential> potential_;               ///< inertia + internal + contact
-  std::unique_ptr<Potential> rest_potential_;          ///< inertia + internal: H0's terms
+  std::unique_ptr<StepPotential> step_;            ///< what is minimized
+  std::unique_ptr<InertiaEnergy> rest_inertia_;    ///< H0's inertia term (its target is irrelevant)
+  std::unique_ptr<Potential> rest_potential_;      ///< inertia + internal: H0's terms
   bool factored_ = false;
 };
 

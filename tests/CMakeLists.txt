@@ -15,6 +15,7 @@ add_executable(test_sim
   sim/test_energy_invariants.cpp
   sim/test_hard_starts.cpp
   sim/test_implicit_euler.cpp
+  sim/test_implicit_midpoint.cpp
   sim/test_quasi_newton.cpp
   sim/test_model_builder.cpp
   sim/test_pins.cpp

@@ -72,7 +72,13 @@ def figures(directory, summary, series):
 
 
 SPEED_ERROR_AXES = (("rmse_vs_reference", "all", "RMSE vs reference (all steps)"),
+                    ("rmse_vs_converged", "all", "RMSE vs converged reference (all steps)"),
                     ("optimality_gap", "median", "optimality gap (median)"))
+
+
+def speed_error_axes(summary):
+    """The error measures this summary has (no converged reference: two)."""
+    return [a for a in SPEED_ERROR_AXES if a[0] != "rmse_vs_converged" or "converged_reference" in summary]
 
 
 def families(summary):
@@ -88,12 +94,13 @@ def families(summary):
 def speed_error_figure(directory, summary):
     """ms/step against each error measure, one curve per stepper family, the
     settings on summary.json's Pareto front ringed."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    measures = speed_error_axes(summary)
+    fig, axes = plt.subplots(1, len(measures), figsize=(5.5 * len(measures), 4.2))
     front = summary.get("pareto", {})
-    for ax, (key, field, ylabel) in zip(axes, SPEED_ERROR_AXES):
+    for ax, (key, field, ylabel) in zip(axes, measures):
         on_front = set(front.get(f"{key}_{field}", []))
         for family, points in families(summary).items():
-            pts = [(ms, v[key][field], lab) for ms, v, lab in points if v[key][field] is not None]
+            pts = [(ms, v[key][field], lab) for ms, v, lab in points if v.get(key, {}).get(field) is not None]
             if not pts:
                 continue
             xs, ys = [p[0] for p in pts], [max(p[1], 1e-18) for p in pts]
@@ -120,8 +127,8 @@ def report(directory, summary):
     lines = [f"# Comparison: {summary['scene']}", "",
              f"{summary['steps']} steps of {summary['dt']:.6g} s; reference: IE at tolerance "
              f"{summary['reference']['tolerance']:g}.", "",
-             "| stepper | ms/step (median) | fps | P drift (rel) | L drift (rel) | COM drift (m) | RMSE h1 | RMSE h50 | RMSE all | gap median | gap p90 | gap vs ie-constrained (median) | max penetration (m) | finite |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+             "| stepper | ms/step (median) | fps | P drift (rel) | L drift (rel) | COM drift (m) | RMSE h1 | RMSE h50 | RMSE all | RMSE vs converged (all) | gap median | gap p90 | gap vs ie-constrained (median) | max penetration (m) | finite |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for lab, v in summary["steppers"].items():
         applicable = v.get("momentum_drift_applicable", True)
         drift = lambda d: fmt(d["max_rel"], ".2e") if applicable else "n/a"
@@ -129,11 +136,19 @@ def report(directory, summary):
             lab, fmt(v["ms_per_step"]["median"]), fmt(v["fps"]), drift(v["linear_momentum_drift"]),
             drift(v["angular_momentum_drift"]), fmt(v["com_drift_max"], ".2e"),
             fmt(v["rmse_vs_reference"]["h1"], ".2e"), fmt(v["rmse_vs_reference"]["h50"], ".2e"),
-            fmt(v["rmse_vs_reference"]["all"], ".2e"), fmt(v["optimality_gap"]["median"]),
+            fmt(v["rmse_vs_reference"]["all"], ".2e"), fmt(v.get("rmse_vs_converged", {}).get("all"), ".2e"),
+            fmt(v["optimality_gap"]["median"]),
             fmt(v["optimality_gap"]["p90"]), fmt(v.get("optimality_gap_constrained", {}).get("median")),
             fmt(v["penetration_max"], ".2e"), "yes" if v["finite"] else "NO"]) + " |")
+    conv = summary.get("converged_reference")
+    if conv:
+        lines += ["", f"Converged reference: {conv['scheme']} at dt/{conv['substeps']}; halving its sub-step changed "
+                  f"the positions by {fmt(conv['halving_change'], '.2g')} of the motion"
+                  f"{'' if conv['converged'] else ' (above the threshold: not converged)'}; "
+                  f"implicit Euler at the scene's dt is {fmt(conv['reference_rmse_vs_converged_all'], '.2e')} "
+                  "(RMSE, all steps) from it."]
     front = summary.get("pareto", {})
-    for key, field, name in SPEED_ERROR_AXES:
+    for key, field, name in speed_error_axes(summary):
         labels = front.get(f"{key}_{field}")
         if labels is not None:
             lines += ["", f"On the Pareto front of ms/step against {name}: " +
