@@ -207,6 +207,36 @@ TEST(Cli, CompareWritesSummaryFiguresAndReport) {
       << bad.output;
 }
 
+TEST(Cli, CompareRunsFamiliesAndListsTheirParetoFronts) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(6));
+  const Result r = run("compare " + scene.string() + " --steppers 'ie,ie-qn:iterations=1|5' --no-speed-sweep "
+                       "--gap-samples 3 --out " + (dir / "cmp").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(read_text(dir / "cmp/summary.json"));
+  for (const char* label : {"ie", "ie-qn iterations=1", "ie-qn iterations=5"}) {
+    ASSERT_TRUE(s["steppers"].contains(label)) << label;
+    EXPECT_TRUE(s["steppers"][label]["rmse_vs_converged"]["all"].is_number()) << label;
+  }
+  EXPECT_EQ(s["steppers"]["ie-qn iterations=5"]["family"], "ie-qn");
+  EXPECT_EQ(s["steppers"]["ie-qn iterations=5"]["options"]["iterations"], 5);
+  // ie is exact against itself; the 1-iteration ie-qn is the fastest: both are on that front.
+  const auto& front = s["pareto"]["rmse_vs_reference_all"];
+  EXPECT_NE(std::find(front.begin(), front.end(), "ie"), front.end()) << front.dump();
+  EXPECT_NE(std::find(front.begin(), front.end(), "ie-qn iterations=1"), front.end()) << front.dump();
+  EXPECT_TRUE(s["pareto"].contains("rmse_vs_converged_all"));
+  EXPECT_EQ(s["converged_reference"]["scheme"], "implicit midpoint");
+  EXPECT_GE(s["converged_reference"]["substeps"].get<int>(), 4);
+  EXPECT_NE(read_text(dir / "cmp/report.md").find("On the Pareto front"), std::string::npos);
+
+  const Result bad = run("compare " + scene.string() + " --steppers 'ie,ie-qn:iterations=0' --out " +
+                         (dir / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("ie-qn iterations=0: steppers.ie-qn.iterations: expected an integer from 1"),
+            std::string::npos)
+      << bad.output;
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   for (const std::string sub : {"", "run ", "validate ", "info ", "weights ", "weights init ", "weights info ", "dataset ", "dataset merge ", "compare "}) {
     const Result r = run(sub + "--help");
