@@ -114,20 +114,13 @@ nlohmann::json pareto_lists(const std::vector<Rollout>& rollouts, bool with_conv
 /// halving test, and how far implicit Euler at the scene's dt is from it.
 nlohmann::json converged_summary(const ConvergedReference& c, const ConvergedReferenceOptions& o) {
   const auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  double ie_all = 0;
-  int counted = 0;
-  for (size_t k = 1; k < c.rmse_vs_ie.size(); ++k)
-    if (std::isfinite(c.rmse_vs_ie[k])) {
-      ie_all += c.rmse_vs_ie[k];
-      ++counted;
-    }
   nlohmann::json j = {{"scheme", "implicit midpoint"},
                       {"substeps", c.substeps},
                       {"halving_change", number(c.halving_change)},
                       {"halving_threshold", o.change},
                       {"converged", c.converged},
                       {"frames", int(c.states.size())},
-                      {"reference_rmse_vs_converged_all", number(counted ? ie_all / counted : NAN)}};
+                      {"reference_rmse_vs_converged_all", rmse_summary(c.rmse_vs_ie)["all"]}};
   if (!c.failure.empty()) j["failure"] = c.failure;
   return j;
 }

@@ -27,22 +27,6 @@ double rmse(const Positions& a, const Positions& b) {
   return std::sqrt((a - b).rowwise().squaredNorm().mean());
 }
 
-/// {h1, h50, all} of an RMSE series (entry k after k steps; h50 is the last
-/// entry in runs shorter than 50 steps; all: the mean over steps 1..).
-nlohmann::json rmse_summary(const std::vector<double>& series) {
-  const auto at = [&](size_t k) { return k < series.size() ? series[k] : std::nan(""); };
-  double sum = 0;
-  int counted = 0;
-  for (size_t k = 1; k < series.size(); ++k)
-    if (std::isfinite(series[k])) {
-      sum += series[k];
-      ++counted;
-    }
-  return {{"h1", number(at(1))},
-          {"h50", number(series.empty() ? NAN : at(std::min<size_t>(50, series.size() - 1)))},
-          {"all", number(counted ? sum / counted : NAN)}};
-}
-
 /// Runs one stepper for `steps` steps, recording states and series.
 Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vector<State>* states,
                  std::vector<State>* starts) {
@@ -67,6 +51,22 @@ Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vect
 }
 
 }  // namespace
+
+/// {h1, h50, all} of an RMSE series (entry k after k steps; h50 is the last
+/// entry in runs shorter than 50 steps; all: the mean over steps 1..).
+nlohmann::json rmse_summary(const std::vector<double>& series) {
+  const auto at = [&](size_t k) { return k < series.size() ? series[k] : std::nan(""); };
+  double sum = 0;
+  int counted = 0;
+  for (size_t k = 1; k < series.size(); ++k)
+    if (std::isfinite(series[k])) {
+      sum += series[k];
+      ++counted;
+    }
+  return {{"h1", number(at(1))},
+          {"h50", number(series.empty() ? NAN : at(std::min<size_t>(50, series.size() - 1)))},
+          {"all", number(counted ? sum / counted : NAN)}};
+}
 
 std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector<StepperSetting>& settings,
                                       const ComparisonOptions& options, Rollout* reference,

@@ -44,6 +44,10 @@ struct ComparisonOptions {
   ConvergedReferenceOptions converged;
 };
 
+/// {h1, h50, all} of an RMSE series (entry k after k steps; h50 is the last
+/// entry in runs shorter than 50 steps; all: the mean over steps 1.., NaN skipped).
+nlohmann::json rmse_summary(const std::vector<double>& series);
+
 /// Runs the reference, the converged reference (unless disabled; its
 /// rmse_vs_ie series is filled) and every setting; fills each Rollout's series
 /// and summary.

@@ -1,9 +1,9 @@
 #include "sim/quasi_newton_solver.hpp"
 
-#include "sim/line_search.hpp"
-
 #include <chrono>
 #include <cmath>
+
+#include "sim/line_search.hpp"
 
 namespace impulse {
 namespace {
