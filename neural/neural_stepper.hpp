@@ -1,5 +1,5 @@
 #pragma once
-// What the neural steppers share (DESIGN.md, Neural steppers):
+// What the neural steppers share (docs/design.md, Neural steppers):
 //   1. the momentum step x_m = x_n + dt v_n + dt^2 g, pinned vertices at their
 //      prescribed positions, and contact resolved per vertex in it (the only
 //      momentum-changing impulses besides gravity and pins);

@@ -1,6 +1,6 @@
 #pragma once
 // `impulse compare`: every stepper on one scene, measured the same way
-// (DESIGN.md, Metrics), against a reference rollout (IE at a tight tolerance).
+// (docs/design.md, Metrics), against a reference rollout (IE at a tight tolerance).
 #include <functional>
 #include <string>
 #include <vector>

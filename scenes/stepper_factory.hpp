@@ -1,5 +1,5 @@
 #pragma once
-// Maps stepper names to steppers (DESIGN.md: `ie`, `momentum-gnn`, `mgn`,
+// Maps stepper names to steppers (docs/design.md: `ie`, `momentum-gnn`, `mgn`,
 // `mgn-vp`, `ie-constrained`). Options come as a JSON object (the scene file's
 // `steppers.<name>` section or the command line); unknown names and unknown or
 // mistyped options are errors that list what is valid.

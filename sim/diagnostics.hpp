@@ -1,5 +1,5 @@
 #pragma once
-// Per-step diagnostics (DESIGN.md, Metrics): linear momentum P = sum m v,
+// Per-step diagnostics (docs/design.md, Metrics): linear momentum P = sum m v,
 // angular momentum L about the centre of mass, the centre of mass, kinetic,
 // elastic and gravitational energy.
 #include "sim/model.hpp"

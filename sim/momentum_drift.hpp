@@ -1,5 +1,5 @@
 #pragma once
-// Momentum drift against its expected value (DESIGN.md, Metrics): the linear
+// Momentum drift against its expected value (docs/design.md, Metrics): the linear
 // momentum P should follow P_0 + t M g and the angular momentum L about the
 // centre of mass stay L_0, when nothing else exchanges momentum with the
 // bodies (no pins, no contact). Drift is reported absolute and relative to

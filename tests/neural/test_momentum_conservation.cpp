@@ -64,7 +64,7 @@ struct Drift {
   double final_extent = 0;        // bounding-box diagonal at the end (m)
 };
 
-/// Relative drift uses DESIGN.md's scales, M R / dt and M R^2 / dt, with R the
+/// Relative drift uses docs/design.md's scales, M R / dt and M R^2 / dt, with R the
 /// bounding radius of the current configuration about the origin: random
 /// weights pump energy in, the mesh grows over 1000 steps, and rounding grows
 /// with the coordinates, not with any failure to conserve.
@@ -91,7 +91,7 @@ Drift run(const Model& m, Stepper* stepper, int steps) {
     const Vec3 expected = before.com + m.dt() * before.P / m.total_mass();
     d.per_step_com = std::max(d.per_step_com, (after.com - expected).norm() / R);
   }
-  // Totals against the initial scales M R_0 / dt and M R_0^2 / dt (DESIGN.md).
+  // Totals against the initial scales M R_0 / dt and M R_0^2 / dt (docs/design.md).
   const double R0 = std::max(radius(spinning(m)), 0.1);
   const double P_scale = M * R0 / dt, Lc_scale = M * R0 * R0 / dt;
   const Momenta end = momenta(m, s);

@@ -57,7 +57,7 @@ TEST(PaperScenes, ClothReleaseFallsWithoutLateralDrift_mgn_vp) { expect_no_later
 // ---- armadillo: momentum stays zero ---------------------------------------
 
 struct ArmadilloDrift {
-  double linear = 0, angular = 0;  ///< relative (DESIGN.md scales)
+  double linear = 0, angular = 0;  ///< relative (docs/design.md scales)
   double com_move = 0, radius = 0;  ///< m
   double final_kinetic = 0;         ///< J
 };
