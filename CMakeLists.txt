@@ -27,9 +27,6 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
-# Where tests and benchmarks find the shared source meshes (../shared/assets).
-set(IMPULSE_SHARED_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets" CACHE PATH
-    "Directory holding the shared source meshes")
 set(IMPULSE_ASSETS "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "The project's own assets")
 
 add_subdirectory(sim)

@@ -6,13 +6,16 @@
 // factorization of the same matrix.
 //
 // Usage: ie_armadillo [--steps N] [--mesh PATH] [--projection always|adaptive|never]
+// (CLI11: a bad option or value is an error with exit code 105; --help lists them)
 #include <algorithm>
+#include <map>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -22,8 +25,8 @@
 #include "sim/inertia_energy.hpp"
 #include "sim/model_builder.hpp"
 
-#ifndef IMPULSE_SHARED_ASSETS_DIR
-#define IMPULSE_SHARED_ASSETS_DIR "../shared/assets"
+#ifndef IMPULSE_MESHES_DIR
+#define IMPULSE_MESHES_DIR "assets/meshes"
 #endif
 
 using namespace impulse;
@@ -53,21 +56,16 @@ State twisted_state(const Model& model, double rate) {
 
 int main(int argc, char** argv) {
   int steps = 10;
-  std::string mesh_path = std::string(IMPULSE_SHARED_ASSETS_DIR) + "/meshes/armadillo13k.msh";
+  std::string mesh_path = std::string(IMPULSE_MESHES_DIR) + "/armadillo13k.msh";
   NewtonOptions options;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--mesh") && i + 1 < argc) mesh_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--projection") && i + 1 < argc) {
-      const std::string p = argv[++i];
-      options.projection = p == "always" ? HessianProjection::Always
-                           : p == "never" ? HessianProjection::Never
-                                          : HessianProjection::Adaptive;
-    } else {
-      std::fprintf(stderr, "usage: %s [--steps N] [--mesh PATH] [--projection always|adaptive|never]\n", argv[0]);
-      return 2;
-    }
-  }
+  const std::map<std::string, HessianProjection> projections{
+      {"always", HessianProjection::Always}, {"adaptive", HessianProjection::Adaptive}, {"never", HessianProjection::Never}};
+  CLI::App cli{"The implicit-Euler stepper on the Armadillo: ms per step and its split"};
+  cli.add_option("--steps", steps, "steps to time")->check(CLI::Range(1, 1000000));
+  cli.add_option("--mesh", mesh_path, "the tet mesh (Gmsh MSH)");
+  cli.add_option("--projection", options.projection, "Hessian projection")
+      ->transform(CLI::CheckedTransformer(projections));
+  CLI11_PARSE(cli, argc, argv);
 
   TetMesh mesh;
   try {

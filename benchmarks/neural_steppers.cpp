@@ -11,6 +11,7 @@
 #include <cstring>
 #include <string>
 
+#include <CLI/CLI.hpp>
 #include <tbb/task_arena.h>
 
 #include "neural/mesh_graph_net_stepper.hpp"
@@ -19,8 +20,8 @@
 #include "scenes/tet_mesh_io.hpp"
 #include "sim/model_builder.hpp"
 
-#ifndef IMPULSE_SHARED_ASSETS_DIR
-#define IMPULSE_SHARED_ASSETS_DIR "../shared/assets"
+#ifndef IMPULSE_MESHES_DIR
+#define IMPULSE_MESHES_DIR "assets/meshes"
 #endif
 
 using namespace impulse;
@@ -75,17 +76,13 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
 
 int main(int argc, char** argv) {
   int steps = 3, H = 128, L = 20;
-  std::string mesh_path = std::string(IMPULSE_SHARED_ASSETS_DIR) + "/meshes/armadillo13k.msh";
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--latent") && i + 1 < argc) H = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--layers") && i + 1 < argc) L = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--mesh") && i + 1 < argc) mesh_path = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--steps N] [--latent H] [--layers L] [--mesh PATH]\n", argv[0]);
-      return 2;
-    }
-  }
+  std::string mesh_path = std::string(IMPULSE_MESHES_DIR) + "/armadillo13k.msh";
+  CLI::App cli{"The network steppers at a given size on the Armadillo: ms per step and GFLOP/s"};
+  cli.add_option("--steps", steps, "steps to time")->check(CLI::Range(1, 1000000));
+  cli.add_option("--latent", H, "latent size")->check(CLI::Range(1, 1000000));
+  cli.add_option("--layers", L, "message-passing layers")->check(CLI::Range(1, 1000000));
+  cli.add_option("--mesh", mesh_path, "the tet mesh (Gmsh MSH)");
+  CLI11_PARSE(cli, argc, argv);
   const double peak = matmul_peak_gflops(H);
   std::printf("float32 matrix-product peak (OpenBLAS sgemm through impulse's Linear, %d threads, 40000x%d * %dx%d): %.1f GFLOP/s\n",
               tbb::this_task_arena::max_concurrency(), 3 * H, 3 * H, H, peak);
