@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <tbb/parallel_for.h>
+#include <unsupported/Eigen/SpecialFunctions>
 
 extern "C" void sgemm_(const char* transa, const char* transb, const int* m, const int* n,
                        const int* k, const float* alpha, const float* a, const int* lda,
@@ -39,14 +40,20 @@ void LayerNorm::apply_inplace(MatrixF* x) const {
   });
 }
 
-void gelu_inplace(MatrixF* x) {
-  float* p = x->data();
-  const long n = x->size();
-  tbb::parallel_for(tbb::blocked_range<long>(0, n, 4096), [&](const tbb::blocked_range<long>& r) {
-    for (long i = r.begin(); i < r.end(); ++i)
-      p[i] = 0.5f * p[i] * (1.0f + std::erf(p[i] * 0.70710678118654752f));
+// GELU(x) = x Phi(x) = x (1 + erf(x / sqrt 2)) / 2 [Hendrycks & Gimpel 2016],
+// PyTorch's default (exact) form. erf is Eigen's vectorized rational
+// approximation (unsupported/Eigen/SpecialFunctions, "accurate up to a couple of
+// ulp in [-4, 4]"), eight floats per instruction; libm's scalar erff, with the
+// expf it calls, took half of a MomentumGNN step on the Armadillo (perf,
+// docs/performance.md "GELU").
+void gelu_inplace(float* p, long n) {
+  tbb::parallel_for(tbb::blocked_range<long>(0, n, 8192), [&](const tbb::blocked_range<long>& r) {
+    Eigen::Map<Eigen::ArrayXf> a(p + r.begin(), r.size());
+    a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
   });
 }
+
+void gelu_inplace(MatrixF* x) { gelu_inplace(x->data(), x->size()); }
 
 void Mlp::apply(const MatrixF& x, MatrixF* y, MatrixF* scratch) const {
   hidden.apply(x, scratch);

@@ -40,7 +40,9 @@ struct Mlp {
   double flops(long rows) const { return hidden.flops(rows) + output.flops(rows); }
 };
 
+/// GELU in place, exact erf form (PyTorch's default), vectorized.
 void gelu_inplace(MatrixF* x);
+void gelu_inplace(float* p, long n);
 
 /// Y = beta Y + X W^T, with X (rows x k, leading dimension ldx), W (out x k,
 /// leading dimension ldw; a column block of a wider weight matrix is allowed) and
