@@ -1,6 +1,7 @@
 // `impulse compare SCENE --steppers ie,momentum-gnn,mgn,mgn-vp --out DIR`: runs
 // every stepper (and a tight-tolerance IE reference) on a scene and writes
 // summary.json, series.csv, report.md and the figures (python/impulse/report.py).
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -187,8 +188,12 @@ int compare_command(const CompareArgs& a) {
   ConvergedReference converged;
   std::vector<Rollout> rollouts;
   try {
-    rollouts = compare_steppers(scene, settings, opt, &reference, &converged,
-                                [](const std::string& what) { std::fprintf(stderr, "running %s\n", what.c_str()); });
+    const auto start = std::chrono::steady_clock::now();
+    const auto progress = [&](const std::string& what) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "[%7.1f s] running %s\n", s, what.c_str());
+    };
+    rollouts = compare_steppers(scene, settings, opt, &reference, &converged, progress);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impulse compare: %s\n", e.what());
     return kSimulationFailed;

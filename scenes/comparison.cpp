@@ -1,6 +1,7 @@
 #include "scenes/comparison.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -48,6 +49,56 @@ Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vect
     r.ms.push_back(stepper->last_stats().total_ms);
   }
   return r;
+}
+
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// The optimality gap (docs/design.md, Metrics) of `options.gap_samples` evenly
+/// spaced steps of one rollout, from the stepper's own start states: against
+/// the IE optimum (`ie` at options.gap_tolerance; a start whose solve does not
+/// converge is counted in gap_skipped, not guessed) and, when `constrained` is
+/// given (a free body), against the ie-constrained optimum. Records the seconds
+/// both kinds of solve took, so that a user sees what the gaps cost.
+void measure_gaps(StepProblem& problem, ConstrainedImplicitEulerStepper* constrained,
+                  const std::vector<State>& starts, const std::vector<State>& states,
+                  const ComparisonOptions& options, Rollout* r) {
+  const Model& m = problem.model();
+  const int samples = std::min<int>(options.gap_samples, int(starts.size()));
+  for (int j = 0; j < samples; ++j) {
+    const size_t k = samples == 1 ? 0 : size_t(std::lround(j * (starts.size() - 1.0) / (samples - 1)));
+    const State& s0 = starts[k];
+    const double phi = problem.potential(s0, states[k + 1].x);
+    const double phi_m = problem.potential(s0, problem.momentum_step(s0));
+    const double floor = 1e-14 * std::max(1.0, std::abs(phi_m));  // no span to measure against
+    bool converged = false;
+    State ie;
+    auto t0 = std::chrono::steady_clock::now();
+    try {
+      ie = problem.solve(s0, options.gap_tolerance, &converged);
+    } catch (const std::exception&) {
+      converged = false;
+    }
+    r->gap_seconds += seconds_since(t0);
+    if (!converged) {
+      ++r->gap_skipped;  // no trustworthy optimum from this start state
+      continue;
+    }
+    const double phi_ie = problem.potential(s0, ie.x);
+    if (phi_m - phi_ie > floor) r->gap.push_back((phi - phi_ie) / (phi_m - phi_ie));
+    if (!constrained) continue;
+    t0 = std::chrono::steady_clock::now();
+    try {
+      State c;
+      constrained->step_from(m, s0, ie, &c);  // warm start: the IE optimum just solved
+      const double phi_c = problem.potential(s0, c.x);
+      if (phi_m - phi_c > floor) r->gap_constrained.push_back((phi - phi_c) / (phi_m - phi_c));
+    } catch (const std::exception&) {
+    }
+    r->gap_constrained_seconds += seconds_since(t0);
+  }
 }
 
 }  // namespace
@@ -135,39 +186,7 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
       r.finite = r.finite && s.x.allFinite() && s.v.allFinite();
       if (k > 0) drift.add(s);
     }
-    // Optimality gap at evenly spaced steps, from the stepper's own start states.
-    const int samples = std::min<int>(options.gap_samples, int(starts.size()));
-    for (int j = 0; j < samples; ++j) {
-      const size_t k = samples == 1 ? 0 : size_t(std::lround(j * (starts.size() - 1.0) / (samples - 1)));
-      const State& s0 = starts[k];
-      const double phi = problem.potential(s0, states[k + 1].x);
-      const Positions xm = problem.momentum_step(s0);
-      const double phi_m = problem.potential(s0, xm);
-      bool converged = false;
-      State ie;
-      try {
-        ie = problem.solve(s0, options.gap_tolerance, &converged);
-      } catch (const std::exception&) {
-        converged = false;
-      }
-      if (!converged) {
-        ++r.gap_skipped;  // no trustworthy optimum from this start state
-        continue;
-      }
-      const double phi_ie = problem.potential(s0, ie.x);
-      if (phi_m - phi_ie > 1e-14 * std::max(1.0, std::abs(phi_m))) r.gap.push_back((phi - phi_ie) / (phi_m - phi_ie));
-      // Against the best momentum-conserving step (ie-constrained), where a body is free.
-      if (has_free_body) {
-        try {
-          State c;
-          constrained.step(m, s0, &c);
-          const double phi_c = problem.potential(s0, c.x);
-          if (phi_m - phi_c > 1e-14 * std::max(1.0, std::abs(phi_m)))
-            r.gap_constrained.push_back((phi - phi_c) / (phi_m - phi_c));
-        } catch (const std::exception&) {
-        }
-      }
-    }
+    measure_gaps(problem, has_free_body ? &constrained : nullptr, starts, states, options, &r);
     const double med = percentile(r.ms, 0.5);
     const auto series_max = [](const std::vector<double>& v) {
       double x = 0;
@@ -189,10 +208,11 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
         {"rmse_vs_reference", rmse_summary(r.rmse)},
         {"rmse_vs_converged", rmse_summary(r.rmse_converged)},
         {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
-                            {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped}}},
+                            {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped},
+                            {"seconds", r.gap_seconds}}},
         {"optimality_gap_constrained",
          {{"median", number(percentile(r.gap_constrained, 0.5))}, {"p90", number(percentile(r.gap_constrained, 0.9))},
-          {"samples", int(r.gap_constrained.size())}}},
+          {"samples", int(r.gap_constrained.size())}, {"seconds", r.gap_constrained_seconds}}},
         {"penetration_max", number(series_max(r.penetration))},
         {"finite", r.finite},
     };

@@ -30,6 +30,7 @@ struct Rollout {
   std::vector<double> gap;      ///< optimality gap of sampled steps
   int gap_skipped = 0;          ///< samples whose IE optimum did not converge
   std::vector<double> gap_constrained;  ///< the same against ie-constrained (free bodies only)
+  double gap_seconds = 0, gap_constrained_seconds = 0;  ///< wall time of the gaps' IE and ie-constrained solves
   bool finite = true;
   std::string failure;
   nlohmann::json summary;       ///< the summary.json entry

@@ -55,13 +55,15 @@ double StepProblem::potential_and_gradient(const State& s, const Positions& x, E
 }
 
 State StepProblem::solve(const State& s, double tolerance, bool* converged) {
-  NewtonOptions o;
-  o.tolerance = tolerance;
-  o.max_iterations = 200;
-  ImplicitEulerStepper ie(o);
+  if (!ie_ || ie_->options().tolerance != tolerance) {
+    NewtonOptions o;
+    o.tolerance = tolerance;
+    o.max_iterations = 200;
+    ie_ = std::make_unique<ImplicitEulerStepper>(o);
+  }
   State next;
-  ie.step(*model_, s, &next);
-  if (converged) *converged = ie.last_stats().converged;
+  ie_->step(*model_, s, &next);
+  if (converged) *converged = ie_->last_stats().converged;
   return next;
 }
 

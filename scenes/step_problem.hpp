@@ -28,7 +28,8 @@ class StepProblem {
   /// Phi and its gradient (3V, zero on pinned vertices).
   double potential_and_gradient(const State& start, const Positions& x, Eigen::VectorXd* gradient);
   /// The IE step from `start` at a tolerance; *converged (if given) says
-  /// whether Newton met it within 200 iterations.
+  /// whether Newton met it within 200 iterations. One `ie` stepper is kept per
+  /// tolerance, so its symbolic factorization and caches serve every solve.
   State solve(const State& start, double tolerance, bool* converged = nullptr);
   std::vector<char> pinned_mask(double t_end) const { return model_->pinned_mask(t_end); }
 
@@ -41,6 +42,7 @@ class StepProblem {
   std::unique_ptr<Potential> potential_;
   std::unique_ptr<MomentumStepContact> contact_;
   State begun_;
+  std::unique_ptr<ImplicitEulerStepper> ie_;
 };
 
 }  // namespace impulse

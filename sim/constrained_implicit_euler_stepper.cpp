@@ -252,12 +252,10 @@ ConstrainedImplicitEulerStepper::ConstrainedImplicitEulerStepper(ConstrainedOpti
 
 ConstrainedImplicitEulerStepper::~ConstrainedImplicitEulerStepper() = default;
 
-void ConstrainedImplicitEulerStepper::do_step(const Model& model, const State& state, State* next,
-                                              StepStats* stats) {
-  const double dt = model.dt(), t_end = state.t + dt;
+void ConstrainedImplicitEulerStepper::bind(const Model& model) {
   if (bound_ != &model) {
     problem_ = std::make_unique<Problem>();
-    problem_->inertia = std::make_unique<InertiaEnergy>(model.masses(), dt);
+    problem_->inertia = std::make_unique<InertiaEnergy>(model.masses(), model.dt());
     std::vector<const Energy*> terms{problem_->inertia.get()};
     for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
     if (model.contact()) {
@@ -268,9 +266,28 @@ void ConstrainedImplicitEulerStepper::do_step(const Model& model, const State& s
     problem_->potential = std::make_unique<Potential>(terms, model.vertex_count());
     bound_ = &model;
   }
+}
+
+void ConstrainedImplicitEulerStepper::do_step(const Model& model, const State& state, State* next,
+                                              StepStats* stats) {
+  bind(model);
   // 1. The implicit-Euler solution: the warm start (and the answer without free bodies).
   ie_.step(model, state, next);
   stats->iterations = ie_.last_stats().iterations;
+  constrain(model, state, next, stats);
+}
+
+void ConstrainedImplicitEulerStepper::step_from(const Model& model, const State& state, const State& ie_solution,
+                                                State* next) {
+  bind(model);
+  *next = ie_solution;
+  StepStats stats;
+  constrain(model, state, next, &stats);
+}
+
+void ConstrainedImplicitEulerStepper::constrain(const Model& model, const State& state, State* next,
+                                                StepStats* stats) {
+  const double dt = model.dt(), t_end = state.t + dt;
   std::vector<int> bodies;
   for (size_t b = 0; b < model.bodies().size(); ++b)
     if (!model.body_is_pinned(int(b), t_end)) bodies.push_back(int(b));

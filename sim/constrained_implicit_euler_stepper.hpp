@@ -38,6 +38,10 @@ class ConstrainedImplicitEulerStepper final : public Stepper {
   double last_constraint_violation() const { return violation_; }
   /// Whether the last step needed Ipopt (false: no free body, so it is the IE step).
   bool last_step_was_constrained() const { return constrained_; }
+  /// The same step, warm-started from an implicit-Euler solution the caller
+  /// already has (`impulse compare`'s gaps solve IE first): skips step 1's
+  /// Newton solve. `ie_solution` must be the IE step from `state`; no checks.
+  void step_from(const Model& model, const State& state, const State& ie_solution, State* next);
 
   /// The constraint functions C(x) (6 per listed body: P then L about the
   /// origin, with v = (x - x_n)/dt) and their Jacobian dC/dx (6B x 3V, dense;
@@ -52,6 +56,9 @@ class ConstrainedImplicitEulerStepper final : public Stepper {
 
  private:
   struct Problem;
+  void bind(const Model& model);
+  /// Steps 2 and 3: Ipopt from the IE solution in *next, which it replaces.
+  void constrain(const Model& model, const State& state, State* next, StepStats* stats);
   ConstrainedOptions options_;
   ImplicitEulerStepper ie_;
   std::unique_ptr<Problem> problem_;

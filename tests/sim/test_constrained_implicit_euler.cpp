@@ -78,6 +78,27 @@ TEST(ConstrainedImplicitEuler, ConstraintsHoldAndThePotentialIsMinimalAmongFeasi
             << "\n";
 }
 
+TEST(ConstrainedImplicitEuler, StepFromAGivenIeSolutionReachesTheSameOptimum) {
+  // compare's gaps hand over the IE optimum they solved instead of solving it twice.
+  const Model m = soft_cube();
+  const State s = spinning_twisted(m);
+  ConstrainedImplicitEulerStepper full, warm;
+  State c_full, c_warm, ie_next;
+  full.step(m, s, &c_full);
+  NewtonOptions tight;
+  tight.tolerance = 1e-8;
+  ImplicitEulerStepper ie(tight);
+  ie.step(m, s, &ie_next);
+  warm.step_from(m, s, ie_next, &c_warm);
+  ASSERT_TRUE(warm.last_step_was_constrained());
+  EXPECT_GT((c_warm.x - ie_next.x).cwiseAbs().maxCoeff(), 1e-8) << "the constraint moves the step";
+  EXPECT_LT((c_warm.x - c_full.x).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_NEAR(phi(m, s, c_warm.x), phi(m, s, c_full.x), 1e-10 * std::abs(phi(m, s, c_full.x)));
+  const Eigen::VectorXd t = targets(m, s);
+  EXPECT_LT((ConstrainedImplicitEulerStepper::constraints(m, s, {0}, c_warm.x) - t).cwiseAbs().maxCoeff(),
+            1e-10 * t.cwiseAbs().maxCoeff());
+}
+
 TEST(ConstrainedImplicitEuler, ReturnsTheIeStepWhenItAlreadyConserves) {
   const Model m = soft_cube();
   State s = m.rest_state();  // undeformed, translating, no rotation, no gravity
