@@ -64,6 +64,7 @@ struct CompareArgs {
   std::string scene, steppers = "ie,momentum-gnn,mgn,mgn-vp", reference = "ie", weights, out;
   std::optional<int> steps;
   int gap_samples = 20;
+  double gap_budget = 30;
   int converged_substeps = 0;  ///< 0: chosen by halving
   bool force = false, no_sweep = false, no_converged = false;
 };

@@ -137,6 +137,9 @@ void add_compare_command(CLI::App& app, CompareArgs* a) {
   c->add_option("--reference", a->reference, "Reference stepper (only ie)");
   c->add_option("--weights", a->weights, "NAME=FILE[,NAME=FILE...]: weights per network stepper");
   c->add_option("--gap-samples", a->gap_samples, "Steps at which the optimality gap is measured (default 20)");
+  c->add_option("--gap-budget", a->gap_budget,
+                "Seconds the gap solves of one setting may take (default 30; 0: no limit; the rest are skipped_budget)")
+      ->check(CLI::Range(0.0, 1e9));
   c->add_flag("--no-speed-sweep", a->no_sweep, "Skip the extra IE tolerance settings of the speed-error plot");
   c->add_option("--converged-substeps", a->converged_substeps,
                 "Sub-steps per frame of the converged reference (default: doubled from 2 until halving changes it < 1%)")
@@ -182,6 +185,7 @@ int compare_command(const CompareArgs& a) {
   ComparisonOptions opt;
   opt.steps = a.steps.value_or(0);
   opt.gap_samples = a.gap_samples;
+  opt.gap_budget_seconds = a.gap_budget;
   opt.converged_reference = !a.no_converged;
   opt.converged.substeps = a.converged_substeps;
   Rollout reference;

@@ -67,7 +67,14 @@ void measure_gaps(StepProblem& problem, ConstrainedImplicitEulerStepper* constra
                   const ComparisonOptions& options, Rollout* r) {
   const Model& m = problem.model();
   const int samples = std::min<int>(options.gap_samples, int(starts.size()));
-  for (int j = 0; j < samples; ++j) {
+  const std::vector<int> order = coarse_to_fine(samples);
+  for (size_t visited = 0; visited < order.size(); ++visited) {
+    const double spent = r->gap_seconds + r->gap_constrained_seconds;
+    if (options.gap_budget_seconds > 0 && spent >= options.gap_budget_seconds) {
+      r->gap_skipped_budget = int(order.size() - visited);
+      break;
+    }
+    const int j = order[visited];
     const size_t k = samples == 1 ? 0 : size_t(std::lround(j * (starts.size() - 1.0) / (samples - 1)));
     const State& s0 = starts[k];
     const double phi = problem.potential(s0, states[k + 1].x);
@@ -102,6 +109,27 @@ void measure_gaps(StepProblem& problem, ConstrainedImplicitEulerStepper* constra
 }
 
 }  // namespace
+
+std::vector<int> coarse_to_fine(int n) {
+  std::vector<int> order;
+  if (n <= 0) return order;
+  order.push_back(0);
+  if (n == 1) return order;
+  order.push_back(n - 1);
+  std::vector<std::pair<int, int>> level{{0, n - 1}}, next;
+  while (!level.empty()) {
+    next.clear();
+    for (const auto& [a, b] : level) {
+      if (b - a < 2) continue;
+      const int mid = (a + b) / 2;
+      order.push_back(mid);
+      next.push_back({a, mid});
+      next.push_back({mid, b});
+    }
+    level.swap(next);
+  }
+  return order;
+}
 
 /// {h1, h50, all} of an RMSE series (entry k after k steps; h50 is the last
 /// entry in runs shorter than 50 steps; all: the mean over steps 1..).
@@ -209,6 +237,7 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
         {"rmse_vs_converged", rmse_summary(r.rmse_converged)},
         {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
                             {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped},
+                            {"skipped_budget", r.gap_skipped_budget},
                             {"seconds", r.gap_seconds}}},
         {"optimality_gap_constrained",
          {{"median", number(percentile(r.gap_constrained, 0.5))}, {"p90", number(percentile(r.gap_constrained, 0.9))},

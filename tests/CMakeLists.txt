@@ -33,6 +33,7 @@ add_executable(test_scenes
 )
 target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main hdf5::hdf5)
 target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}"
+                                               IMPULSE_PAPER_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/paper"
                                                IMPULSE_BIN="$<TARGET_FILE:impulse>")
 add_dependencies(test_scenes impulse)
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -140,6 +140,13 @@ def report(directory, summary):
             fmt(v["optimality_gap"]["median"]),
             fmt(v["optimality_gap"]["p90"]), fmt(v.get("optimality_gap_constrained", {}).get("median")),
             fmt(v["penetration_max"], ".2e"), "yes" if v["finite"] else "NO"]) + " |")
+    skipped = [f"`{lab}` {g.get('samples', 0)} measured, {g.get('skipped_unconverged_reference', 0)} skipped "
+               f"(IE did not converge), {g.get('skipped_budget', 0)} skipped (gap budget), "
+               f"{fmt(g.get('seconds'), '.3g')} s"
+               for lab, g in ((lab, v["optimality_gap"]) for lab, v in summary["steppers"].items())
+               if g.get("skipped_unconverged_reference", 0) or g.get("skipped_budget", 0)]
+    if skipped:
+        lines += ["", "Gap samples: " + "; ".join(skipped) + "."]
     conv = summary.get("converged_reference")
     if conv:
         lines += ["", f"Converged reference: {conv['scheme']} at dt/{conv['substeps']}; halving its sub-step changed "

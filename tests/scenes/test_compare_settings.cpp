@@ -1,6 +1,10 @@
 // `impulse compare --steppers` settings and the Pareto front of speed against error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+
+#include "scenes/comparison.hpp"
 #include "scenes/pareto.hpp"
 #include "scenes/stepper_settings.hpp"
 
@@ -34,6 +38,43 @@ TEST(StepperSettings, ErrorsNameTheEntry) {
   EXPECT_NE(message("ie-qn:iterations").find("'ie-qn:iterations': expected KEY=VALUE"), std::string::npos);
   EXPECT_NE(message("ie-qn:iterations=1||2").find("'iterations' has an empty value"), std::string::npos);
   EXPECT_NE(message("ie-qn:window=2:window=3").find("'window' given twice"), std::string::npos);
+}
+
+TEST(GapSamples, AreVisitedCoarseToFineAndEachExactlyOnce) {
+  EXPECT_EQ(coarse_to_fine(9), (std::vector<int>{0, 8, 4, 2, 6, 1, 3, 5, 7}));
+  EXPECT_EQ(coarse_to_fine(1), std::vector<int>{0});
+  EXPECT_TRUE(coarse_to_fine(0).empty());
+  for (int n : {2, 3, 7, 20, 33}) {
+    std::vector<int> order = coarse_to_fine(n);
+    ASSERT_EQ(int(order.size()), n);
+    EXPECT_EQ(order[0], 0);
+    EXPECT_EQ(order[1], n - 1);
+    std::sort(order.begin(), order.end());
+    for (int i = 0; i < n; ++i) EXPECT_EQ(order[i], i) << "n = " << n;
+  }
+}
+
+TEST(GapSamples, ABudgetStopsTheGapSolvesAndCountsWhatItSkipped) {
+  const BuiltScene scene =
+      load_scene(std::filesystem::path(IMPULSE_PAPER_SCENES_DIR) / "../examples/spinning_cube.json");
+  const std::vector<StepperSetting> settings{{"ie-qn iterations=1", "ie-qn", {{"iterations", 1}}}};
+  ComparisonOptions options;
+  options.steps = 10;
+  options.gap_samples = 8;
+  options.converged_reference = false;
+  Rollout reference;
+  ConvergedReference converged;
+  options.gap_budget_seconds = 0;  // no limit
+  const auto all = compare_steppers(scene, settings, options, &reference, &converged);
+  EXPECT_EQ(int(all[0].gap.size()), 8);
+  EXPECT_EQ(all[0].gap_skipped_budget, 0);
+  EXPECT_GT(all[0].gap_seconds, 0.0);
+  options.gap_budget_seconds = 1e-9;  // spent by the first solve
+  const auto cut = compare_steppers(scene, settings, options, &reference, &converged);
+  EXPECT_EQ(int(cut[0].gap.size()), 1);
+  EXPECT_EQ(cut[0].gap_skipped_budget, 7);
+  EXPECT_EQ(cut[0].summary["optimality_gap"]["skipped_budget"], 7);
+  EXPECT_EQ(cut[0].gap[0], all[0].gap[0]) << "the first sample visited is the first step";
 }
 
 TEST(Pareto, KeepsExactlyThePointsNoOtherBeatsOnBoth) {
