@@ -27,6 +27,7 @@ add_executable(test_scenes
   scenes/test_compare_settings.cpp
   scenes/test_datasets.cpp
   scenes/test_meshes.cpp
+  scenes/test_paper_scene_ranges.cpp
   scenes/test_scene_validation.cpp
   scenes/test_stepper_factory.cpp
   scenes/test_trajectory_file.cpp
