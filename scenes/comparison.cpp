@@ -51,7 +51,6 @@ Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vect
   return r;
 }
 
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -61,7 +60,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// the IE optimum (`ie` at options.gap_tolerance; a start whose solve does not
 /// converge is counted in gap_skipped, not guessed) and, when `constrained` is
 /// given (a free body), against the ie-constrained optimum. Records the seconds
-/// both kinds of solve took, so that a user sees what the gaps cost.
+/// both kinds of solve took, so that a user sees what the gaps cost, and stops
+/// once they pass options.gap_budget_seconds (samples visited coarse to fine).
 void measure_gaps(StepProblem& problem, ConstrainedImplicitEulerStepper* constrained,
                   const std::vector<State>& starts, const std::vector<State>& states,
                   const ComparisonOptions& options, Rollout* r) {
