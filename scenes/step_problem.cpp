@@ -7,16 +7,8 @@
 namespace impulse {
 
 StepProblem::StepProblem(std::shared_ptr<const Model> model)
-    : model_(std::move(model)) {
-  inertia_ = std::make_unique<InertiaEnergy>(model_->masses(), model_->dt());
-  std::vector<const Energy*> terms{inertia_.get()};
-  for (const EnergyPtr& e : model_->internal_energies()) terms.push_back(e.get());
-  if (model_->contact()) {
-    step_terms_ = model_->contact()->make_step_terms(*model_);
-    contact_ = model_->contact()->make_momentum_step_contact(*model_);
-  }
-  for (const auto& t : step_terms_) terms.push_back(&t->energy());
-  potential_ = std::make_unique<Potential>(terms, model_->vertex_count());
+    : model_(std::move(model)), step_(*model_, model_->dt()) {
+  if (model_->contact()) contact_ = model_->contact()->make_momentum_step_contact(*model_);
 }
 
 Positions StepProblem::momentum_step(const State& s) const {
@@ -32,23 +24,22 @@ Positions StepProblem::contact_after_network(const State& s, const Positions& y)
 void StepProblem::begin(const State& s) {
   // The inertia term is centred on the collision-free momentum step (eq. 9);
   // contact enters through its own terms.
-  inertia_->set_target(ImplicitEulerStepper::momentum_step(*model_, s));
-  for (const auto& t : step_terms_) t->begin_step(s, s.t + model_->dt());
-  const auto pinned = model_->pinned_mask(s.t + model_->dt());
-  if (pinned != potential_->pinned()) potential_->set_pinned(pinned);
+  const double t_end = s.t + model_->dt();
+  step_.update_pins(*model_, t_end);
+  step_.begin_step(s, t_end, ImplicitEulerStepper::momentum_step(*model_, s));
 }
 
 double StepProblem::potential(const State& s, const Positions& x) {
   begin(s);
-  return potential_->value(x);
+  return step_.potential().value(x);
 }
 
 double StepProblem::potential_and_gradient(const State& s, const Positions& x, Eigen::VectorXd* g) {
   begin(s);
-  const double value = potential_->value(x);
+  const double value = step_.potential().value(x);
   g->setZero(x.size());
-  for (const Energy* e : potential_->terms()) *g += e->gradient(x);
-  const auto& pinned = potential_->pinned();
+  for (const Energy* e : step_.potential().terms()) *g += e->gradient(x);
+  const auto& pinned = step_.pinned();
   for (int v = 0; v < model_->vertex_count(); ++v)
     if (pinned[v]) g->segment<3>(3 * v).setZero();
   return value;

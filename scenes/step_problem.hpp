@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "sim/implicit_euler_stepper.hpp"
-#include "sim/inertia_energy.hpp"
 #include "sim/potential.hpp"
+#include "sim/step_potential.hpp"
 
 namespace impulse {
 
@@ -37,11 +37,8 @@ class StepProblem {
   void begin(const State& start);
 
   std::shared_ptr<const Model> model_;
-  std::unique_ptr<InertiaEnergy> inertia_;
-  std::vector<std::unique_ptr<StepTerm>> step_terms_;
-  std::unique_ptr<Potential> potential_;
-  std::unique_ptr<MomentumStepContact> contact_;
-  State begun_;
+  StepPotential step_;                             // eq. 9: inertia, internal, contact terms
+  std::unique_ptr<MomentumStepContact> contact_;   // the momentum step's per-vertex contact
   std::unique_ptr<ImplicitEulerStepper> ie_;
 };
 

@@ -9,8 +9,8 @@
 
 #include "sim/contact_system.hpp"
 #include "sim/momentum_step.hpp"
-#include "sim/inertia_energy.hpp"
 #include "sim/potential.hpp"
+#include "sim/step_potential.hpp"
 
 namespace impulse {
 namespace {
@@ -210,10 +210,8 @@ class StepNlp final : public Ipopt::TNLP {
 }  // namespace
 
 struct ConstrainedImplicitEulerStepper::Problem {
-  std::unique_ptr<InertiaEnergy> inertia;
-  std::vector<std::unique_ptr<StepTerm>> step_terms;
-  std::unique_ptr<MomentumStepContact> contact;
-  std::unique_ptr<Potential> potential;
+  std::unique_ptr<StepPotential> step;             ///< eq. 9: inertia, internal, contact terms
+  std::unique_ptr<MomentumStepContact> contact;    ///< the momentum step's per-vertex contact
 };
 
 Eigen::VectorXd ConstrainedImplicitEulerStepper::constraints(const Model& model, const State& start,
@@ -255,15 +253,8 @@ ConstrainedImplicitEulerStepper::~ConstrainedImplicitEulerStepper() = default;
 void ConstrainedImplicitEulerStepper::bind(const Model& model) {
   if (bound_ != &model) {
     problem_ = std::make_unique<Problem>();
-    problem_->inertia = std::make_unique<InertiaEnergy>(model.masses(), model.dt());
-    std::vector<const Energy*> terms{problem_->inertia.get()};
-    for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
-    if (model.contact()) {
-      problem_->step_terms = model.contact()->make_step_terms(model);
-      problem_->contact = model.contact()->make_momentum_step_contact(model);
-    }
-    for (const auto& t : problem_->step_terms) terms.push_back(&t->energy());
-    problem_->potential = std::make_unique<Potential>(terms, model.vertex_count());
+    problem_->step = std::make_unique<StepPotential>(model, model.dt());
+    if (model.contact()) problem_->contact = model.contact()->make_momentum_step_contact(model);
     bound_ = &model;
   }
 }
@@ -296,7 +287,6 @@ void ConstrainedImplicitEulerStepper::constrain(const Model& model, const State&
   if (!constrained_) return;
 
   // 2. Targets: the momentum of each free body's momentum step (pins, contact).
-  const std::vector<char> pinned = model.pinned_mask(t_end);
   const Positions x_m = momentum_step(model, state, problem_->contact.get());
   std::vector<double> targets;
   for (int b : bodies) {
@@ -311,11 +301,10 @@ void ConstrainedImplicitEulerStepper::constrain(const Model& model, const State&
   }
 
   // 3. Ipopt on the eq. 9 potential (inertia around the collision-free momentum step).
-  problem_->inertia->set_target(ImplicitEulerStepper::momentum_step(model, state));
-  for (const auto& t : problem_->step_terms) t->begin_step(state, t_end);
-  if (pinned != problem_->potential->pinned()) problem_->potential->set_pinned(pinned);
+  problem_->step->update_pins(model, t_end);
+  problem_->step->begin_step(state, t_end, ImplicitEulerStepper::momentum_step(model, state));
   const Positions warm = next->x;
-  Ipopt::SmartPtr<StepNlp> nlp = new StepNlp(problem_->potential.get(), model, state, warm, warm, bodies, targets);
+  Ipopt::SmartPtr<StepNlp> nlp = new StepNlp(&problem_->step->potential(), model, state, warm, warm, bodies, targets);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", options_.tolerance);
   app->Options()->SetIntegerValue("max_iter", options_.max_iterations);
