@@ -24,10 +24,6 @@ double percentile(std::vector<double> v, double q) {
 
 nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
-double rmse(const Positions& a, const Positions& b) {
-  return std::sqrt((a - b).rowwise().squaredNorm().mean());
-}
-
 /// Runs one stepper for `steps` steps, recording states and series.
 Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vector<State>* states,
                  std::vector<State>* starts) {
@@ -174,7 +170,7 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
     *converged = converged_reference(scene, steps, options.converged, progress);
     const std::vector<State>& c = converged->states;
     for (size_t k = 0; k < c.size(); ++k)
-      converged->rmse_vs_ie.push_back(k < ref_states.size() ? rmse(c[k].x, ref_states[k].x) / diag : std::nan(""));
+      converged->rmse_vs_ie.push_back(k < ref_states.size() ? position_rms(c[k].x, ref_states[k].x) / diag : std::nan(""));
   }
 
   StepProblem problem(std::shared_ptr<const Model>(&m, [](const Model*) {}));
@@ -207,8 +203,8 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
                                                     : c;
       r.com_drift.push_back((c - expected).norm());
       worst_com = std::max(worst_com, r.com_drift.back());
-      r.rmse.push_back(k < ref_states.size() ? rmse(s.x, ref_states[k].x) / diag : std::nan(""));
-      r.rmse_converged.push_back(k < converged->states.size() ? rmse(s.x, converged->states[k].x) / diag
+      r.rmse.push_back(k < ref_states.size() ? position_rms(s.x, ref_states[k].x) / diag : std::nan(""));
+      r.rmse_converged.push_back(k < converged->states.size() ? position_rms(s.x, converged->states[k].x) / diag
                                                               : std::nan(""));
       r.penetration.push_back(m.contact() ? m.contact()->statistics(s.x, s.t).max_penetration : 0.0);
       r.finite = r.finite && s.x.allFinite() && s.v.allFinite();

@@ -4,12 +4,11 @@
 #include <limits>
 #include <sstream>
 
+#include "sim/diagnostics.hpp"
 #include "sim/implicit_midpoint_stepper.hpp"
 
 namespace impulse {
 namespace {
-
-double rms(const Positions& a, const Positions& b) { return std::sqrt((a - b).rowwise().squaredNorm().mean()); }
 
 /// The scene at dt/N for steps*N midpoint steps, sampled every N-th.
 std::vector<State> midpoint_rollout(const BuiltScene& scene, int steps, int n, double tolerance, std::string* failure) {
@@ -22,7 +21,6 @@ std::vector<State> midpoint_rollout(const BuiltScene& scene, int steps, int n, d
   ImplicitMidpointStepper stepper(o);
   std::vector<State> frames{scene.initial};
   State s = scene.initial, next;
-  s.t = scene.initial.t;
   for (int k = 1; k <= steps; ++k) {
     for (int j = 0; j < n; ++j) {
       try {
@@ -64,8 +62,8 @@ ConvergedReference converged_reference(const BuiltScene& scene, int steps, const
     }
     double change = 0.0, motion = 0.0;
     for (size_t k = 0; k < fine.size() && k < coarse.size(); ++k) {
-      change = std::max(change, rms(coarse[k].x, fine[k].x));
-      motion = std::max(motion, rms(fine[k].x, fine[0].x));
+      change = std::max(change, position_rms(coarse[k].x, fine[k].x));
+      motion = std::max(motion, position_rms(fine[k].x, fine[0].x));
     }
     r.substeps = 2 * n;
     r.halving_change = motion > 0 ? change / motion : 0.0;

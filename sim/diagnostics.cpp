@@ -1,5 +1,7 @@
 #include "sim/diagnostics.hpp"
 
+#include <cmath>
+
 namespace impulse {
 
 Vec3 linear_momentum(const Eigen::VectorXd& masses, const Positions& v, int begin, int end) {
@@ -38,6 +40,10 @@ Diagnostics compute_diagnostics(const Model& model, const State& state) {
   d.elastic = model.elastic_energy(state.x);
   d.gravitational = -(m.array() * (state.x * model.gravity()).array()).sum();
   return d;
+}
+
+double position_rms(const Positions& a, const Positions& b) {
+  return std::sqrt((a - b).rowwise().squaredNorm().mean());
 }
 
 }  // namespace impulse

@@ -27,5 +27,7 @@ Vec3 angular_momentum(const Eigen::VectorXd& masses, const Positions& x, const P
                       const Vec3& c, int begin, int end);
 /// Centre of mass of vertices [begin, end).
 Vec3 center_of_mass(const Eigen::VectorXd& masses, const Positions& x, int begin, int end);
+/// Root mean square over vertices of |a_i - b_i| (m): sqrt(mean_i |a_i - b_i|^2).
+double position_rms(const Positions& a, const Positions& b);
 
 }  // namespace impulse
