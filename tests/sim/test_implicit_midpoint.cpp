@@ -13,16 +13,7 @@ namespace {
 Model free_cube(double dt) { return cube_model(3, 0.3, {5e4, 0.4, 1000.0}, dt, Vec3::Zero()); }
 
 /// A cube stretched along y by 10 % and spinning: it oscillates and rotates.
-State start(const Model& model) {
-  State s = model.rest_state();
-  const Vec3 c = center_of_mass(model.masses(), s.x, 0, model.vertex_count());
-  const Vec3 w(1.0, 4.0, 2.0), v(0.5, 0.2, -0.1);
-  for (int i = 0; i < s.x.rows(); ++i) {
-    s.x(i, 1) = c.y() + 1.1 * (s.x(i, 1) - c.y());
-    s.v.row(i) = (v + w.cross(s.x.row(i).transpose() - c)).transpose();
-  }
-  return s;
-}
+State start(const Model& model) { return stretched_spinning(model, 1.1); }
 
 State run(const Model& model, State s, int steps) {
   NewtonOptions o;

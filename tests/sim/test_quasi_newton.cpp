@@ -12,16 +12,7 @@ namespace impulse::testing {
 namespace {
 
 /// A cube spinning and stretched along y by 20 %: far from IE's solution at the momentum step.
-State stretched_spinning_cube(const Model& model) {
-  State s = model.rest_state();
-  const Vec3 c = center_of_mass(model.masses(), s.x, 0, model.vertex_count());
-  const Vec3 w(1.0, 4.0, 2.0), v(0.5, 0.2, -0.1);
-  for (int i = 0; i < s.x.rows(); ++i) {
-    s.x(i, 1) = c.y() + 1.2 * (s.x(i, 1) - c.y());
-    s.v.row(i) = (v + w.cross(s.x.row(i).transpose() - c)).transpose();
-  }
-  return s;
-}
+State stretched_spinning_cube(const Model& model) { return stretched_spinning(model, 1.2); }
 
 double max_distance(const Positions& a, const Positions& b) { return (a - b).cwiseAbs().maxCoeff(); }
 

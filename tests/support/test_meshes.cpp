@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/diagnostics.hpp"
+
 namespace impulse::testing {
 
 TetMesh box_tet_mesh(int nx, int ny, int nz, const Vec3& size) {
@@ -83,6 +85,17 @@ Model cube_model(int n, double side, const SolidMaterial& mat, double dt, const 
   b.set_time_step(dt);
   b.set_gravity(gravity);
   return b.build();
+}
+
+State stretched_spinning(const Model& model, double stretch) {
+  State s = model.rest_state();
+  const Vec3 c = center_of_mass(model.masses(), s.x, 0, model.vertex_count());
+  const Vec3 w(1.0, 4.0, 2.0), v(0.5, 0.2, -0.1);
+  for (int i = 0; i < s.x.rows(); ++i) {
+    s.x(i, 1) = c.y() + stretch * (s.x(i, 1) - c.y());
+    s.v.row(i) = (v + w.cross(s.x.row(i).transpose() - c)).transpose();
+  }
+  return s;
 }
 
 }  // namespace impulse::testing

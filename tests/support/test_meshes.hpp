@@ -18,5 +18,8 @@ Mat3 random_rotation(unsigned seed);
 
 /// A single-body model of a soft cube (side 'side' m, n cells per side).
 Model cube_model(int n, double side, const SolidMaterial& mat, double dt, const Vec3& gravity);
+/// The model's rest state stretched along y by `stretch` (1.1: 10 %) about its
+/// centre of mass and spinning: v = (0.5, 0.2, -0.1) + (1, 4, 2) x (x - c).
+State stretched_spinning(const Model& model, double stretch);
 
 }  // namespace impulse::testing
