@@ -31,6 +31,7 @@ import _impulse
 from . import batch, data, split_dataset, stepping, threads
 from .loss import contact_after_network, optimality_gap, step_potential
 from .model import MeshGraphNet, MomentumGNN
+from .weight_average import WeightAverage
 from .output_files import exit_on_output_failure, replace_atomically, save_figure
 from .weights import save_weights
 
@@ -45,7 +46,7 @@ DEFAULTS = {
     "dataset_weights": None, "progress_every": 50, "minutes": None,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
     "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
-    "loss_without_contact": False,
+    "loss_without_contact": False, "weight_average_decay": None,
 }
 
 
@@ -82,6 +83,9 @@ def complete_config(user, path, overrides=None):
         raise SystemExit(f"{path}: validation_split must be 'tail' or 'per_dataset', not {c['validation_split']!r}")
     if c["rotations"] is None:
         c["rotations"] = c["model"] == "mgn"
+    d = c["weight_average_decay"]
+    if d is not None and not (isinstance(d, (int, float)) and 0.0 < d < 1.0):
+        raise SystemExit(f"{path}: weight_average_decay: expected a number in (0, 1) or null, got {d!r}")
     base = os.path.dirname(os.path.abspath(path))
     c["datasets"] = [d if os.path.isabs(d) else os.path.normpath(os.path.join(base, d)) for d in c["datasets"]]
     if c["init_from"] and not os.path.isabs(c["init_from"]):
@@ -547,13 +551,18 @@ def train(c, resume=False, device="cpu", log=print):
     net.to(device)
     opt = torch.optim.Adam(net.parameters(), lr=c["learning_rate"])
     start, rows = 0, []
+    # With weight_average_decay, validation and export use the average (impulse.weight_average).
+    average = WeightAverage(net, c["weight_average_decay"]) if c["weight_average_decay"] else None
     ckpt = os.path.join(c["output"], "checkpoint.pt")
     if resume and os.path.exists(ckpt):
         state = torch.load(ckpt)
         net.load_state_dict(state["net"])
         opt.load_state_dict(state["optimizer"])
+        if average is not None:
+            average.load_state_dict(state.get("average", state["net"]))
         start, rows = state["iteration"], state["log"]
         log(f"resumed from {ckpt} at iteration {start}")
+    evaluated = average.net if average is not None else net
     # Data parallel: every rank runs its share of the batch; gradients are
     # averaged with an all-reduce (gloo), which is what DistributedDataParallel
     # does, without its one-forward-per-backward restriction.
@@ -574,6 +583,8 @@ def train(c, resume=False, device="cpu", log=print):
         if c["gradient_clip"]:
             torch.nn.utils.clip_grad_norm_(net.parameters(), c["gradient_clip"])
         opt.step()
+        if average is not None:
+            average.update(net)
         value = float(loss)
         if world > 1:
             t = torch.tensor([value])
@@ -584,10 +595,10 @@ def train(c, resume=False, device="cpu", log=print):
         done = it + 1 == c["iterations"] or out_of_time(c, row["seconds"])
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
             per_dataset = {}
-            gap = validate(net, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c,
+            gap = validate(evaluated, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c,
                            per_dataset=per_dataset)
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
-            export(net, c, ranges, c["output"], it + 1, gap)
+            export(evaluated, c, ranges, c["output"], it + 1, gap)
             log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "
                 f"p90 {gap[1]:.3f} ({gap[2]} states), {row['seconds']:.0f} s")
             if len(per_dataset) > 1:
@@ -597,8 +608,11 @@ def train(c, resume=False, device="cpu", log=print):
         if rank == 0 and c["progress_every"] and (it + 1) % c["progress_every"] == 0 and not done:
             log(progress_line(rows, start, c["iterations"], c["minutes"]))
         if rank == 0 and ((it + 1) % c["checkpoint_every"] == 0 or done):
-            save_atomic({"net": net.state_dict(), "optimizer": opt.state_dict(), "iteration": it + 1,
-                         "log": rows, "config": c}, ckpt)
+            state = {"net": net.state_dict(), "optimizer": opt.state_dict(), "iteration": it + 1,
+                     "log": rows, "config": c}
+            if average is not None:
+                state["average"] = average.state_dict()
+            save_atomic(state, ckpt)
             with open(os.path.join(c["output"], "log.csv"), "w", newline="") as f:
                 w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
                 w.writeheader()
@@ -606,7 +620,7 @@ def train(c, resume=False, device="cpu", log=print):
             plot_log(rows, os.path.join(c["output"], "loss.png"))
         if done:
             break
-    return net, rows, gap
+    return evaluated, rows, gap
 
 
 def main(argv=None):

@@ -445,3 +445,38 @@ def test_launched_trainers_get_one_blas_thread_and_tcmalloc_after_any_preload():
     else:
         assert env["LD_PRELOAD"] == "/lib/first.so"
     assert threads.single_threaded_blas() >= 1  # Debian's OpenBLAS is what numpy and PyTorch call here
+
+
+def test_the_weight_average_folds_each_step_in_with_its_decay():
+    from impulse.weight_average import WeightAverage
+    net = torch.nn.Linear(3, 2)
+    start = [p.detach().clone() for p in net.parameters()]
+    average = WeightAverage(net, 0.9)
+    with torch.no_grad():
+        for p in net.parameters():
+            p.add_(1.0)
+    average.update(net)
+    for a, s in zip(average.net.parameters(), start):
+        assert torch.allclose(a, s + 0.1)  # 0.9 s + 0.1 (s + 1)
+    with pytest.raises(ValueError, match=r"weight_average_decay must be in \(0, 1\)"):
+        WeightAverage(net, 1.0)
+
+
+def test_with_a_weight_average_the_run_exports_and_resumes_the_average(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=3, checkpoint_every=3, validate_every=3,
+                                 learning_rate=1e-3, weight_average_decay=0.5), {})
+    averaged, rows, _ = train.train(c, log=lambda line: None)
+    state = torch.load(str(tmp_path / "run" / "checkpoint.pt"))
+    raw = state["net"]
+    name = next(k for k in state["average"] if k.endswith("weight"))
+    assert not torch.equal(state["average"][name], raw[name])  # the average lags the raw parameters
+    assert torch.equal(averaged.state_dict()[name], state["average"][name])
+    exported = load_weights(str(tmp_path / "run" / "weights.h5")).state_dict()
+    assert torch.allclose(exported[name].float(), state["average"][name].float())
+    resumed, _, _ = train.train(dict(c, iterations=4), resume=True, log=lambda line: None)
+    after = torch.load(str(tmp_path / "run" / "checkpoint.pt"))
+    assert after["iteration"] == 4
+    expected = 0.5 * state["average"][name] + 0.5 * after["net"][name]
+    assert torch.allclose(after["average"][name], expected)
+    with pytest.raises(SystemExit, match=r"weight_average_decay: expected a number in \(0, 1\)"):
+        train.load_config(config(dataset, tmp_path / "bad", weight_average_decay=2), {})
