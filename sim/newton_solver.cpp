@@ -9,6 +9,10 @@ namespace impulse {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+/// Halvings tried along a Shifted-mode step rejected at full length.
+constexpr int kRejectedStepHalvings = 1;
+/// Chord steps tried after each Shifted-mode step (NewtonSolver::chord_steps).
+constexpr int kChordSteps = 8;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -35,6 +39,49 @@ double quadratic_form(const UpperPattern& p, const std::vector<double>& values, 
 
 }  // namespace
 
+int NewtonSolver::chord_steps(Potential* potential, double* phi_trial) {
+  // Chord (simplified Newton) steps from the trial point with the factorization
+  // already made: c = -K^{-1} g(x + d), K = H(x) + lambda M/dt^2, kept while they
+  // lower Phi (Shamanskii's method: Kelley 2003, "Solving nonlinear equations with
+  // Newton's method", sec. 1.10 and 2.6; Nocedal and Wright 2006, sec. 18.3, for
+  // the same second-order correction in SQP). Where the valley a step follows is
+  // curved (a sideways step along a buckling mode of a stiff membrane stretches it,
+  // quadratically in the step) the first chord step takes back most of that
+  // stretch: on the compressed sheets of tests/sim/test_reference_start_corpus.cpp
+  // the solves went from 47 and 60 Newton iterations to 31 and 49 with one, 24 and
+  // 40 with up to 8 (docs/physics.md, "Hard start states"). Each
+  // costs a gradient, a back-solve and a value, against a factorization for a
+  // Newton iteration.
+  int taken = 0;
+  for (; taken < kChordSteps; ++taken) {
+    potential->gradient(trial_, &corrected_gradient_);
+    rhs_ = -corrected_gradient_;
+    cholmod_.solve(rhs_, &correction_);
+    potential->apply_step(trial_, correction_, 1.0, &corrected_trial_);
+    const double phi = potential->value(corrected_trial_);
+    if (!(phi < *phi_trial) || potential->newly_inverted(corrected_trial_, inverted_before_) > 0) break;
+    trial_.swap(corrected_trial_);
+    direction_ += correction_;
+    *phi_trial = phi;
+  }
+  return taken;
+}
+
+void NewtonSolver::update_shift(double rho, double* growth) {
+  // Nielsen's update (H. B. Nielsen, "Damping parameter in Marquardt's method",
+  // IMM-REP-1999-05, DTU; Madsen, Nielsen and Tingleff 2004, eq. 3.16): an accepted
+  // step scales lambda by max(1/3, 1 - (2 rho - 1)^3), smoothly from 1/3 at rho = 1
+  // to 2 at rho = 0; each rejection in a row multiplies it by 2, 4, 8, ...
+  if (rho > 0.0) {
+    shift_ *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+    if (shift_ < 1e-6) shift_ = 0.0;
+    *growth = 2.0;
+  } else {
+    shift_ = std::max(*growth * shift_, 1e-2);
+    *growth *= 2.0;
+  }
+}
+
 void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop, double phi, int first,
                                     Positions* x, StepStats* stats) {
   const UpperPattern& pattern = potential->pattern();
@@ -44,6 +91,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     if (potential->free_dof(v) >= 0) metric.segment<3>(potential->free_dof(v)).setConstant(masses_[v] / (dt * dt));
   std::vector<double> exact;
   bool moved = true;  // x changed since the last assembly (a rejected step keeps x, gradient and H)
+  double growth = 2.0;  // the factor of the next rejection's shift increase
   double noise = 0.0;
   for (int it = first; it < options_.max_iterations; ++it) {
     auto t0 = Clock::now();
@@ -74,8 +122,10 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     const double predicted = -(gradient_.dot(direction_) + 0.5 * quadratic_form(pattern, exact, direction_));
     potential->mark_inverted(*x, &inverted_before_);
     potential->apply_step(*x, direction_, 1.0, &trial_);
-    const double phi_trial = potential->value(trial_);
-    const bool valid = std::isfinite(phi_trial) && potential->newly_inverted(trial_, inverted_before_) == 0;
+    double phi_trial = potential->value(trial_);
+    bool valid = std::isfinite(phi_trial) && potential->newly_inverted(trial_, inverted_before_) == 0;
+    trace.step_inf = direction_.lpNorm<Eigen::Infinity>();  // the Newton step's, before any correction
+    if (valid) trace.chord_steps = chord_steps(potential, &phi_trial);
     const double actual = phi - phi_trial;
     const double rho = valid && predicted > 0 ? actual / predicted : -1.0;
     stats->line_search_ms += ms_since(t0);
@@ -83,20 +133,34 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     trace.exact = shift_ == 0.0;
     trace.shift = shift_;
     trace.gradient_inf = gradient_.lpNorm<Eigen::Infinity>();
-    trace.step_inf = direction_.lpNorm<Eigen::Infinity>();
     // A predicted decrease below Phi's rounding cannot be checked: accept any
     // step that does not measurably increase Phi (and stop below, if unshifted).
     const bool unresolvable = predicted < noise;
-    const bool accepted = valid && (unresolvable ? actual > -noise : actual > 0.0);
-    moved = accepted;
+    bool accepted = valid && (unresolvable ? actual > -noise : actual > 0.0);
     if (accepted) {
       x->swap(trial_);
       phi = phi_trial;
       trace.alpha = 1.0;
       trace.decrease = actual;
     }
-    if (rho > 0.75 || (unresolvable && accepted)) shift_ = shift_ < 1e-6 ? 0.0 : shift_ / 3.0;
-    else if (rho < 0.25) shift_ = std::max(2.0 * shift_, 1e-2);
+    update_shift(accepted ? (unresolvable ? 1.0 : rho) : -1.0, &growth);
+    const double slope = gradient_.dot(direction_);
+    if (!accepted && slope < 0.0) {
+      // Rejected at full length: before refactoring with the larger shift, try
+      // the shorter steps along this direction (no factorization; a descent
+      // direction, the shifted matrix being positive definite).
+      const LineSearchResult ls = backtracking_line_search(potential, *x, direction_, phi, slope, noise, options_.armijo,
+                                                           kRejectedStepHalvings + 1, &trial_, &inverted_before_);
+      if (ls.accepted && ls.alpha < 1.0) {
+        accepted = true;
+        x->swap(trial_);
+        trace.alpha = ls.alpha;
+        trace.decrease = phi - ls.phi;
+        trace.halvings = ls.halvings;
+        phi = ls.phi;
+      }
+    }
+    moved = accepted;
     stats->newton_trace.push_back(trace);
     stats->residual = trace.step_inf / dt;
     stats->residual_history.push_back(stats->residual);

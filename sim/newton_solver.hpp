@@ -54,6 +54,13 @@ class NewtonSolver {
   /// (potential value phi there).
   void minimize_shifted(Potential* potential, double dt, double stop, double phi, int first, Positions* x,
                         StepStats* stats);
+  /// Chord steps from trial_ = x + direction_ (value *phi_trial) with the
+  /// current factorization while they lower Phi; trial_, *phi_trial and
+  /// direction_ (= trial_ - x) follow. Returns how many were taken.
+  int chord_steps(Potential* potential, double* phi_trial);
+  /// The Shifted mode's lambda after a step with actual-to-predicted decrease
+  /// ratio rho (<= 0: rejected); *growth is the next rejection's factor.
+  void update_shift(double rho, double* growth);
   /// Assembles and factorizes the Newton matrix at x; projects element
   /// Hessians as the mode and *use_exact say, and falls back to projection
   /// when the exact matrix is not positive definite. Returns the factorizations done (1 or 2).
@@ -62,9 +69,9 @@ class NewtonSolver {
 
   NewtonOptions options_;
   CholmodSolver cholmod_;
-  Eigen::VectorXd gradient_, direction_, rhs_;
+  Eigen::VectorXd gradient_, direction_, rhs_, corrected_gradient_, correction_;
   std::vector<double> hessian_;
-  Positions trial_;
+  Positions trial_, corrected_trial_;
   Eigen::VectorXd masses_;
   double shift_ = 0.0;  ///< the Shifted mode's lambda, carried from step to step
   std::vector<std::vector<char>> inverted_before_;

@@ -22,6 +22,7 @@ struct NewtonIteration {
   double shift = 0.0;         ///< Shifted mode: lambda of H + lambda M/dt^2 (-1: projected)
   int halvings = 0;           ///< line-search halvings
   int factorizations = 0;     ///< numeric factorizations tried (Shifted: one per shift tried)
+  int chord_steps = 0;        ///< Shifted: chord steps taken after the Newton step
 };
 
 /// Why an iterative step solve stopped.

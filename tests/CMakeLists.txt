@@ -19,6 +19,7 @@ add_executable(test_sim
   sim/test_quasi_newton.cpp
   sim/test_model_builder.cpp
   sim/test_pins.cpp
+  sim/test_reference_start_corpus.cpp
 )
 target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -226,6 +226,7 @@ PYBIND11_MODULE(_impulse, m) {
           row["shift"] = it.shift;
           row["halvings"] = it.halvings;
           row["factorizations"] = it.factorizations;
+          row["chord_steps"] = it.chord_steps;
           trace.append(row);
         }
         d["newton_trace"] = trace;

@@ -1,0 +1,79 @@
+"""How many Newton iterations the reference needs from network states (issue 22).
+
+    python3 -m impulse.reference_corpus --scene scenes/paper/cloth_torus.json \\
+        [--networks momentum-gnn,mgn] [--steps 30] [--every 3] [--tolerance 1e-6] [--cap 200]
+
+Rolls each network (shipped weights for the scene's body kind) out for --steps
+steps, and from its state after every --every steps takes one `ie` step at
+--tolerance with an iteration cap of --cap, as compare's reference and gap
+solves do. Prints one line per state (iterations, stop reason, Shifted-mode
+iterations, rejected steps, seconds) and the totals. The small hard states
+(noise, compressed and folded cloth, a flattened tet) are in CI:
+tests/sim/test_reference_start_corpus.cpp.
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+import _impulse
+
+ASSETS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets", "weights")
+
+
+def weights_for(network, scene):
+    body = "cloth" if scene.model["bodies"][0]["kind"] == "shell" else "solid"
+    stem = "momentum_gnn" if network == "momentum-gnn" else "mgn"
+    return os.path.normpath(os.path.join(ASSETS, f"{stem}_{body}.h5"))
+
+
+def network_states(scene, network, steps, every):
+    """[(label, t, x, v)] after every `every` steps of the network's rollout."""
+    stepper = _impulse.make_stepper(network, json.dumps({"weights": weights_for(network, scene)}))
+    t, x, v = 0.0, scene.x0, scene.v0
+    states = []
+    for k in range(1, steps + 1):
+        t, x, v = stepper.step(scene, t, x, v)
+        if k % every == 0:
+            states.append((f"{network} after {k}", t, x.copy(), v.copy()))
+    return states
+
+
+def reference_solve(scene, state, tolerance, cap):
+    """One `ie` step from the state: (last_stats, seconds)."""
+    _, t, x, v = state
+    ie = _impulse.make_stepper("ie", json.dumps({"tolerance": tolerance, "max_iterations": cap}))
+    t0 = time.time()
+    ie.step(scene, t, x, v)
+    return ie.last_stats, time.time() - t0
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python3 -m impulse.reference_corpus", description=__doc__.split("\n\n")[0])
+    p.add_argument("--scene", required=True)
+    p.add_argument("--networks", default="momentum-gnn,mgn")
+    p.add_argument("--steps", type=int, default=30)
+    p.add_argument("--every", type=int, default=3)
+    p.add_argument("--tolerance", type=float, default=1e-6)
+    p.add_argument("--cap", type=int, default=200)
+    a = p.parse_args(argv)
+    if a.steps < 1 or a.every < 1 or a.cap < 1:
+        raise SystemExit("--steps, --every and --cap must be positive")
+    scene = _impulse.load_scene(a.scene)
+    total, unconverged = 0, 0
+    for network in a.networks.split(","):
+        for state in network_states(scene, network, a.steps, a.every):
+            s, seconds = reference_solve(scene, state, a.tolerance, a.cap)
+            shifted = sum(1 for r in s["newton_trace"] if r["shift"] >= 0 and not r["exact"])
+            rejected = sum(1 for r in s["newton_trace"] if r["alpha"] == 0)
+            total += s["iterations"]
+            unconverged += not s["converged"]
+            print(f"{state[0]:24s} {s['iterations']:4d} iterations, {s['stop_reason']:9s} shifted {shifted:3d}, "
+                  f"rejected {rejected:3d}, {seconds:.1f} s", flush=True)
+    print(f"total {total} iterations, {unconverged} not converged")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,153 @@
+// Issue 22's corpus of hard start states for the reference stepper: solids and
+// cloth with random noise at several amplitudes, compressed and crumpled cloth,
+// a folded sheet, a squashed cube and a nearly flattened tet. From every one,
+// `ie` at tolerance 1e-6 (compare's reference and gap tolerance) must converge
+// within 30 Newton iterations (one state is known to need more, and is held
+// to its measured count); a failure names the state and its count. The
+// network states of the paper scenes are measured by
+// `python3 -m impulse.reference_corpus` (docs/physics.md), too slow for CI.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "sim/implicit_euler_stepper.hpp"
+#include "sim/model_builder.hpp"
+#include "tests/support/test_meshes.hpp"
+
+namespace impulse::testing {
+namespace {
+
+constexpr double kDt = 0.01;
+constexpr int kIterationGoal = 30;
+/// States still above the goal, with the count measured when this was written
+/// (docs/physics.md, "Hard start states"): a regression past it fails.
+const std::map<std::string, int> kKnownAboveGoal = {{"cloth_compressed_to_70pct", 40}};
+const Vec3 kGravity(0.0, -9.81, 0.0);
+
+struct StartState {
+  std::string name;
+  std::function<Model()> model;
+  std::function<State(const Model&)> state;
+};
+
+Model solid_cube() { return cube_model(4, 0.2, {1e5, 0.4, 1000.0}, kDt, kGravity); }
+constexpr double kCubeEdge = 0.2 / 4;
+
+Model cloth_sheet() {
+  const TriMesh sheet = grid_sheet(16, 16, 0.6, 0.6);
+  ModelBuilder b;
+  b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+  b.set_time_step(kDt);
+  b.set_gravity(kGravity);
+  return b.build();
+}
+constexpr double kClothEdge = 0.6 / 16;
+
+/// Rest positions plus uniform noise of `amplitude` (m) on every coordinate, and
+/// random velocities up to 0.5 m/s.
+State noisy(const Model& model, double amplitude, unsigned seed) {
+  State s = model.rest_state();
+  const int n = static_cast<int>(s.x.size());
+  s.x += Eigen::Map<const Positions>(random_vector(n, seed, amplitude).data(), s.x.rows(), 3);
+  s.v = Eigen::Map<const Positions>(random_vector(n, seed + 1, 0.5).data(), s.x.rows(), 3);
+  return s;
+}
+
+/// The sheet compressed in its plane to `factor` of its size around its centre,
+/// with a small out-of-plane noise (crumpled) that breaks the flat symmetry.
+State compressed_sheet(const Model& model, double factor, unsigned seed) {
+  State s = noisy(model, 0.02 * kClothEdge, seed);
+  s.v.setZero();
+  for (int i = 0; i < s.x.rows(); ++i) {
+    s.x(i, 0) = 0.3 + factor * (s.x(i, 0) - 0.3);
+    s.x(i, 2) = 0.3 + factor * (s.x(i, 2) - 0.3);
+  }
+  return s;
+}
+
+/// The half x > 0.3 folded over onto the other half, 1 cm above it.
+State folded_sheet(const Model& model) {
+  State s = model.rest_state();
+  for (int i = 0; i < s.x.rows(); ++i)
+    if (s.x(i, 0) > 0.3) {
+      s.x(i, 1) = 0.01;
+      s.x(i, 0) = 0.6 - s.x(i, 0);
+    }
+  return s;
+}
+
+/// One tet's first vertex moved towards its opposite face, to 2 % of its height.
+State flattened_tet(const Model& model) {
+  State s = model.rest_state();
+  const TetList& tets = model.bodies()[0].tets;
+  const int t = static_cast<int>(tets.rows()) / 2;
+  const Vec3 a = s.x.row(tets(t, 1)), b = s.x.row(tets(t, 2)), c = s.x.row(tets(t, 3));
+  const Vec3 normal = (b - a).cross(c - a).normalized();
+  const Vec3 p = s.x.row(tets(t, 0));
+  s.x.row(tets(t, 0)) = (p - 0.98 * normal.dot(p - a) * normal).transpose();
+  return s;
+}
+
+State squashed(const Model& model, double factor) {
+  State s = model.rest_state();
+  s.x.col(1) *= factor;
+  return s;
+}
+
+std::vector<StartState> corpus() {
+  std::vector<StartState> c;
+  for (double f : {0.01, 0.05, 0.2}) {
+    const std::string pct = std::to_string(int(std::lround(100 * f)));
+    c.push_back({"solid_noise_" + pct + "pct_of_edge", solid_cube,
+                 [f](const Model& m) { return noisy(m, f * kCubeEdge, 3); }});
+    c.push_back({"cloth_noise_" + pct + "pct_of_edge", cloth_sheet,
+                 [f](const Model& m) { return noisy(m, f * kClothEdge, 5); }});
+  }
+  for (double f : {0.9, 0.7})
+    c.push_back({"cloth_compressed_to_" + std::to_string(int(std::lround(100 * f))) + "pct", cloth_sheet,
+                 [f](const Model& m) { return compressed_sheet(m, f, 7); }});
+  c.push_back({"cloth_folded_in_half", cloth_sheet, folded_sheet});
+  c.push_back({"solid_squashed_to_50pct", solid_cube, [](const Model& m) { return squashed(m, 0.5); }});
+  c.push_back({"solid_tet_flattened_to_2pct", solid_cube, flattened_tet});
+  return c;
+}
+
+void PrintTo(const StartState& s, std::ostream* os) { *os << s.name; }
+
+class ReferenceStartCorpus : public ::testing::TestWithParam<StartState> {};
+
+TEST_P(ReferenceStartCorpus, IeConvergesWithinThirtyIterations) {
+  const StartState& start = GetParam();
+  const Model model = start.model();
+  const State s = start.state(model);
+  NewtonOptions options;
+  options.tolerance = 1e-6;
+  options.max_iterations = 200;
+  ImplicitEulerStepper ie(options);
+  State next;
+  ie.step(model, s, &next);
+  const StepStats& stats = ie.last_stats();
+  ASSERT_TRUE(next.x.allFinite()) << start.name;
+  EXPECT_TRUE(stats.converged) << start.name << ": not converged after " << stats.iterations
+                               << " iterations, stop " << stop_reason_name(stats.stop_reason);
+  const auto known = kKnownAboveGoal.find(start.name);
+  const int bound = known == kKnownAboveGoal.end() ? kIterationGoal : known->second;
+  EXPECT_LE(stats.iterations, bound) << start.name << ": " << stats.iterations << " Newton iterations (goal "
+                                     << kIterationGoal << ")";
+  std::printf("[ corpus   ] %-32s %3d iterations, %s\n", start.name.c_str(), stats.iterations,
+              stop_reason_name(stats.stop_reason));
+  if (std::getenv("CORPUS_TRACE"))  // CORPUS_TRACE=1 build/bin/test_sim --gtest_filter='*Corpus*': every iteration
+    for (const NewtonIteration& r : stats.newton_trace)
+      std::printf("  step %.2e grad %.2e alpha %.3g dec %.2e exact %d shift %.3g f %d c %d\n", r.step_inf, r.gradient_inf,
+                  r.alpha, r.decrease, int(r.exact), r.shift, r.factorizations, r.chord_steps);
+}
+
+INSTANTIATE_TEST_SUITE_P(HardStarts, ReferenceStartCorpus, ::testing::ValuesIn(corpus()),
+                         [](const ::testing::TestParamInfo<StartState>& p) { return p.param.name; });
+
+}  // namespace
+}  // namespace impulse::testing
