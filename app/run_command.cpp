@@ -63,6 +63,31 @@ void print_summary(long steps, const std::vector<double>& ms, const std::vector<
                  list_steps(unconverged_steps).c_str());
 }
 
+/// Adds a step's network phase times to *sum (layer times left out).
+void add_phases(const NeuralPhaseTimes& t, NeuralPhaseTimes* sum) {
+  sum->momentum_step_ms += t.momentum_step_ms;
+  sum->features_ms += t.features_ms;
+  sum->matmul_ms += t.matmul_ms;
+  sum->pointwise_ms += t.pointwise_ms;
+  sum->gather_scatter_ms += t.gather_scatter_ms;
+  sum->impulse_ms += t.impulse_ms;
+  sum->contact_ms += t.contact_ms;
+  sum->refine_ms += t.refine_ms;
+  sum->projection_ms += t.projection_ms;
+}
+
+/// For the network steppers: the mean ms per step of each phase (StepStats::neural).
+void print_phases(long steps, const NeuralPhaseTimes& sum) {
+  if (steps <= 0 || sum.network_ms() == 0.0) return;
+  const double n = double(steps);
+  std::printf("network step phases ms/step (mean): momentum step %.2f, features %.2f, network %.2f "
+              "(matmul %.2f, pointwise %.2f, gather/scatter %.2f), impulses %.2f, contact %.2f, refine %.2f, "
+              "velocities %.2f\n",
+              sum.momentum_step_ms / n, sum.features_ms / n, sum.network_ms() / n, sum.matmul_ms / n,
+              sum.pointwise_ms / n, sum.gather_scatter_ms / n, sum.impulse_ms / n, sum.contact_ms / n,
+              sum.refine_ms / n, sum.projection_ms / n);
+}
+
 /// The one line of an output fault (exit 4): the file, frame and reason, and
 /// what is kept. A trajectory the fault left open for writing is recovered
 /// (scenes/trajectory_recovery.hpp) in a new process, or named for `impulse recover`.
@@ -185,6 +210,7 @@ int run_command(const RunArgs& a) {
   std::vector<double> ms;
   std::vector<int> iterations;
   std::vector<long> unconverged;
+  NeuralPhaseTimes phases;
   for (long n = 1; n <= spec.steps; ++n) {
     try {
       stepper->step(model, state, &next);
@@ -205,6 +231,7 @@ int run_command(const RunArgs& a) {
     const StepStats& st = stepper->last_stats();
     ms.push_back(st.total_ms);
     iterations.push_back(st.iterations);
+    add_phases(st.neural, &phases);
     if (!st.converged) unconverged.push_back(n);
     drift.add(state);
     try {
@@ -233,6 +260,7 @@ int run_command(const RunArgs& a) {
     return output_failed(e, *rec);
   }
   print_summary(spec.steps, ms, iterations, unconverged, drift.drift(), *rec);
+  print_phases(spec.steps, phases);
   return kOk;
 }
 

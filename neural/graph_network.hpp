@@ -30,6 +30,8 @@ class GraphNetwork {
   /// Floating-point operations of encode + all layers (matrix products only).
   double flops() const { return flops_; }
   void reset_flops() { flops_ = 0; }
+  /// Where encode, process and pooled_edges add their time (null: not timed).
+  void set_times(NeuralPhaseTimes* times) { times_ = times; }
 
  private:
   const NetworkWeights& w_;
@@ -37,6 +39,8 @@ class GraphNetwork {
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF hidden_, message_, node_in_, node_out_, scratch_, proj_recv_, proj_send_;
   double flops_ = 0;
+  NeuralPhaseTimes* times_ = nullptr;
+  double* clock(double NeuralPhaseTimes::*phase) const { return times_ ? &(times_->*phase) : nullptr; }
 };
 
 }  // namespace impulse

@@ -1,6 +1,7 @@
 #include "neural/mesh_graph_net_stepper.hpp"
 
 #include "neural/features.hpp"
+#include "sim/phase_clock.hpp"
 
 namespace impulse {
 
@@ -20,11 +21,23 @@ void MeshGraphNetStepper::predict(const Model& model, const State& start,
                                   const std::vector<char>& pinned, Positions* x) {
   const NetworkWeights& w = weights();
   const MeshGraph& g = graph();
+  NeuralPhaseTimes* t = times();
   network_->reset_flops();
-  network_->encode(mgn_node_features(model, w, pinned, start.v),
-                   mgn_edge_features(g, w, model.rest_positions(), *x));
-  for (int l = 0; l < w.layer_count(); ++l) network_->process(l, empty_);
-  w.decoder.apply(network_->nodes(), &accel_, &scratch_);
+  network_->set_times(t);
+  MatrixF node_features, edge_features;
+  {
+    PhaseClock clock(&t->features_ms);
+    node_features = mgn_node_features(model, w, pinned, start.v);
+    edge_features = mgn_edge_features(g, w, model.rest_positions(), *x);
+  }
+  network_->encode(node_features, edge_features);
+  if (int(t->layer_ms.size()) < w.layer_count()) t->layer_ms.resize(w.layer_count(), 0.0);
+  for (int l = 0; l < w.layer_count(); ++l) {
+    PhaseClock clock(&t->layer_ms[l]);
+    network_->process(l, empty_);
+  }
+  w.decoder.apply(network_->nodes(), &accel_, &scratch_, t);
+  PhaseClock clock(&t->impulse_ms);  // here the position update from the decoded accelerations
   for (int i = 0; i < g.nodes; ++i)
     if (!pinned[i])
       for (int c = 0; c < 3; ++c) (*x)(i, c) += double(accel_(i, c)) * g.mean_rest_length[i];

@@ -5,6 +5,8 @@
 #include <tbb/parallel_for.h>
 #include <unsupported/Eigen/SpecialFunctions>
 
+#include "sim/phase_clock.hpp"
+
 extern "C" void sgemm_(const char* transa, const char* transb, const int* m, const int* n,
                        const int* k, const float* alpha, const float* a, const int* lda,
                        const float* b, const int* ldb, const float* beta, float* c, const int* ldc);
@@ -55,10 +57,20 @@ void gelu_inplace(float* p, long n) {
 
 void gelu_inplace(MatrixF* x) { gelu_inplace(x->data(), x->size()); }
 
-void Mlp::apply(const MatrixF& x, MatrixF* y, MatrixF* scratch) const {
-  hidden.apply(x, scratch);
-  gelu_inplace(scratch);
-  output.apply(*scratch, y);
+void Mlp::apply(const MatrixF& x, MatrixF* y, MatrixF* scratch, NeuralPhaseTimes* times) const {
+  {
+    PhaseClock clock(times ? &times->matmul_ms : nullptr);
+    hidden.apply(x, scratch);
+  }
+  {
+    PhaseClock clock(times ? &times->pointwise_ms : nullptr);
+    gelu_inplace(scratch);
+  }
+  {
+    PhaseClock clock(times ? &times->matmul_ms : nullptr);
+    output.apply(*scratch, y);
+  }
+  PhaseClock clock(times ? &times->pointwise_ms : nullptr);
   if (has_norm) norm.apply_inplace(y);
 }
 

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "sim/stepper.hpp"
+
 namespace impulse {
 
 using MatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -36,7 +38,8 @@ struct Mlp {
   LayerNorm norm;
   int in() const { return hidden.in(); }
   int out() const { return output.out(); }
-  void apply(const MatrixF& x, MatrixF* y, MatrixF* scratch) const;
+  /// y = MLP(x); with `times`, adds its products and its pointwise work there.
+  void apply(const MatrixF& x, MatrixF* y, MatrixF* scratch, NeuralPhaseTimes* times = nullptr) const;
   double flops(long rows) const { return hidden.flops(rows) + output.flops(rows); }
 };
 

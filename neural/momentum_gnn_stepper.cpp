@@ -2,6 +2,7 @@
 
 #include "neural/features.hpp"
 #include "sim/dihedral_angle.hpp"
+#include "sim/phase_clock.hpp"
 
 namespace impulse {
 
@@ -31,67 +32,96 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
                                  const std::vector<char>& pinned, Positions* x) {
   const NetworkWeights& w = weights();
   const MeshGraph& g = graph();
-  const bool shell = w.body == NetworkBody::Shell;
-  const double dt = model.dt();
-  const int E = int(g.edges.size()), H = int(g.hinges.size());
+  NeuralPhaseTimes* t = times();
   network_->reset_flops();
-  network_->encode(momentum_gnn_node_features(model, w, pinned),
-                   momentum_gnn_edge_features(g, w, start.x, *x));
+  network_->set_times(t);
+  MatrixF node_features, edge_features;
+  {
+    PhaseClock clock(&t->features_ms);
+    node_features = momentum_gnn_node_features(model, w, pinned);
+    edge_features = momentum_gnn_edge_features(g, w, start.x, *x);
+  }
+  network_->encode(node_features, edge_features);
   double decoder_flops = 0;
+  if (int(t->layer_ms.size()) < w.layer_count()) t->layer_ms.resize(w.layer_count(), 0.0);
+  for (int l = 0; l < w.layer_count(); ++l) {
+    PhaseClock layer_clock(&t->layer_ms[l]);
+    layer_geometry(*x);
+    network_->process(l, geometry_);
+    network_->pooled_edges(&pooled_);
+    decoder_flops += decode_and_move(model, w.layers[l], pinned, x);
+  }
+  flops_ = network_->flops() + decoder_flops;
+}
+
+void MomentumGnnStepper::layer_geometry(const Positions& x) {
+  // Eq. 20: strain (and dihedral deviation, or volume ratio) at x^(l-1),
+  // normalized like the momentum-step columns of the edge features.
+  PhaseClock clock(&times()->features_ms);
+  const NetworkWeights& w = weights();
+  const MeshGraph& g = graph();
+  const bool shell = w.body == NetworkBody::Shell;
+  const int E = int(g.edges.size());
   const int vr = w.volume_ratio_column();
   auto normalized = [&w](double value, int column) {
     return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
   };
-  for (int l = 0; l < w.layer_count(); ++l) {
-    // Eq. 20: strain (and dihedral deviation, or volume ratio) at x^(l-1),
-    // normalized like the momentum-step columns of the edge features.
-    edge_geometry(g, *x, &strain_, shell ? &dihedral_ : nullptr);
-    if (vr >= 0) edge_min_volume_ratio(g, *x, &volume_ratio_);
-    geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
-    for (int e = 0; e < E; ++e)
-      for (int d = 2 * e; d < 2 * e + 2; ++d) {
-        geometry_(d, 0) = normalized(strain_[e], 1);
-        if (shell) geometry_(d, 1) = normalized(dihedral_[e], 3);
-        if (vr >= 0) geometry_(d, 1) = normalized(volume_ratio_[e], vr);
-      }
-    network_->process(l, geometry_);
-    network_->pooled_edges(&pooled_);
-    const NetworkLayer& L = w.layers[l];
-    L.stretch.apply(pooled_, &w_stretch_, &scratch_);
-    decoder_flops += L.stretch.flops(E);
+  edge_geometry(g, x, &strain_, shell ? &dihedral_ : nullptr);
+  if (vr >= 0) edge_min_volume_ratio(g, x, &volume_ratio_);
+  geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
+  for (int e = 0; e < E; ++e)
+    for (int d = 2 * e; d < 2 * e + 2; ++d) {
+      geometry_(d, 0) = normalized(strain_[e], 1);
+      if (shell) geometry_(d, 1) = normalized(dihedral_[e], 3);
+      if (vr >= 0) geometry_(d, 1) = normalized(volume_ratio_[e], vr);
+    }
+}
 
-    // Impulses in double: w grad l (eqs. 13-16) and w_b grad theta (eq. 18).
-    impulse_.setZero(g.nodes, 3);
-    for (int e = 0; e < E; ++e) {
-      const int a = g.edges[e][0], b = g.edges[e][1];
-      const Vec3 d = (x->row(a) - x->row(b)).transpose();
-      const double len = d.norm();
-      if (!(len > 0)) continue;
-      const double W = double(w_stretch_(e, 0)) * edge_mass_[e] * g.rest_length[e] / dt;
-      const Vec3 p = W * d / len;
-      impulse_.row(a) += p.transpose();
-      impulse_.row(b) -= p.transpose();
-    }
-    if (shell && H > 0) {
-      hinge_pooled_.resize(H, w.latent);
+double MomentumGnnStepper::decode_and_move(const Model& model, const NetworkLayer& L,
+                                           const std::vector<char>& pinned, Positions* x) {
+  const MeshGraph& g = graph();
+  const bool shell = weights().body == NetworkBody::Shell;
+  const int E = int(g.edges.size()), H = int(g.hinges.size());
+  NeuralPhaseTimes* t = times();
+  L.stretch.apply(pooled_, &w_stretch_, &scratch_, t);
+  double flops = L.stretch.flops(E);
+  if (shell && H > 0) {
+    {
+      PhaseClock clock(&t->gather_scatter_ms);
+      hinge_pooled_.resize(H, weights().latent);
       for (int h = 0; h < H; ++h) hinge_pooled_.row(h) = pooled_.row(g.hinge_edge[h]);
-      L.bend.apply(hinge_pooled_, &w_bend_, &scratch_);
-      decoder_flops += L.bend.flops(H);
-      for (int h = 0; h < H; ++h) {
-        const auto& v = g.hinges[h];
-        const Eigen::Matrix<double, 12, 1> grad = dihedral_angle_gradient<double>(
-            x->row(v[0]).transpose(), x->row(v[1]).transpose(), x->row(v[2]).transpose(),
-            x->row(v[3]).transpose());
-        const double l0 = g.rest_length[g.hinge_edge[h]];
-        const double W = double(w_bend_(h, 0)) * hinge_mass_[h] * l0 * l0 / dt;
-        for (int k = 0; k < 4; ++k) impulse_.row(v[k]) += W * grad.segment<3>(3 * k).transpose();
-      }
     }
-    // x^(l) = x^(l-1) + dt^2 a, a_i = impulse_i / (m_i dt)  (eq. 19); pins stay.
-    for (int i = 0; i < g.nodes; ++i)
-      if (!pinned[i]) x->row(i) += (dt / model.masses()[i]) * impulse_.row(i);
+    L.bend.apply(hinge_pooled_, &w_bend_, &scratch_, t);
+    flops += L.bend.flops(H);
   }
-  flops_ = network_->flops() + decoder_flops;
+  PhaseClock clock(&t->impulse_ms);
+  const double dt = model.dt();
+  // Impulses in double: w grad l (eqs. 13-16) and w_b grad theta (eq. 18).
+  impulse_.setZero(g.nodes, 3);
+  for (int e = 0; e < E; ++e) {
+    const int a = g.edges[e][0], b = g.edges[e][1];
+    const Vec3 d = (x->row(a) - x->row(b)).transpose();
+    const double len = d.norm();
+    if (!(len > 0)) continue;
+    const double W = double(w_stretch_(e, 0)) * edge_mass_[e] * g.rest_length[e] / dt;
+    const Vec3 p = W * d / len;
+    impulse_.row(a) += p.transpose();
+    impulse_.row(b) -= p.transpose();
+  }
+  if (shell)
+    for (int h = 0; h < H; ++h) {
+      const auto& v = g.hinges[h];
+      const Eigen::Matrix<double, 12, 1> grad = dihedral_angle_gradient<double>(
+          x->row(v[0]).transpose(), x->row(v[1]).transpose(), x->row(v[2]).transpose(),
+          x->row(v[3]).transpose());
+      const double l0 = g.rest_length[g.hinge_edge[h]];
+      const double W = double(w_bend_(h, 0)) * hinge_mass_[h] * l0 * l0 / dt;
+      for (int k = 0; k < 4; ++k) impulse_.row(v[k]) += W * grad.segment<3>(3 * k).transpose();
+    }
+  // x^(l) = x^(l-1) + dt^2 a, a_i = impulse_i / (m_i dt)  (eq. 19); pins stay.
+  for (int i = 0; i < g.nodes; ++i)
+    if (!pinned[i]) x->row(i) += (dt / model.masses()[i]) * impulse_.row(i);
+  return flops;
 }
 
 }  // namespace impulse

@@ -29,6 +29,12 @@ class MomentumGnnStepper final : public NeuralStepper {
                Positions* x) override;
 
  private:
+  /// geometry_: eq. 20's per-layer edge inputs at x.
+  void layer_geometry(const Positions& x);
+  /// Layer L's decoders on pooled_, their impulses, and the move of the free
+  /// vertices of *x (eq. 19). Returns the decoders' floating-point operations.
+  double decode_and_move(const Model& model, const NetworkLayer& L, const std::vector<char>& pinned, Positions* x);
+
   std::unique_ptr<GraphNetwork> network_;
   std::vector<double> edge_mass_, hinge_mass_, strain_, dihedral_, volume_ratio_;
   MatrixF geometry_, pooled_, hinge_pooled_, w_stretch_, w_bend_, scratch_;

@@ -8,6 +8,7 @@
 #include "sim/contact_system.hpp"
 #include "sim/momentum_step.hpp"
 #include "sim/model.hpp"
+#include "sim/phase_clock.hpp"
 
 namespace impulse {
 namespace {
@@ -104,16 +105,22 @@ void NeuralStepper::do_prepare(const Model& model) {
 
 void NeuralStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {
   do_prepare(model);
+  NeuralPhaseTimes& t = stats->neural;
+  times_ = &t;
   const double dt = model.dt(), t_end = state.t + dt;
   const std::vector<char> pinned = model.pinned_mask(t_end);
   // 1. Momentum step with pins and contact (its contact displacement spread
   //    over the contact vertices' rings with contact_spread_rings).
-  next->x = momentum_step(model, state, contact_.get());
-  if (spread_) {
-    const Positions x_free = momentum_step(model, state, nullptr);
-    next->x = x_free + spread_->spread(next->x - x_free, pinned);
+  Positions x_m;
+  {
+    PhaseClock clock(&t.momentum_step_ms);
+    next->x = momentum_step(model, state, contact_.get());
+    if (spread_) {
+      const Positions x_free = momentum_step(model, state, nullptr);
+      next->x = x_free + spread_->spread(next->x - x_free, pinned);
+    }
+    x_m = next->x;
   }
-  Positions x_m = next->x;
   // 2. Network.
   predict(model, state, pinned, &next->x);
   // 2b. Contact again on the network's output; its displacement is a contact
@@ -124,9 +131,13 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   int passes = 1;
   if (contact_ && options_.contact_after_network) {
     for (int& pass = passes;; ++pass) {
-      const Positions predicted = next->x;
-      contact_->separate(state, t_end, pinned, &next->x);
-      const Positions displacement = next->x - predicted;
+      Positions displacement;
+      {
+        PhaseClock clock(&t.contact_ms);
+        const Positions predicted = next->x;
+        contact_->separate(state, t_end, pinned, &next->x);
+        displacement = next->x - predicted;
+      }
       if (pass >= options_.contact_iterations || displacement.cwiseAbs().maxCoeff() == 0.0) {
         x_m += displacement;
         break;
@@ -137,8 +148,12 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
     }
   }
   // 2c. Refinement: ie-qn iterations on the full eq. 9 potential.
-  if (options_.refine_iterations > 0) refine(model, state, &next->x, stats);
+  if (options_.refine_iterations > 0) {
+    PhaseClock clock(&t.refine_ms);
+    refine(model, state, &next->x, stats);
+  }
   // 3. Velocities.
+  PhaseClock clock(&t.projection_ms);
   next->v = (next->x - state.x) / dt;
   next->t = t_end;
   if (options_.velocity_projection) {

@@ -78,6 +78,8 @@ class NeuralStepper : public Stepper {
                        Positions* x) = 0;
   virtual void bind(const Model& model) = 0;
   const MeshGraph& graph() const { return graph_; }
+  /// The running step's phase times, for predict() to add its parts to.
+  NeuralPhaseTimes* times() const { return times_; }
   double flops_ = 0;
 
  private:
@@ -91,6 +93,7 @@ class NeuralStepper : public Stepper {
   std::unique_ptr<class MomentumStepContact> contact_;
   std::unique_ptr<ContactImpulseSpread> spread_;
   std::unique_ptr<QuasiNewtonStepper> refiner_;  ///< with refine_iterations > 0
+  NeuralPhaseTimes* times_ = nullptr;
 };
 
 }  // namespace impulse

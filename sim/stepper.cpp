@@ -51,6 +51,10 @@ void Stepper::step(const Model& model, const State& state, State* next) {
   stats_.line_search_ms = stats_.analysis_ms = stats_.contact_impulse = 0.0;
   stats_.residual_history.clear();
   stats_.newton_trace.clear();
+  std::vector<double> layer_ms = std::move(stats_.neural.layer_ms);  // keeps its capacity
+  layer_ms.clear();
+  stats_.neural = NeuralPhaseTimes{};
+  stats_.neural.layer_ms = std::move(layer_ms);
   do_step(model, state, next, &stats_);
   stats_.total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

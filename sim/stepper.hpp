@@ -39,6 +39,23 @@ enum class StopReason {
 /// "tolerance", "rounding", "line_search", "cap", "fixed" or "" (None).
 const char* stop_reason_name(StopReason r);
 
+/// Where a network step's time goes (ms; the neural steppers fill it, zero
+/// otherwise). The network's own work is split by kind over all its layers and
+/// passes (matmul + pointwise + gather_scatter), and per layer in layer_ms.
+struct NeuralPhaseTimes {
+  double momentum_step_ms = 0.0;  ///< x_m with pins and the first contact solve
+  double features_ms = 0.0;       ///< input features and eq. 20's per-layer geometry
+  double matmul_ms = 0.0;         ///< sgemm of every MLP, encoders and decoders included, with its bias
+  double pointwise_ms = 0.0;      ///< GELU, LayerNorm, residual adds
+  double gather_scatter_ms = 0.0; ///< node rows to edges, messages to receivers, edge pooling
+  double impulse_ms = 0.0;        ///< impulses from the decoded weights and the position update
+  double contact_ms = 0.0;        ///< the second contact solve(s) on the network's output
+  double refine_ms = 0.0;         ///< refine_iterations of ie-qn
+  double projection_ms = 0.0;     ///< velocities and their projection (eqs. 21-26)
+  std::vector<double> layer_ms;   ///< each message-passing layer, decoding included, summed over passes
+  double network_ms() const { return matmul_ms + pointwise_ms + gather_scatter_ms; }
+};
+
 struct StepStats {
   int iterations = 0;       ///< Newton iterations (IE) or message-passing layers (GNN)
   double residual = 0.0;    ///< final ||dx||_inf / dt (m/s) for Newton; 0 otherwise
@@ -55,6 +72,7 @@ struct StepStats {
   /// Capacity reserved up front.
   std::vector<double> residual_history;
   std::vector<NewtonIteration> newton_trace;  ///< per iteration (IE only)
+  NeuralPhaseTimes neural;  ///< network steppers only
 };
 
 /// A step that could not be completed (non-finite state, solver failure).

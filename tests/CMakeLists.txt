@@ -68,6 +68,7 @@ add_executable(test_neural
   neural/test_neural_geometry.cpp
   neural/test_neural_steppers.cpp
   neural/test_refinement.cpp
+  neural/test_step_phases.cpp
   sim/test_constrained_implicit_euler.cpp
 )
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)

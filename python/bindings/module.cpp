@@ -230,6 +230,19 @@ PYBIND11_MODULE(_impulse, m) {
           trace.append(row);
         }
         d["newton_trace"] = trace;
+        const NeuralPhaseTimes& n = s.neural;
+        py::dict phases;
+        phases["momentum_step_ms"] = n.momentum_step_ms;
+        phases["features_ms"] = n.features_ms;
+        phases["matmul_ms"] = n.matmul_ms;
+        phases["pointwise_ms"] = n.pointwise_ms;
+        phases["gather_scatter_ms"] = n.gather_scatter_ms;
+        phases["impulse_ms"] = n.impulse_ms;
+        phases["contact_ms"] = n.contact_ms;
+        phases["refine_ms"] = n.refine_ms;
+        phases["projection_ms"] = n.projection_ms;
+        phases["layer_ms"] = n.layer_ms;
+        d["neural_phases"] = phases;
         return d;
       });
   m.def(
