@@ -33,6 +33,10 @@ NeuralStepper::NeuralStepper(std::shared_ptr<const NetworkWeights> weights, Neur
 }
 
 std::vector<std::string> NeuralStepper::check_model(const Model& model) const {
+  return check_model(model, build_mesh_graph(model));
+}
+
+std::vector<std::string> NeuralStepper::check_model(const Model& model, const MeshGraph& g) const {
   const NetworkWeights& w = *weights_;
   const BodyKind kind = w.body == NetworkBody::Solid ? BodyKind::Solid : BodyKind::Shell;
   for (const Body& b : model.bodies())
@@ -41,7 +45,6 @@ std::vector<std::string> NeuralStepper::check_model(const Model& model) const {
                                   (b.kind == BodyKind::Solid ? "solid" : "shell") + " but the " +
                                   to_string(w.kind) + " weights are for " + to_string(w.body) + "s");
   std::vector<std::pair<std::string, std::pair<double, double>>> spans;
-  const MeshGraph g = build_mesh_graph(model);
   const auto [lmin, lmax] = std::minmax_element(g.rest_length.begin(), g.rest_length.end());
   spans.push_back({"edge_length", {*lmin, *lmax}});
   auto span_of = [&](auto get) {
@@ -91,16 +94,17 @@ void NeuralStepper::refine(const Model& model, const State& state, Positions* x,
 }
 
 void NeuralStepper::do_prepare(const Model& model) {
-  if (bound_ == &model) return;
-  for (const auto& warning : check_model(model))
-    std::fprintf(stderr, "%s: warning: %s\n", name().c_str(), warning.c_str());
+  if (bound_ == model.id()) return;
+  bound_ = 0;  // until this model is bound: a refused one leaves no half-bound state
   graph_ = build_mesh_graph(model);
+  for (const auto& warning : check_model(model, graph_))
+    std::fprintf(stderr, "%s: warning: %s\n", name().c_str(), warning.c_str());
   contact_ = model.contact() ? model.contact()->make_momentum_step_contact(model) : nullptr;
   spread_ = contact_ && options_.contact_spread_rings > 0
                 ? std::make_unique<ContactImpulseSpread>(graph_, model.masses(), options_.contact_spread_rings)
                 : nullptr;
   bind(model);
-  bound_ = &model;
+  bound_ = model.id();
 }
 
 void NeuralStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {

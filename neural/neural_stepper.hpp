@@ -68,6 +68,8 @@ class NeuralStepper : public Stepper {
   /// Throws std::invalid_argument when the model is outside the trained ranges
   /// (or has bodies of the other kind); returns the warnings otherwise.
   std::vector<std::string> check_model(const Model& model) const;
+  /// The same with the model's graph already built.
+  std::vector<std::string> check_model(const Model& model, const MeshGraph& graph) const;
 
  protected:
   void do_step(const Model& model, const State& state, State* next, StepStats* stats) final;
@@ -88,7 +90,7 @@ class NeuralStepper : public Stepper {
 
   std::shared_ptr<const NetworkWeights> weights_;
   NeuralOptions options_;
-  const Model* bound_ = nullptr;
+  std::uint64_t bound_ = 0;  ///< Model::id() of the model the graph and caches are for
   MeshGraph graph_;
   std::unique_ptr<class MomentumStepContact> contact_;
   std::unique_ptr<ContactImpulseSpread> spread_;

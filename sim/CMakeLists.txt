@@ -10,6 +10,7 @@ add_library(impulse_sim
   implicit_euler_stepper.cpp
   implicit_midpoint_stepper.cpp
   inertia_energy.cpp
+  instance_id.cpp
   materials/discrete_shell_bending.cpp
   materials/neo_hookean.cpp
   materials/stvk_membrane.cpp

@@ -251,11 +251,11 @@ ConstrainedImplicitEulerStepper::ConstrainedImplicitEulerStepper(ConstrainedOpti
 ConstrainedImplicitEulerStepper::~ConstrainedImplicitEulerStepper() = default;
 
 void ConstrainedImplicitEulerStepper::bind(const Model& model) {
-  if (bound_ != &model) {
+  if (bound_ != model.id()) {
     problem_ = std::make_unique<Problem>();
     problem_->step = std::make_unique<StepPotential>(model, model.dt());
     if (model.contact()) problem_->contact = model.contact()->make_momentum_step_contact(model);
-    bound_ = &model;
+    bound_ = model.id();
   }
 }
 

@@ -62,7 +62,7 @@ class ConstrainedImplicitEulerStepper final : public Stepper {
   ConstrainedOptions options_;
   ImplicitEulerStepper ie_;
   std::unique_ptr<Problem> problem_;
-  const Model* bound_ = nullptr;
+  std::uint64_t bound_ = 0;  ///< Model::id() of the model problem_ is for
   double violation_ = 0.0;
   bool constrained_ = false;
 };

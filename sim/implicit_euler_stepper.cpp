@@ -13,10 +13,10 @@ Positions ImplicitEulerStepper::momentum_step(const Model& model, const State& s
 void ImplicitEulerStepper::do_step(const Model& model, const State& state, State* next,
                                    StepStats* stats) {
   bool pattern_changed = false;
-  if (bound_model_ != &model || step_ == nullptr) {
+  if (bound_model_ != model.id() || step_ == nullptr) {
     step_ = std::make_unique<StepPotential>(model, model.dt());
     newton_.set_masses(model.masses());
-    bound_model_ = &model;
+    bound_model_ = model.id();
     pattern_changed = true;
   }
   const double dt = model.dt(), t_end = state.t + dt;

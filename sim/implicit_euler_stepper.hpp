@@ -32,7 +32,7 @@ class ImplicitEulerStepper final : public Stepper {
 
  private:
   NewtonSolver newton_;
-  const Model* bound_model_ = nullptr;
+  std::uint64_t bound_model_ = 0;  ///< Model::id() of the model the caches are for
   std::unique_ptr<StepPotential> step_;
 };
 

@@ -9,10 +9,10 @@ ImplicitMidpointStepper::~ImplicitMidpointStepper() = default;
 
 void ImplicitMidpointStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {
   bool pattern_changed = false;
-  if (bound_model_ != &model || step_ == nullptr) {
+  if (bound_model_ != model.id() || step_ == nullptr) {
     step_ = std::make_unique<StepPotential>(model, 0.5 * model.dt());
     newton_.set_masses(model.masses());
-    bound_model_ = &model;
+    bound_model_ = model.id();
     pattern_changed = true;
   }
   const double h = model.dt(), t_end = state.t + h;

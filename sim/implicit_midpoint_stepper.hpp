@@ -39,7 +39,7 @@ class ImplicitMidpointStepper final : public Stepper {
 
  private:
   NewtonSolver newton_;
-  const Model* bound_model_ = nullptr;
+  std::uint64_t bound_model_ = 0;  ///< Model::id() of the model the caches are for
   std::unique_ptr<StepPotential> step_;  ///< inertia at h/2
 };
 

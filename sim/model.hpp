@@ -8,6 +8,7 @@
 
 #include "sim/contact_system.hpp"
 #include "sim/energy.hpp"
+#include "sim/instance_id.hpp"
 #include "sim/materials/material_parameters.hpp"
 #include "sim/state.hpp"
 
@@ -56,6 +57,9 @@ class Model {
   /// Body index of every vertex (#V).
   const std::vector<int>& body_of_vertex() const { return body_of_vertex_; }
   const std::vector<PinGroup>& pin_groups() const { return pins_; }
+  /// Unique to this object and its contents (sim/instance_id.hpp): the key of
+  /// the steppers' per-model caches.
+  std::uint64_t id() const { return id_.value(); }
   /// Elastic energies (Neo-Hookean, membrane, bending), global indices.
   const std::vector<EnergyPtr>& internal_energies() const { return energies_; }
   const Vec3& gravity() const { return gravity_; }
@@ -90,6 +94,7 @@ class Model {
   double dt_ = 1.0 / 60.0;
   double length_ = 1.0;
   std::shared_ptr<const ContactSystem> contact_;
+  InstanceId id_;
 };
 
 }  // namespace impulse

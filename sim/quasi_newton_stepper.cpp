@@ -14,7 +14,7 @@ void QuasiNewtonStepper::bind(const Model& model) {
   for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
   rest_potential_ = std::make_unique<Potential>(terms, model.vertex_count());
   factored_ = false;
-  bound_model_ = &model;
+  bound_model_ = model.id();
 }
 
 void QuasiNewtonStepper::update_pins(const Model& model, double t_end, StepStats* stats) {
@@ -30,7 +30,7 @@ void QuasiNewtonStepper::update_pins(const Model& model, double t_end, StepStats
 
 void QuasiNewtonStepper::refine(const Model& model, const State& state, int iterations, Positions* x,
                                 StepStats* stats) {
-  if (bound_model_ != &model || step_ == nullptr) bind(model);
+  if (bound_model_ != model.id() || step_ == nullptr) bind(model);
   const double t_end = state.t + model.dt();
   update_pins(model, t_end, stats);
   step_->begin_step(state, t_end, free_momentum_step(model, state));

@@ -34,7 +34,7 @@ class QuasiNewtonStepper final : public Stepper {
   void update_pins(const Model& model, double t_end, StepStats* stats);
 
   QuasiNewtonSolver solver_;
-  const Model* bound_model_ = nullptr;
+  std::uint64_t bound_model_ = 0;  ///< Model::id() of the model the caches are for
   std::unique_ptr<StepPotential> step_;            ///< what is minimized
   std::unique_ptr<InertiaEnergy> rest_inertia_;    ///< H0's inertia term (its target is irrelevant)
   std::unique_ptr<Potential> rest_potential_;      ///< inertia + internal: H0's terms
