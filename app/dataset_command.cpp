@@ -142,7 +142,7 @@ int dataset_command(const CLI::App& app, const DatasetArgs& a) {
                    long(t.rest.rows()), t.times.size(), have ? " (kept from the interrupted run)" : "");
   }
   if (tty) std::fprintf(stderr, "\n");
-  DatasetHeader header{config.kind, "impulse 0.1.0", config.source.dump(), config.seed, config.trajectories,
+  DatasetHeader header{config.kind, IMPULSE_VERSION, config.source.dump(), config.seed, config.trajectories,
                        std::to_string(shard) + "/" + std::to_string(shards)};
   try {
     assemble_dataset(out, header, part_files);

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   impulse::use_single_threaded_blas();  // sim/blas_threads.hpp: why
   CLI::App app{"impulse: deformable-body simulation with implicit-Euler and neural steppers"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("impulse 0.1.0"));
+  app.set_version_flag("--version", std::string(IMPULSE_VERSION));
 
   RunArgs run;
   add_run_command(app, &run);

@@ -47,6 +47,7 @@ add_executable(test_app
 )
 target_link_libraries(test_app PRIVATE impulse_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>"
+                                           IMPULSE_EXPECTED_VERSION="impulse ${PROJECT_VERSION}"
                                            IMPULSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/examples"
                                            IMPULSE_BAD_INPUT_DIR="${PROJECT_SOURCE_DIR}/tests/data/bad")
 add_dependencies(test_app impulse)

@@ -34,6 +34,12 @@ std::string cube_scene(int steps) {
               "initial_velocity": {"linear": [1, 0, 0], "angular": [0, 2, 0]}}]})";
 }
 
+TEST(Cli, VersionIsTheProjectVersion) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.output, std::string(IMPULSE_EXPECTED_VERSION) + "\n");
+}
+
 TEST(Cli, RunWritesTrajectoryXdmfAndCsv) {
   const auto dir = fresh_directory();
   const auto scene = write_file(dir / "cube.json", cube_scene(12));
