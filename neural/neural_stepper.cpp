@@ -161,12 +161,11 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   next->v = (next->x - state.x) / dt;
   next->t = t_end;
   if (options_.velocity_projection) {
-    const Positions v_m = (x_m - state.x) / dt;
     for (size_t b = 0; b < model.bodies().size(); ++b) {
       if (model.body_is_pinned(int(b), t_end)) continue;
       const Body& body = model.bodies()[b];
       const int begin = body.first_vertex, end = begin + body.vertex_count;
-      const MomentumTarget target = momentum_about_origin(model.masses(), x_m, v_m, begin, end);
+      const MomentumTarget target = step_momentum(model.masses(), state.x, x_m, dt, begin, end);
       project_velocities(model.masses(), next->x, begin, end, target, &next->v);
     }
   }

@@ -3,16 +3,6 @@
 #include <Eigen/Dense>
 
 namespace impulse {
-MomentumTarget momentum_about_origin(const Eigen::VectorXd& masses, const Positions& x,
-                                     const Positions& v, int begin, int end) {
-  MomentumTarget t;
-  for (int i = begin; i < end; ++i) {
-    const Vec3 p = masses[i] * v.row(i).transpose();
-    t.linear += p;
-    t.angular += x.row(i).transpose().cross(p);
-  }
-  return t;
-}
 
 void project_velocities(const Eigen::VectorXd& masses, const Positions& x, int begin, int end,
                         const MomentumTarget& target, Positions* v) {

@@ -1,5 +1,6 @@
 add_library(impulse_sim
   blas_threads.cpp
+  body_momentum.cpp
   cholmod_solver.cpp
   constrained_implicit_euler_stepper.cpp
   contact_system.cpp

@@ -8,6 +8,7 @@
 #include <IpTNLP.hpp>
 
 #include "sim/contact_system.hpp"
+#include "sim/body_momentum.hpp"
 #include "sim/momentum_step.hpp"
 #include "sim/potential.hpp"
 #include "sim/step_potential.hpp"
@@ -94,16 +95,11 @@ class StepNlp final : public Ipopt::TNLP {
     const Positions p = positions(x);
     for (size_t k = 0; k < bodies_.size(); ++k) {
       const Body& body = model_.bodies()[bodies_[k]];
-      Vec3 P = Vec3::Zero(), L = Vec3::Zero();
-      for (int i = body.first_vertex; i < body.first_vertex + body.vertex_count; ++i) {
-        const double m_dt = model_.masses()[i] / model_.dt();
-        const Vec3 xi = p.row(i).transpose(), xn = start_.x.row(i).transpose();
-        P += m_dt * (xi - xn);
-        L += m_dt * xn.cross(xi);  // = m x_i x (x_i - x_n,i) / dt
-      }
+      const MomentumTarget PL = step_momentum(model_.masses(), start_.x, p, model_.dt(), body.first_vertex,
+                                              body.first_vertex + body.vertex_count);
       for (int c = 0; c < 3; ++c) {
-        g[6 * k + c] = P[c];
-        g[6 * k + 3 + c] = L[c];
+        g[6 * k + c] = PL.linear[c];
+        g[6 * k + 3 + c] = PL.angular[c];
       }
     }
     return true;
@@ -219,14 +215,10 @@ Eigen::VectorXd ConstrainedImplicitEulerStepper::constraints(const Model& model,
   Eigen::VectorXd c(6 * bodies.size());
   for (size_t k = 0; k < bodies.size(); ++k) {
     const Body& body = model.bodies()[bodies[k]];
-    Vec3 P = Vec3::Zero(), L = Vec3::Zero();
-    for (int i = body.first_vertex; i < body.first_vertex + body.vertex_count; ++i) {
-      const Vec3 p = model.masses()[i] * (x.row(i) - start.x.row(i)).transpose() / model.dt();
-      P += p;
-      L += x.row(i).transpose().cross(p);
-    }
-    c.segment<3>(6 * k) = P;
-    c.segment<3>(6 * k + 3) = L;
+    const MomentumTarget PL = step_momentum(model.masses(), start.x, x, model.dt(), body.first_vertex,
+                                            body.first_vertex + body.vertex_count);
+    c.segment<3>(6 * k) = PL.linear;
+    c.segment<3>(6 * k + 3) = PL.angular;
   }
   return c;
 }
@@ -291,13 +283,10 @@ void ConstrainedImplicitEulerStepper::constrain(const Model& model, const State&
   std::vector<double> targets;
   for (int b : bodies) {
     const Body& body = model.bodies()[b];
-    Vec3 P = Vec3::Zero(), L = Vec3::Zero();
-    for (int i = body.first_vertex; i < body.first_vertex + body.vertex_count; ++i) {
-      const Vec3 p = model.masses()[i] * (x_m.row(i) - state.x.row(i)).transpose() / dt;
-      P += p;
-      L += x_m.row(i).transpose().cross(p);
-    }
-    targets.insert(targets.end(), {P.x(), P.y(), P.z(), L.x(), L.y(), L.z()});
+    const MomentumTarget PL =
+        step_momentum(model.masses(), state.x, x_m, dt, body.first_vertex, body.first_vertex + body.vertex_count);
+    targets.insert(targets.end(), {PL.linear.x(), PL.linear.y(), PL.linear.z(), PL.angular.x(), PL.angular.y(),
+                                   PL.angular.z()});
   }
 
   // 3. Ipopt on the eq. 9 potential (inertia around the collision-free momentum step).
