@@ -11,7 +11,8 @@ noises on the start positions; random rotations for MeshGraphNets only.
 Checkpoints (atomic) every `checkpoint_every` iterations and --resume; a CSV log
 and a loss-curve PNG; validation on held-out trajectories reports the optimality
 gap (median, 90th percentile) against the dataset's IE solutions; the weights
-file is exported at every validation and at the end.
+file is exported at every validation and at the end, and best_weights.h5 whenever
+a validation median is the lowest so far.
 """
 import argparse
 import csv
@@ -454,14 +455,16 @@ def save_atomic(obj, path):
     replace_atomically(path, write)
 
 
-def export(net, c, ranges, out, iteration, gap):
+def export(net, c, ranges, out, iteration, gap, name="weights.h5"):
+    """OUT/name (weights.h5: the latest validated network; best_weights.h5: the
+    one with the lowest validation median so far)."""
     module = net.module if hasattr(net, "module") else net
     module.ranges = ranges
     module.recipe = {"trained": True, "iterations": iteration, "config": c, "loss": "eq. 9 potential",
                      "optimizer": "Adam", "validation_gap_median": gap[0], "validation_gap_p90": gap[1]}
     module.provenance = {"datasets": c["datasets"], "generator": "impulse dataset (ie stepper)",
                          "trainer": "python3 -m impulse.train"}
-    save_weights(os.path.join(out, "weights.h5"), module)
+    save_weights(os.path.join(out, name), module)
 
 
 def split_held_out(trajectories, fraction, per_dataset=False):
@@ -551,6 +554,7 @@ def train(c, resume=False, device="cpu", log=print):
     net.to(device)
     opt = torch.optim.Adam(net.parameters(), lr=c["learning_rate"])
     start, rows = 0, []
+    best_median = math.inf  # the lowest validation median so far (best_weights.h5)
     # With weight_average_decay, validation and export use the average (impulse.weight_average).
     average = WeightAverage(net, c["weight_average_decay"]) if c["weight_average_decay"] else None
     ckpt = os.path.join(c["output"], "checkpoint.pt")
@@ -561,6 +565,7 @@ def train(c, resume=False, device="cpu", log=print):
         if average is not None:
             average.load_state_dict(state.get("average", state["net"]))
         start, rows = state["iteration"], state["log"]
+        best_median = state.get("best_median", math.inf)
         log(f"resumed from {ckpt} at iteration {start}")
     evaluated = average.net if average is not None else net
     # Data parallel: every rank runs its share of the batch; gradients are
@@ -599,6 +604,9 @@ def train(c, resume=False, device="cpu", log=print):
                            per_dataset=per_dataset)
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
             export(evaluated, c, ranges, c["output"], it + 1, gap)
+            if gap[0] < best_median:  # NaN (no states) never is
+                best_median = gap[0]
+                export(evaluated, c, ranges, c["output"], it + 1, gap, name="best_weights.h5")
             log(f"iteration {it + 1}: loss {value:.4g}, validation gap median {gap[0]:.3f}, "
                 f"p90 {gap[1]:.3f} ({gap[2]} states), {row['seconds']:.0f} s")
             if len(per_dataset) > 1:
@@ -609,7 +617,7 @@ def train(c, resume=False, device="cpu", log=print):
             log(progress_line(rows, start, c["iterations"], c["minutes"]))
         if rank == 0 and ((it + 1) % c["checkpoint_every"] == 0 or done):
             state = {"net": net.state_dict(), "optimizer": opt.state_dict(), "iteration": it + 1,
-                     "log": rows, "config": c}
+                     "log": rows, "config": c, "best_median": best_median}
             if average is not None:
                 state["average"] = average.state_dict()
             save_atomic(state, ckpt)

@@ -480,3 +480,14 @@ def test_with_a_weight_average_the_run_exports_and_resumes_the_average(dataset, 
     assert torch.allclose(after["average"][name], expected)
     with pytest.raises(SystemExit, match=r"weight_average_decay: expected a number in \(0, 1\)"):
         train.load_config(config(dataset, tmp_path / "bad", weight_average_decay=2), {})
+
+
+def test_best_weights_hold_the_lowest_validation_median_so_far(dataset, tmp_path):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=5, validate_every=1, checkpoint_every=5,
+                                 learning_rate=3e-2), {})
+    _, rows, _ = train.train(c, log=lambda line: None)
+    medians = [r["gap_median"] for r in rows]
+    best = load_weights(str(tmp_path / "run" / "best_weights.h5")).recipe
+    assert best["validation_gap_median"] == min(medians)
+    assert best["iterations"] == 1 + medians.index(min(medians))
+    assert torch.load(str(tmp_path / "run" / "checkpoint.pt"))["best_median"] == min(medians)
