@@ -123,7 +123,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     potential->mark_inverted(*x, &inverted_before_);
     potential->apply_step(*x, direction_, 1.0, &trial_);
     double phi_trial = potential->value(trial_);
-    bool valid = std::isfinite(phi_trial) && potential->newly_inverted(trial_, inverted_before_) == 0;
+    const bool valid = std::isfinite(phi_trial) && potential->newly_inverted(trial_, inverted_before_) == 0;
     trace.step_inf = direction_.lpNorm<Eigen::Infinity>();  // the Newton step's, before any correction
     if (valid) trace.chord_steps = chord_steps(potential, &phi_trial);
     const double actual = phi - phi_trial;
