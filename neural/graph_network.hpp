@@ -40,7 +40,7 @@ class GraphNetwork {
   MatrixF hidden_, message_, node_in_, node_out_, scratch_, proj_recv_, proj_send_;
   double flops_ = 0;
   NeuralPhaseTimes* times_ = nullptr;
-  double* clock(double NeuralPhaseTimes::*phase) const { return times_ ? &(times_->*phase) : nullptr; }
+  double* clock(double NeuralPhaseTimes::*phase) const { return phase_slot(times_, phase); }
 };
 
 }  // namespace impulse

@@ -31,7 +31,6 @@ void MeshGraphNetStepper::predict(const Model& model, const State& start,
     edge_features = mgn_edge_features(g, w, model.rest_positions(), *x);
   }
   network_->encode(node_features, edge_features);
-  if (int(t->layer_ms.size()) < w.layer_count()) t->layer_ms.resize(w.layer_count(), 0.0);
   for (int l = 0; l < w.layer_count(); ++l) {
     PhaseClock clock(&t->layer_ms[l]);
     network_->process(l, empty_);

@@ -59,18 +59,18 @@ void gelu_inplace(MatrixF* x) { gelu_inplace(x->data(), x->size()); }
 
 void Mlp::apply(const MatrixF& x, MatrixF* y, MatrixF* scratch, NeuralPhaseTimes* times) const {
   {
-    PhaseClock clock(times ? &times->matmul_ms : nullptr);
+    PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::matmul_ms));
     hidden.apply(x, scratch);
   }
   {
-    PhaseClock clock(times ? &times->pointwise_ms : nullptr);
+    PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::pointwise_ms));
     gelu_inplace(scratch);
   }
   {
-    PhaseClock clock(times ? &times->matmul_ms : nullptr);
+    PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::matmul_ms));
     output.apply(*scratch, y);
   }
-  PhaseClock clock(times ? &times->pointwise_ms : nullptr);
+  PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::pointwise_ms));
   if (has_norm) norm.apply_inplace(y);
 }
 

@@ -43,7 +43,6 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   }
   network_->encode(node_features, edge_features);
   double decoder_flops = 0;
-  if (int(t->layer_ms.size()) < w.layer_count()) t->layer_ms.resize(w.layer_count(), 0.0);
   for (int l = 0; l < w.layer_count(); ++l) {
     PhaseClock layer_clock(&t->layer_ms[l]);
     layer_geometry(*x);

@@ -110,6 +110,7 @@ void NeuralStepper::do_prepare(const Model& model) {
 void NeuralStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {
   do_prepare(model);
   NeuralPhaseTimes& t = stats->neural;
+  t.layer_ms.assign(weights_->layer_count(), 0.0);  // predict() adds each pass's layer times
   times_ = &t;
   const double dt = model.dt(), t_end = state.t + dt;
   const std::vector<char> pinned = model.pinned_mask(t_end);

@@ -56,6 +56,12 @@ struct NeuralPhaseTimes {
   double network_ms() const { return matmul_ms + pointwise_ms + gather_scatter_ms; }
 };
 
+/// The field `phase` of *times for a PhaseClock to add to, or null (not timed)
+/// when times is null.
+inline double* phase_slot(NeuralPhaseTimes* times, double NeuralPhaseTimes::*phase) {
+  return times ? &(times->*phase) : nullptr;
+}
+
 struct StepStats {
   int iterations = 0;       ///< Newton iterations (IE) or message-passing layers (GNN)
   double residual = 0.0;    ///< final ||dx||_inf / dt (m/s) for Newton; 0 otherwise
