@@ -5,6 +5,7 @@ add_library(impulse_neural
   mesh_graph.cpp
   mesh_graph_net_stepper.cpp
   mlp.cpp
+  stage_times.cpp
   momentum_gnn_stepper.cpp
   network_weights.cpp
   neural_stepper.cpp

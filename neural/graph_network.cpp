@@ -2,16 +2,37 @@
 
 #include <tbb/parallel_for.h>
 
-#include "sim/phase_clock.hpp"
-
 namespace impulse {
+namespace {
 
-GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph)
-    : w_(weights), g_(graph) {}
+/// Rows H .. 3H of the message MLP's first weight, W_r and W_t (each H x H),
+/// stacked into one 2H x H matrix, so that both node projections are one product.
+MatrixF node_projection_weight(const Linear& first, int H) {
+  MatrixF w(2 * H, H);
+  w.topRows(H) = first.weight.middleCols(H, H);
+  w.bottomRows(H) = first.weight.middleCols(2 * H, H);
+  return w;
+}
+
+}  // namespace
+
+GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph) : w_(weights), g_(graph) {
+  for (const NetworkLayer& L : w_.layers) node_projection_.push_back(node_projection_weight(L.edge.hidden, w_.latent));
+  // Incoming directed edges of every node, in increasing edge order (a counting
+  // sort), so that each node sums its messages in the same order as a serial
+  // loop over the edges would, whatever the thread count.
+  const int D = g_.directed_edge_count();
+  incoming_offset_.assign(g_.nodes + 1, 0);
+  for (int d = 0; d < D; ++d) ++incoming_offset_[g_.receiver(d) + 1];
+  for (int i = 0; i < g_.nodes; ++i) incoming_offset_[i + 1] += incoming_offset_[i];
+  incoming_.resize(D);
+  std::vector<int> next(incoming_offset_.begin(), incoming_offset_.end() - 1);
+  for (int d = 0; d < D; ++d) incoming_[next[g_.receiver(d)]++] = d;
+}
 
 void GraphNetwork::encode(const MatrixF& node_features, const MatrixF& edge_features) {
-  w_.node_encoder.apply(node_features, &R_, &scratch_, times_);
-  w_.edge_encoder.apply(edge_features, &S_, &scratch_, times_);
+  w_.node_encoder.apply(node_features, &R_, &workspace_, times_);
+  w_.edge_encoder.apply(edge_features, &S_, &workspace_, times_);
   flops_ += w_.node_encoder.flops(node_features.rows()) + w_.edge_encoder.flops(edge_features.rows());
 }
 
@@ -19,60 +40,93 @@ void GraphNetwork::process(int l, const MatrixF& geometry) {
   const NetworkLayer& L = w_.layers[l];
   const int H = w_.latent, D = g_.directed_edge_count(), N = g_.nodes;
   const int gdim = L.edge.in() - 3 * H;
-  const MatrixF& W = L.edge.hidden.weight;  // H x (3H + g)
-  // Node blocks of the first edge-MLP layer, once per node.
-  const long ld = W.cols();
-  proj_recv_.resize(N, H);
-  proj_send_.resize(N, H);
-  hidden_.resize(D, H);
-  {
-    PhaseClock timer(clock(&NeuralPhaseTimes::matmul_ms));
-    gemm_xwt(R_.data(), N, H, H, W.data() + H, H, ld, 0.0f, proj_recv_.data(), H);
-    gemm_xwt(R_.data(), N, H, H, W.data() + 2 * H, H, ld, 0.0f, proj_send_.data(), H);
-    gemm_xwt(S_.data(), D, H, H, W.data(), H, ld, 0.0f, hidden_.data(), H);
-    if (gdim > 0) gemm_xwt(geometry.data(), D, gdim, gdim, W.data() + 3 * H, H, ld, 1.0f, hidden_.data(), H);
-  }
-  flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim);
-  const VectorF& b = L.edge.hidden.bias;
-  {
-    PhaseClock timer(clock(&NeuralPhaseTimes::gather_scatter_ms));
-    tbb::parallel_for(tbb::blocked_range<int>(0, D, 512), [&](const tbb::blocked_range<int>& r) {
-      for (int d = r.begin(); d < r.end(); ++d)
-        hidden_.row(d) += proj_recv_.row(g_.receiver(d)) + proj_send_.row(g_.sender(d)) + b.transpose();
-    });
-  }
-  {
-    PhaseClock timer(clock(&NeuralPhaseTimes::pointwise_ms));
-    gelu_inplace(&hidden_);
-  }
-  {
-    PhaseClock timer(clock(&NeuralPhaseTimes::matmul_ms));
-    L.edge.output.apply(hidden_, &message_);
-  }
-  {
-    PhaseClock timer(clock(&NeuralPhaseTimes::pointwise_ms));
-    L.edge.norm.apply_inplace(&message_);
-    S_ += message_;  // eq. 2
-  }
-  flops_ += L.edge.output.flops(D);
+  flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim) + L.edge.output.flops(D) + L.node.flops(N);
+  project_nodes(l);
+  send_messages(L, geometry);
+  aggregate_messages();
+  update_nodes(L);
+}
 
-  // Aggregate messages at receivers (each node sums its incident directed edges).
-  {
-    PhaseClock timer(clock(&NeuralPhaseTimes::gather_scatter_ms));
-    node_in_.resize(N, 2 * H);
-    node_in_.leftCols(H) = R_;
-    node_in_.rightCols(H).setZero();
-    for (int d = 0; d < D; ++d) node_in_.row(g_.receiver(d)).tail(H) += message_.row(d);
-  }
-  L.node.apply(node_in_, &node_out_, &scratch_, times_);
-  flops_ += L.node.flops(N);
-  PhaseClock timer(clock(&NeuralPhaseTimes::pointwise_ms));
-  R_ += node_out_;  // eq. 3
+// [r_i W_r^T | r_i W_t^T] for every node i (N x 2H), in parallel row blocks.
+void GraphNetwork::project_nodes(int l) {
+  const MatrixF& w = node_projection_[l];
+  const long H = w_.latent;
+  projection_.resize(g_.nodes, 2 * H);
+  StageTimes stages(times_);
+  const long blocks = (g_.nodes + kRowBlock - 1) / kRowBlock;
+  tbb::parallel_for(tbb::blocked_range<long>(0, blocks, 1), [&](const tbb::blocked_range<long>& r) {
+    StageTimes::Scope scope(stages, StageTimes::Matmul);
+    for (long block = r.begin(); block < r.end(); ++block) {
+      const long begin = block * kRowBlock, n = std::min<long>(g_.nodes, begin + kRowBlock) - begin;
+      gemm_xwt(R_.data() + begin * H, n, H, H, w.data(), 2 * H, H, 0.0f, projection_.data() + begin * 2 * H, 2 * H);
+    }
+  });
+}
+
+// Eqs. 1/20 and 2, one fused pass per block of directed edges d = (i <- j):
+// h = s_d W_s^T + g_d W_g^T + [r_i W_r^T] + [r_j W_t^T], then the MLP's bias,
+// GELU, output product and LayerNorm give m_d, and s_d <- s_d + m_d.
+void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry) {
+  const long H = w_.latent, gdim = L.edge.in() - 3 * H;
+  const MatrixF& W = L.edge.hidden.weight;  // H x (3H + g): blocks W_s, W_r, W_t, W_g
+  const long ld = W.cols();
+  auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
+    const long n = end - begin;
+    {
+      StageTimes::Scope scope(stages, StageTimes::Matmul);
+      gemm_xwt(S_.data() + begin * H, n, H, H, W.data(), H, ld, 0.0f, h, H);
+      if (gdim > 0) gemm_xwt(geometry.data() + begin * gdim, n, gdim, gdim, W.data() + 3 * H, H, ld, 1.0f, h, H);
+    }
+    StageTimes::Scope scope(stages, StageTimes::Gather);
+    for (long d = begin; d < end; ++d) {
+      Eigen::Map<Eigen::VectorXf> row(h + (d - begin) * H, H);
+      row += projection_.row(g_.receiver(int(d))).head(H).transpose() +
+             projection_.row(g_.sender(int(d))).tail(H).transpose();
+    }
+  };
+  auto residual = [&](long begin, long end, StageTimes& stages) {
+    StageTimes::Scope scope(stages, StageTimes::Pointwise);
+    S_.middleRows(begin, end - begin) += message_.middleRows(begin, end - begin);  // eq. 2
+  };
+  L.edge.apply_blocks(g_.directed_edge_count(), pre_activation, residual, &message_, &workspace_, times_);
+}
+
+// sum_j m_ij at every receiver i (N x H), each node over its incoming edges in edge order.
+void GraphNetwork::aggregate_messages() {
+  const long H = w_.latent;
+  aggregate_.resize(g_.nodes, H);
+  StageTimes stages(times_);
+  tbb::parallel_for(tbb::blocked_range<int>(0, g_.nodes, 256), [&](const tbb::blocked_range<int>& r) {
+    StageTimes::Scope scope(stages, StageTimes::Gather);
+    for (int i = r.begin(); i < r.end(); ++i) {
+      auto sum = aggregate_.row(i);
+      sum.setZero();
+      for (int k = incoming_offset_[i]; k < incoming_offset_[i + 1]; ++k) sum += message_.row(incoming_[k]);
+    }
+  });
+}
+
+// Eq. 3: r_i <- r_i + f_vertex(r_i, sum_j m_ij), the concatenation's product
+// as the sum of its two column blocks.
+void GraphNetwork::update_nodes(const NetworkLayer& L) {
+  const long H = w_.latent;
+  const MatrixF& W = L.node.hidden.weight;  // H x 2H: blocks for r_i and for the sum
+  auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
+    StageTimes::Scope scope(stages, StageTimes::Matmul);
+    gemm_xwt(R_.data() + begin * H, end - begin, H, H, W.data(), H, W.cols(), 0.0f, h, H);
+    gemm_xwt(aggregate_.data() + begin * H, end - begin, H, H, W.data() + H, H, W.cols(), 1.0f, h, H);
+  };
+  auto residual = [&](long begin, long end, StageTimes& stages) {
+    StageTimes::Scope scope(stages, StageTimes::Pointwise);
+    R_.middleRows(begin, end - begin) += node_out_.middleRows(begin, end - begin);
+  };
+  L.node.apply_blocks(g_.nodes, pre_activation, residual, &node_out_, &workspace_, times_);
 }
 
 void GraphNetwork::pooled_edges(MatrixF* out) const {
   const int E = int(g_.edges.size());
-  PhaseClock timer(clock(&NeuralPhaseTimes::gather_scatter_ms));
+  StageTimes stages(times_);
+  StageTimes::Scope scope(stages, StageTimes::Gather);
   out->resize(E, w_.latent);
   tbb::parallel_for(0, E, [&](int e) { out->row(e) = S_.row(2 * e).cwiseMax(S_.row(2 * e + 1)); });
 }

@@ -34,13 +34,20 @@ class GraphNetwork {
   void set_times(NeuralPhaseTimes* times) { times_ = times; }
 
  private:
+  void project_nodes(int l);
+  void send_messages(const NetworkLayer& L, const MatrixF& geometry);
+  void aggregate_messages();
+  void update_nodes(const NetworkLayer& L);
+
   const NetworkWeights& w_;
   const MeshGraph& g_;
+  std::vector<MatrixF> node_projection_;  // per layer: [W_r; W_t] (2H x H)
+  std::vector<int> incoming_offset_, incoming_;  // incoming directed edges per node (CSR)
   MatrixF R_, S_;                        // node and directed-edge latents
-  MatrixF hidden_, message_, node_in_, node_out_, scratch_, proj_recv_, proj_send_;
+  MatrixF projection_, message_, aggregate_, node_out_;
+  MlpWorkspace workspace_;
   double flops_ = 0;
   NeuralPhaseTimes* times_ = nullptr;
-  double* clock(double NeuralPhaseTimes::*phase) const { return phase_slot(times_, phase); }
 };
 
 }  // namespace impulse

@@ -35,7 +35,7 @@ void MeshGraphNetStepper::predict(const Model& model, const State& start,
     PhaseClock clock(&t->layer_ms[l]);
     network_->process(l, empty_);
   }
-  w.decoder.apply(network_->nodes(), &accel_, &scratch_, t);
+  w.decoder.apply(network_->nodes(), &accel_, &workspace_, t);
   PhaseClock clock(&t->impulse_ms);  // here the position update from the decoded accelerations
   for (int i = 0; i < g.nodes; ++i)
     if (!pinned[i])

@@ -23,7 +23,8 @@ class MeshGraphNetStepper final : public NeuralStepper {
 
  private:
   std::unique_ptr<GraphNetwork> network_;
-  MatrixF accel_, scratch_, empty_;
+  MatrixF accel_, empty_;
+  MlpWorkspace workspace_;
 };
 
 }  // namespace impulse

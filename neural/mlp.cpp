@@ -2,16 +2,18 @@
 
 #include <cmath>
 
-#include <tbb/parallel_for.h>
 #include <unsupported/Eigen/SpecialFunctions>
-
-#include "sim/phase_clock.hpp"
 
 extern "C" void sgemm_(const char* transa, const char* transb, const int* m, const int* n,
                        const int* k, const float* alpha, const float* a, const int* lda,
                        const float* b, const int* ldb, const float* beta, float* c, const int* ldc);
 
 namespace impulse {
+namespace {
+
+using RowsF = Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
+}  // namespace
 
 void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw,
               float beta, float* Y, long ldy) {
@@ -29,49 +31,66 @@ void Linear::apply(const MatrixF& x, MatrixF* y) const {
   y->rowwise() += bias.transpose();
 }
 
-void LayerNorm::apply_inplace(MatrixF* x) const {
-  const long n = x->rows(), d = x->cols();
-  tbb::parallel_for(tbb::blocked_range<long>(0, n, 256), [&](const tbb::blocked_range<long>& r) {
-    for (long i = r.begin(); i < r.end(); ++i) {
-      auto row = x->row(i);
-      const float mean = row.sum() / float(d);
-      const float var = (row.array() - mean).square().sum() / float(d);
-      const float inv = 1.0f / std::sqrt(var + eps);
-      row = ((row.array() - mean) * inv * gamma.transpose().array() + beta.transpose().array()).matrix();
-    }
-  });
+// y = (x - mean) / sqrt(var + eps) * gamma + beta per row, var the biased
+// variance (PyTorch's nn.LayerNorm).
+void LayerNorm::apply_rows(float* rows, long n) const {
+  const long d = gamma.size();
+  for (long i = 0; i < n; ++i) {
+    Eigen::Map<Eigen::ArrayXf> row(rows + i * d, d);
+    const float mean = row.sum() / float(d);
+    const float var = (row - mean).square().sum() / float(d);
+    const float inv = 1.0f / std::sqrt(var + eps);
+    row = (row - mean) * inv * gamma.array() + beta.array();
+  }
 }
 
 // GELU(x) = x Phi(x) = x (1 + erf(x / sqrt 2)) / 2 [Hendrycks & Gimpel 2016],
 // PyTorch's default (exact) form. erf is Eigen's vectorized rational
 // approximation (unsupported/Eigen/SpecialFunctions, "accurate up to a couple of
-// ulp in [-4, 4]"), eight floats per instruction; libm's scalar erff, with the
-// expf it calls, took half of a MomentumGNN step on the Armadillo (perf,
-// docs/performance.md "GELU").
+// ulp in [-4, 4]"); libm's scalar erff, with the expf it calls, took half of a
+// MomentumGNN step on the Armadillo (perf, docs/performance.md "GELU").
 void gelu_inplace(float* p, long n) {
-  tbb::parallel_for(tbb::blocked_range<long>(0, n, 8192), [&](const tbb::blocked_range<long>& r) {
-    Eigen::Map<Eigen::ArrayXf> a(p + r.begin(), r.size());
-    a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
-  });
+  Eigen::Map<Eigen::ArrayXf> a(p, n);
+  a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
 }
 
-void gelu_inplace(MatrixF* x) { gelu_inplace(x->data(), x->size()); }
+float* MlpWorkspace::local(size_t n) {
+  std::vector<float>& buffer = hidden.local();
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.data();
+}
 
-void Mlp::apply(const MatrixF& x, MatrixF* y, MatrixF* scratch, NeuralPhaseTimes* times) const {
+size_t MlpWorkspace::capacity() const {
+  size_t total = 0;
+  for (const std::vector<float>& buffer : hidden) total += buffer.capacity();
+  return total;
+}
+
+void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& stages) const {
+  const long width = hidden.out(), m = out();
   {
-    PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::matmul_ms));
-    hidden.apply(x, scratch);
+    StageTimes::Scope scope(stages, StageTimes::Pointwise);
+    RowsF(h, n, width).rowwise() += hidden.bias.transpose().array();
+    gelu_inplace(h, n * width);
   }
+  float* y_rows = y->data() + begin * m;
   {
-    PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::pointwise_ms));
-    gelu_inplace(scratch);
+    StageTimes::Scope scope(stages, StageTimes::Matmul);
+    gemm_xwt(h, n, width, width, output.weight.data(), m, output.weight.cols(), 0.0f, y_rows, m);
   }
-  {
-    PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::matmul_ms));
-    output.apply(*scratch, y);
-  }
-  PhaseClock clock(phase_slot(times, &NeuralPhaseTimes::pointwise_ms));
-  if (has_norm) norm.apply_inplace(y);
+  StageTimes::Scope scope(stages, StageTimes::Pointwise);
+  RowsF(y_rows, n, m).rowwise() += output.bias.transpose().array();
+  if (has_norm) norm.apply_rows(y_rows, n);
+}
+
+void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times) const {
+  const long k = in();
+  auto input_product = [&](long begin, long end, float* h, StageTimes& stages) {
+    StageTimes::Scope scope(stages, StageTimes::Matmul);
+    gemm_xwt(x.data() + begin * x.cols(), end - begin, k, x.cols(), hidden.weight.data(), hidden.out(),
+             hidden.weight.cols(), 0.0f, h, hidden.out());
+  };
+  apply_blocks(x.rows(), input_product, [](long, long, StageTimes&) {}, y, ws, times);
 }
 
 }  // namespace impulse

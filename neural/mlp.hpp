@@ -3,11 +3,15 @@
 // (weight: out x in, y = x W^T + b), GELU (exact erf form, PyTorch's default)
 // and LayerNorm (eps 1e-5). Activations are (rows x features) row-major, one row
 // per node or edge, so every layer is one matrix product over all of them.
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
+#include "neural/stage_times.hpp"
 #include "sim/stepper.hpp"
 
 namespace impulse {
@@ -28,10 +32,32 @@ struct Linear {
 struct LayerNorm {
   VectorF gamma, beta;
   float eps = 1e-5f;
-  void apply_inplace(MatrixF* x) const;
+  /// Normalizes n contiguous rows of gamma.size() floats in place, on the calling thread.
+  void apply_rows(float* rows, long n) const;
+};
+
+/// Rows per block of the row-blocked kernels below. Fixed, so that which rows
+/// share a matrix product, and hence every rounding, does not depend on the
+/// number of threads (results are bitwise identical for any thread count); 128
+/// rows of latent 128 (64 KiB) stay in L2 between the stages of a block.
+constexpr long kRowBlock = 128;
+
+/// Per-thread buffers of the row-blocked kernels. A caller keeps one across
+/// steps, so that a step allocates nothing once each thread has its buffer.
+struct MlpWorkspace {
+  tbb::enumerable_thread_specific<std::vector<float>> hidden;
+  /// This thread's buffer, grown (never shrunk) to at least n floats.
+  float* local(size_t n);
+  /// Floats held over all threads (for the no-allocation-after-the-first test).
+  size_t capacity() const;
 };
 
 /// Linear -> GELU -> Linear [-> LayerNorm]: the 2-layer MLP of the paper (sec. 5.1).
+///
+/// Evaluated in parallel over blocks of kRowBlock rows, each block through the
+/// whole MLP before the next (hidden product, bias and GELU, output product,
+/// bias and LayerNorm), so that the hidden activations never leave the cache
+/// and every stage, the matrix products included, runs on all cores.
 struct Mlp {
   Linear hidden, output;
   bool has_norm = false;
@@ -39,12 +65,45 @@ struct Mlp {
   int in() const { return hidden.in(); }
   int out() const { return output.out(); }
   /// y = MLP(x); with `times`, adds its products and its pointwise work there.
-  void apply(const MatrixF& x, MatrixF* y, MatrixF* scratch, NeuralPhaseTimes* times = nullptr) const;
+  void apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times = nullptr) const;
   double flops(long rows) const { return hidden.flops(rows) + output.flops(rows); }
+
+  /// The general form, for inputs that are not one matrix (the split first
+  /// layer of the message MLP, neural/graph_network.hpp):
+  /// `pre_activation(begin, end, h, stages)` writes rows [begin, end) of the
+  /// hidden layer's input product x W_hidden^T, without the bias, into h
+  /// (row-major, hidden width per row); `epilogue(begin, end, stages)` runs
+  /// once rows [begin, end) of *y are final. Both run on the block's thread and
+  /// time their work with StageTimes::Scope.
+  template <class PreActivation, class Epilogue>
+  void apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epilogue, MatrixF* y, MlpWorkspace* ws,
+                    NeuralPhaseTimes* times) const;
+
+ private:
+  /// Bias + GELU on the hidden block h (n rows), the output product into rows
+  /// [begin, begin + n) of *y, bias and LayerNorm there.
+  void finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& stages) const;
 };
 
-/// GELU in place, exact erf form (PyTorch's default), vectorized.
-void gelu_inplace(MatrixF* x);
+template <class PreActivation, class Epilogue>
+void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epilogue, MatrixF* y,
+                       MlpWorkspace* ws, NeuralPhaseTimes* times) const {
+  y->resize(rows, out());
+  StageTimes stages(times);
+  const long blocks = (rows + kRowBlock - 1) / kRowBlock;
+  const size_t block_floats = size_t(kRowBlock) * size_t(hidden.out());
+  tbb::parallel_for(tbb::blocked_range<long>(0, blocks, 1), [&](const tbb::blocked_range<long>& r) {
+    float* h = ws->local(block_floats);
+    for (long block = r.begin(); block < r.end(); ++block) {
+      const long begin = block * kRowBlock, end = std::min(rows, begin + kRowBlock);
+      pre_activation(begin, end, h, stages);
+      finish_block(begin, end - begin, h, y, stages);
+      epilogue(begin, end, stages);
+    }
+  });
+}
+
+/// GELU in place on n floats, exact erf form (PyTorch's default), vectorized, on the calling thread.
 void gelu_inplace(float* p, long n);
 
 /// Y = beta Y + X W^T, with X (rows x k, leading dimension ldx), W (out x k,

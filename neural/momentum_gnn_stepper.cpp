@@ -82,7 +82,7 @@ double MomentumGnnStepper::decode_and_move(const Model& model, const NetworkLaye
   const bool shell = weights().body == NetworkBody::Shell;
   const int E = int(g.edges.size()), H = int(g.hinges.size());
   NeuralPhaseTimes* t = times();
-  L.stretch.apply(pooled_, &w_stretch_, &scratch_, t);
+  L.stretch.apply(pooled_, &w_stretch_, &workspace_, t);
   double flops = L.stretch.flops(E);
   if (shell && H > 0) {
     {
@@ -90,7 +90,7 @@ double MomentumGnnStepper::decode_and_move(const Model& model, const NetworkLaye
       hinge_pooled_.resize(H, weights().latent);
       for (int h = 0; h < H; ++h) hinge_pooled_.row(h) = pooled_.row(g.hinge_edge[h]);
     }
-    L.bend.apply(hinge_pooled_, &w_bend_, &scratch_, t);
+    L.bend.apply(hinge_pooled_, &w_bend_, &workspace_, t);
     flops += L.bend.flops(H);
   }
   PhaseClock clock(&t->impulse_ms);

@@ -37,7 +37,8 @@ class MomentumGnnStepper final : public NeuralStepper {
 
   std::unique_ptr<GraphNetwork> network_;
   std::vector<double> edge_mass_, hinge_mass_, strain_, dihedral_, volume_ratio_;
-  MatrixF geometry_, pooled_, hinge_pooled_, w_stretch_, w_bend_, scratch_;
+  MatrixF geometry_, pooled_, hinge_pooled_, w_stretch_, w_bend_;
+  MlpWorkspace workspace_;
   Positions impulse_;
 };
 

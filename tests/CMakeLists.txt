@@ -76,6 +76,11 @@ add_executable(test_neural
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)
 gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
+# Its own binary: it replaces operator new to count allocations.
+add_executable(test_network_kernels neural/test_network_kernels.cpp)
+target_link_libraries(test_network_kernels PRIVATE impulse_test_support impulse::neural GTest::gtest_main)
+gtest_discover_tests(test_network_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
 # The paper scenes' expected outcomes (tests/scenes/test_paper_scenes.cpp): a
 # short version in CI, the full-length one behind `ctest -L paper`.
 foreach(variant short full)

@@ -1,0 +1,163 @@
+// The row-blocked network kernels (neural/mlp.hpp, neural/graph_network.cpp):
+// they compute the plain, unblocked MLP within float rounding; the steppers give
+// bitwise the same step for any number of threads; and once each thread has its
+// buffers, the network allocates nothing (this binary counts operator new).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+#include <unsupported/Eigen/SpecialFunctions>
+
+#include "neural/graph_network.hpp"
+#include "neural/mesh_graph_net_stepper.hpp"
+#include "neural/momentum_gnn_stepper.hpp"
+#include "scenes/scene_builder.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace impulse::testing {
+namespace {
+
+MatrixF random_matrix(long rows, long cols, unsigned seed, float scale = 1.0f) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> n(0.0f, scale);
+  MatrixF m(rows, cols);
+  for (long i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+  return m;
+}
+
+/// The MLP written out on whole matrices, as PyTorch's nn.Sequential evaluates it.
+MatrixF plain_mlp(const Mlp& mlp, const MatrixF& x) {
+  MatrixF h = (x * mlp.hidden.weight.transpose()).rowwise() + mlp.hidden.bias.transpose();
+  h = (0.5f * h.array() * (1.0f + (h.array() * float(M_SQRT1_2)).erf())).matrix();
+  MatrixF y = (h * mlp.output.weight.transpose()).rowwise() + mlp.output.bias.transpose();
+  if (!mlp.has_norm) return y;
+  for (long i = 0; i < y.rows(); ++i) {
+    auto r = y.row(i).array();
+    const float mean = r.mean(), var = (r - mean).square().mean();
+    y.row(i) = ((r - mean) / std::sqrt(var + mlp.norm.eps) * mlp.norm.gamma.transpose().array() +
+                mlp.norm.beta.transpose().array()).matrix();
+  }
+  return y;
+}
+
+Mlp random_mlp(int in, int width, int out, bool norm, unsigned seed) {
+  Mlp m;
+  m.hidden.weight = random_matrix(width, in, seed, 0.3f);
+  m.hidden.bias = random_matrix(width, 1, seed + 1, 0.3f);
+  m.output.weight = random_matrix(out, width, seed + 2, 0.3f);
+  m.output.bias = random_matrix(out, 1, seed + 3, 0.3f);
+  m.has_norm = norm;
+  if (norm) {
+    m.norm.gamma = random_matrix(out, 1, seed + 4, 1.0f);
+    m.norm.beta = random_matrix(out, 1, seed + 5, 1.0f);
+  }
+  return m;
+}
+
+TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {
+  // 300 rows: two full blocks of kRowBlock and a partial one.
+  for (bool norm : {false, true})
+    for (int width : {16, 32, 128}) {
+      const Mlp mlp = random_mlp(7, width, width, norm, 11);
+      const MatrixF x = random_matrix(300, 7, 3);
+      MatrixF y;
+      MlpWorkspace ws;
+      mlp.apply(x, &y, &ws);
+      const MatrixF expected = plain_mlp(mlp, x);
+      ASSERT_EQ(y.rows(), 300);
+      ASSERT_GT(expected.cwiseAbs().maxCoeff(), 0.1f) << "outputs must not vanish";
+      EXPECT_LE((y - expected).cwiseAbs().maxCoeff(), 2e-5f * expected.cwiseAbs().maxCoeff())
+          << "width " << width << (norm ? " with" : " without") << " LayerNorm";
+    }
+}
+
+/// A box of about 1,300 vertices: more node and edge rows than one block holds.
+BuiltScene fine_twisted_box() {
+  nlohmann::json scene = {
+      {"time", {{"dt", 0.01}, {"steps", 2}}},
+      {"bodies",
+       {{{"type", "solid"},
+         {"mesh", {{"primitive", "box"}, {"size", {0.3, 0.3, 0.3}}, {"resolution", 0.03}}},
+         {"initial_velocity", {{"linear", {0.3, 0.1, -0.2}}, {"angular", {0.5, 1.5, -1.0}}}},
+         {"initial_deformation", {{"type", "twist"}, {"rate", 1.0}}}}}}};
+  return build_scene(parse_scene(scene, "t.json"));
+}
+
+template <class StepperType>
+Positions two_steps_on(int threads, const BuiltScene& scene, NetworkKind kind) {
+  auto w = std::make_shared<const NetworkWeights>(random_weights(kind, NetworkBody::Solid, 32, 3, 5, 0.3));
+  NeuralOptions options;
+  options.allow_out_of_range = true;
+  StepperType stepper(w, options);
+  State s = scene.initial, next;
+  // More threads than this machine's cores, too: the global limit allows them.
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    for (int n = 0; n < 2; ++n) {
+      stepper.step(scene.model, s, &next);
+      std::swap(s, next);
+    }
+  });
+  return s.x;
+}
+
+TEST(NetworkKernels, StepsAreBitwiseEqualForAnyThreadCount) {
+  const BuiltScene scene = fine_twisted_box();
+  ASSERT_GT(scene.model.vertex_count(), 2 * kRowBlock);
+  const Positions one = two_steps_on<MomentumGnnStepper>(1, scene, NetworkKind::MomentumGnn);
+  ASSERT_GT((one - scene.initial.x).cwiseAbs().maxCoeff(), 1e-4) << "the bodies must move";
+  for (int threads : {2, 3, 8})
+    EXPECT_EQ(two_steps_on<MomentumGnnStepper>(threads, scene, NetworkKind::MomentumGnn), one)
+        << "momentum-gnn with " << threads << " threads";
+  const Positions mgn_one = two_steps_on<MeshGraphNetStepper>(1, scene, NetworkKind::MeshGraphNet);
+  for (int threads : {2, 8})
+    EXPECT_EQ(two_steps_on<MeshGraphNetStepper>(threads, scene, NetworkKind::MeshGraphNet), mgn_one)
+        << "mgn with " << threads << " threads";
+}
+
+TEST(NetworkKernels, TheNetworkAllocatesNothingAfterItsFirstPass) {
+  const BuiltScene scene = fine_twisted_box();
+  const NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 32, 3, 5, 0.3);
+  const MeshGraph graph = build_mesh_graph(scene.model);
+  GraphNetwork network(w, graph);
+  const MatrixF nodes = random_matrix(graph.nodes, w.node_encoder.in(), 1);
+  const MatrixF edges = random_matrix(graph.directed_edge_count(), w.edge_encoder.in(), 2);
+  const int gdim = w.layers[0].edge.in() - 3 * w.latent;
+  const MatrixF geometry = random_matrix(graph.directed_edge_count(), gdim, 3);
+  NeuralPhaseTimes times;
+  network.set_times(&times);
+  auto pass = [&] {
+    network.encode(nodes, edges);
+    for (int l = 0; l < w.layer_count(); ++l) network.process(l, geometry);
+  };
+  pass();
+  const MatrixF first = network.nodes();
+  const long before = g_allocations.load();
+  pass();
+  EXPECT_EQ(g_allocations.load() - before, 0) << "operator new calls in the second pass";
+  EXPECT_EQ(network.nodes(), first) << "the same inputs give the same outputs";
+  EXPECT_GT(first.cwiseAbs().maxCoeff(), 0.1f);
+  EXPECT_GT(times.matmul_ms, 0.0);
+  EXPECT_GT(times.gather_scatter_ms, 0.0);
+}
+
+}  // namespace
+}  // namespace impulse::testing
