@@ -2,7 +2,9 @@
 // 128, 20 layers by default, random weights: the cost does not depend on the
 // values) on the Armadillo (armadillo13k) and on a 514-vertex cloth, printed
 // beside this machine's float32 matrix-product peak measured with the same
-// library (Eigen) on a product of the networks' shape.
+// library (OpenBLAS sgemm) on a product of the networks' shape, and the
+// network's time split into matrix products, pointwise passes and gathers
+// (StepStats::neural), with the products' own GFLOP/s.
 //
 // Usage: neural_steppers [--steps N] [--latent H] [--layers L] [--mesh PATH]
 #include <algorithm>
@@ -61,15 +63,24 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
   else s = std::make_unique<MeshGraphNetStepper>(w, NeuralOptions{false, false});
   State state = model.rest_state(), next;
   s->step(model, state, &next);  // binds: graph, buffers
-  std::vector<double> ms;
+  std::vector<double> ms, matmul, pointwise, gather;
   for (int n = 0; n < steps; ++n) {
     s->step(model, state, &next);
+    const NeuralPhaseTimes& t = s->last_stats().neural;
     ms.push_back(s->last_stats().total_ms);
+    matmul.push_back(t.matmul_ms);
+    pointwise.push_back(t.pointwise_ms);
+    gather.push_back(t.gather_scatter_ms);
   }
-  const double m = median(ms);
+  const double m = median(ms), mm = median(matmul), network = mm + median(pointwise) + median(gather);
   const double gflops = s->last_flops() / (m * 1e-3) / 1e9;
+  const double matmul_gflops = s->last_flops() / (mm * 1e-3) / 1e9;
   std::printf("%-14s %-13s %8.1f ms/step %7.2f fps %7.1f GFLOP/step %6.1f GFLOP/s (%.0f%% of peak)\n",
               label, s->name().c_str(), m, 1000.0 / m, s->last_flops() / 1e9, gflops, 100 * gflops / peak);
+  std::printf("%-28s network %.1f ms: matmul %.1f (%.1f GFLOP/s, %.0f%% of peak), pointwise %.1f, gather/scatter %.1f;"
+              " network / matmul %.2f\n",
+              "", network, mm, matmul_gflops, 100 * matmul_gflops / peak, median(pointwise), median(gather),
+              network / mm);
 }
 
 }  // namespace
