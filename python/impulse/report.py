@@ -91,6 +91,52 @@ def families(summary):
     return {f: sorted(points, key=lambda p: p[0]) for f, points in out.items()}
 
 
+NEURAL_FAMILIES = ("momentum-gnn", "mgn", "mgn-vp")
+CLASSICAL_FAMILIES = ("ie", "ie-qn")
+
+
+def neural_speedup(summary, key, field):
+    """The speed of the best network setting against the classical ones on one
+    error measure: for each network setting n, the fastest ie / ie-qn setting c
+    whose error is at most n's, and the ratio ms_c / ms_n (above 1: the network
+    is faster at no more error; inf: no classical setting is as accurate).
+    Returns (n, c, ratio) for the n with the largest ratio (c None for inf), or
+    None when there is no network setting with this measure."""
+    def points(families):
+        out = []
+        for lab, v in summary["steppers"].items():
+            ms, err = v["ms_per_step"]["median"], v.get(key, {}).get(field)
+            if v.get("family", v["name"]) in families and ms is not None and err is not None \
+                    and math.isfinite(err) and ms > 0:
+                out.append((lab, ms, err))
+        return out
+    classical = points(CLASSICAL_FAMILIES)
+    best = None
+    for lab, ms, err in points(NEURAL_FAMILIES):
+        as_accurate = [c for c in classical if c[2] <= err]
+        if as_accurate:
+            c = min(as_accurate, key=lambda c: c[1])
+            candidate = (lab, c[0], c[1] / ms)
+        else:
+            candidate = (lab, None, math.inf)
+        if best is None or candidate[2] > best[2]:
+            best = candidate
+    return best
+
+
+def speedup_sentence(summary, key, field, name):
+    best = neural_speedup(summary, key, field)
+    if best is None:
+        return None
+    lab, classical, ratio = best
+    if classical is None:
+        return f"Against {name}, `{lab}` is more accurate than every ie and ie-qn setting."
+    ms = lambda x: fmt(summary["steppers"][x]["ms_per_step"]["median"])
+    return (f"Against {name}, the best network setting is `{lab}` ({ms(lab)} ms/step); the fastest ie or ie-qn "
+            f"setting of equal or lower error is `{classical}` ({ms(classical)} ms/step): the network is "
+            f"{fmt(ratio)}x its speed.")
+
+
 def speed_error_figure(directory, summary):
     """ms/step against each error measure, one curve per stepper family, the
     settings on summary.json's Pareto front ringed."""
@@ -160,6 +206,9 @@ def report(directory, summary):
         if labels is not None:
             lines += ["", f"On the Pareto front of ms/step against {name}: " +
                       (", ".join(f"`{lab}`" for lab in labels) or "none") + "."]
+        sentence = speedup_sentence(summary, key, field, name)
+        if sentence:
+            lines += ["", sentence]
     lines += ["", "Drift is relative to M R/dt (linear) and M R^2/dt (angular); n/a where pins or "
               "contact exchange momentum. Optimality gap: (Phi(x) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)).", "",
               "![momentum](momentum.png)", "", "![centre-of-mass drift](com_drift.png)", "",
