@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "sim/blas_threads.hpp"
+
 namespace impulse {
 namespace {
 
@@ -17,6 +19,12 @@ MatrixF node_projection_weight(const Linear& first, int H) {
 }  // namespace
 
 GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph) : w_(weights), g_(graph) {
+  // The row-blocked kernels call sgemm from every TBB thread; a multi-threaded
+  // OpenBLAS would start its own threads inside each of those calls (at latent
+  // 128 that made the Armadillo step 1.4x slower than one BLAS thread per
+  // block). The impulse program sets this at start; the Python module and the
+  // benchmarks get it here.
+  use_single_threaded_blas();
   for (const NetworkLayer& L : w_.layers) node_projection_.push_back(node_projection_weight(L.edge.hidden, w_.latent));
   // Incoming directed edges of every node, in increasing edge order (a counting
   // sort), so that each node sums its messages in the same order as a serial
