@@ -101,7 +101,7 @@ def neural_speedup(summary, key, field):
     whose error is at most n's, and the ratio ms_c / ms_n (above 1: the network
     is faster at no more error; inf: no classical setting is as accurate).
     Returns (n, c, ratio) for the n with the largest ratio (c None for inf), or
-    None when there is no network setting with this measure."""
+    None when no network or no classical setting has this measure."""
     def points(families):
         out = []
         for lab, v in summary["steppers"].items():
@@ -111,6 +111,8 @@ def neural_speedup(summary, key, field):
                 out.append((lab, ms, err))
         return out
     classical = points(CLASSICAL_FAMILIES)
+    if not classical:  # e.g. the gap of a step whose IE solution is the momentum step: no comparison
+        return None
     best = None
     for lab, ms, err in points(NEURAL_FAMILIES):
         as_accurate = [c for c in classical if c[2] <= err]
@@ -195,9 +197,12 @@ def report(directory, summary):
         lines += ["", "Gap samples: " + "; ".join(skipped) + "."]
     conv = summary.get("converged_reference")
     if conv:
-        lines += ["", f"Converged reference: {conv['scheme']} at dt/{conv['substeps']}; halving its sub-step changed "
-                  f"the positions by {fmt(conv['halving_change'], '.2g')} of the motion"
-                  f"{'' if conv['converged'] else ' (above the threshold: not converged)'}; "
+        halving = conv.get("halving_change")
+        tested = halving is not None and math.isfinite(halving)
+        lines += ["", f"Converged reference: {conv['scheme']} at dt/{conv['substeps']}; " +
+                  (f"halving its sub-step changed the positions by {fmt(halving, '.2g')} of the motion"
+                   f"{'' if conv['converged'] else ' (above the threshold: not converged)'}; " if tested else
+                   "the sub-step was given (--converged-substeps), not tested by halving; ") +
                   f"implicit Euler at the scene's dt is {fmt(conv['reference_rmse_vs_converged_all'], '.2e')} "
                   "(RMSE, all steps) from it."]
     front = summary.get("pareto", {})

@@ -35,3 +35,9 @@ def test_a_network_more_accurate_than_every_classical_setting_has_no_partner():
 
 def test_no_network_setting_gives_none():
     assert neural_speedup(summary(qn=("ie-qn", 1.0, 0.2)), "optimality_gap", "median") is None
+
+
+def test_no_classical_value_gives_none():
+    # cloth in free fall: IE's step is the momentum step, so ie's gap is undefined (None).
+    s = summary(ie=("ie", 10.0, None), net=("mgn", 4.0, 1.0))
+    assert neural_speedup(s, "optimality_gap", "median") is None
