@@ -60,12 +60,6 @@ float* MlpWorkspace::local(size_t n) {
   return buffer.data();
 }
 
-size_t MlpWorkspace::capacity() const {
-  size_t total = 0;
-  for (const std::vector<float>& buffer : hidden) total += buffer.capacity();
-  return total;
-}
-
 void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& stages) const {
   const long width = hidden.out(), m = out();
   {

@@ -2,7 +2,7 @@
 // Float32 multilayer perceptrons with the layout of PyTorch's nn.Linear
 // (weight: out x in, y = x W^T + b), GELU (exact erf form, PyTorch's default)
 // and LayerNorm (eps 1e-5). Activations are (rows x features) row-major, one row
-// per node or edge, so every layer is one matrix product over all of them.
+// per node or edge; an MLP runs over fixed blocks of rows in parallel (below).
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -48,8 +48,6 @@ struct MlpWorkspace {
   tbb::enumerable_thread_specific<std::vector<float>> hidden;
   /// This thread's buffer, grown (never shrunk) to at least n floats.
   float* local(size_t n);
-  /// Floats held over all threads (for the no-allocation-after-the-first test).
-  size_t capacity() const;
 };
 
 /// Linear -> GELU -> Linear [-> LayerNorm]: the 2-layer MLP of the paper (sec. 5.1).
