@@ -61,13 +61,10 @@ void GraphNetwork::project_nodes(int l) {
   const long H = w_.latent;
   projection_.resize(g_.nodes, 2 * H);
   StageTimes stages(times_);
-  const long blocks = (g_.nodes + kRowBlock - 1) / kRowBlock;
-  tbb::parallel_for(tbb::blocked_range<long>(0, blocks, 1), [&](const tbb::blocked_range<long>& r) {
+  for_each_row_block(g_.nodes, [&](long begin, long end) {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    for (long block = r.begin(); block < r.end(); ++block) {
-      const long begin = block * kRowBlock, n = std::min<long>(g_.nodes, begin + kRowBlock) - begin;
-      gemm_xwt(R_.data() + begin * H, n, H, H, w.data(), 2 * H, H, 0.0f, projection_.data() + begin * 2 * H, 2 * H);
-    }
+    gemm_xwt(R_.data() + begin * H, end - begin, H, H, w.data(), 2 * H, H, 0.0f, projection_.data() + begin * 2 * H,
+             2 * H);
   });
 }
 

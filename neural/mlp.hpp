@@ -42,6 +42,16 @@ struct LayerNorm {
 /// rows of latent 128 (64 KiB) stay in L2 between the stages of a block.
 constexpr long kRowBlock = 128;
 
+/// Calls block(begin, end) for the fixed row blocks [k kRowBlock, (k + 1) kRowBlock)
+/// of rows [0, rows), in parallel (TBB), each block on one thread.
+template <class Block>
+void for_each_row_block(long rows, Block&& block) {
+  const long blocks = (rows + kRowBlock - 1) / kRowBlock;
+  tbb::parallel_for(tbb::blocked_range<long>(0, blocks, 1), [&](const tbb::blocked_range<long>& r) {
+    for (long k = r.begin(); k < r.end(); ++k) block(k * kRowBlock, std::min(rows, (k + 1) * kRowBlock));
+  });
+}
+
 /// Per-thread buffers of the row-blocked kernels. A caller keeps one across
 /// steps, so that a step allocates nothing once each thread has its buffer.
 struct MlpWorkspace {
@@ -88,16 +98,12 @@ void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epi
                        MlpWorkspace* ws, NeuralPhaseTimes* times) const {
   y->resize(rows, out());
   StageTimes stages(times);
-  const long blocks = (rows + kRowBlock - 1) / kRowBlock;
   const size_t block_floats = size_t(kRowBlock) * size_t(hidden.out());
-  tbb::parallel_for(tbb::blocked_range<long>(0, blocks, 1), [&](const tbb::blocked_range<long>& r) {
+  for_each_row_block(rows, [&](long begin, long end) {
     float* h = ws->local(block_floats);
-    for (long block = r.begin(); block < r.end(); ++block) {
-      const long begin = block * kRowBlock, end = std::min(rows, begin + kRowBlock);
-      pre_activation(begin, end, h, stages);
-      finish_block(begin, end - begin, h, y, stages);
-      epilogue(begin, end, stages);
-    }
+    pre_activation(begin, end, h, stages);
+    finish_block(begin, end - begin, h, y, stages);
+    epilogue(begin, end, stages);
   });
 }
 
