@@ -1,12 +1,13 @@
 // Benchmark: ms per step and achieved GFLOP/s of momentum-gnn and mgn (latent
 // 128, 20 layers by default, random weights: the cost does not depend on the
 // values) on the Armadillo (armadillo13k) and on a 514-vertex cloth, printed
-// beside this machine's float32 matrix-product peak measured with the same
-// library (OpenBLAS sgemm) on a product of the networks' shape, and the
+// beside this machine's float32 product peak (libxsmm's kernel on an in-cache
+// block of the networks' shape, on every core at once), and the
 // network's time split into matrix products, pointwise passes and gathers
 // (StepStats::neural), with the products' own GFLOP/s.
 //
-// Usage: neural_steppers [--steps N] [--latent H] [--layers L] [--mesh PATH]
+// Usage: neural_steppers [--steps N] [--latent H] [--layers L] [--mesh PATH] [--kernel libxsmm|blas]
+// (--kernel blas: every network product on OpenBLAS, neural/matrix_product.hpp)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,6 +15,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include "neural/mesh_graph_net_stepper.hpp"
@@ -38,20 +41,28 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-/// Float32 GEMM throughput on a (rows x 3H) * (3H x H) product, the edge MLP's first layer.
+/// The float32 product peak this machine delivers: one in-cache block of
+/// kRowBlock rows times an H x H weight (the networks' product shape), repeated on
+/// every core at once, through libxsmm's kernel (neural/matrix_product.hpp). It
+/// is what the FMA units give, not a bound a lower-level kernel could beat by
+/// much: 182-192 GFLOP/s per core here (docs/performance.md, "libxsmm").
 double matmul_peak_gflops(int H) {
-  Linear l;
-  l.weight = MatrixF::Random(H, 3 * H);
-  l.bias = VectorF::Zero(H);
-  const MatrixF a = MatrixF::Random(40000, 3 * H);
-  MatrixF c;
-  l.apply(a, &c);  // warm up
+  const ProductKernel chosen = product_kernel();
+  use_product_kernel(ProductKernel::Libxsmm);
+  const int threads = tbb::this_task_arena::max_concurrency();
+  const long reps = std::max(200L, 400000000L / (2L * kRowBlock * H * H));
   std::vector<double> rates;
-  for (int k = 0; k < 5; ++k) {
+  for (int trial = 0; trial < 5; ++trial) {
     const auto t = Clock::now();
-    l.apply(a, &c);
-    rates.push_back(l.flops(a.rows()) / seconds_since(t) / 1e9);
+    tbb::parallel_for(0, threads, [&](int) {
+      const MatrixF x = MatrixF::Ones(kRowBlock, H);
+      const WeightMatrix w = WeightMatrix::Constant(H, H, 1e-3f);
+      MatrixF y(kRowBlock, H);
+      for (long r = 0; r < reps; ++r) gemm_xwt(x.data(), kRowBlock, H, H, w.data(), H, H, 0.0f, y.data(), H);
+    }, tbb::static_partitioner());
+    rates.push_back(2.0 * kRowBlock * H * H * reps * threads / seconds_since(t) / 1e9);
   }
+  use_product_kernel(chosen);
   return median(rates);
 }
 
@@ -93,11 +104,14 @@ int main(int argc, char** argv) {
   cli.add_option("--latent", H, "latent size")->check(CLI::Range(1, 1000000));
   cli.add_option("--layers", L, "message-passing layers")->check(CLI::Range(1, 1000000));
   cli.add_option("--mesh", mesh_path, "the tet mesh (Gmsh MSH)");
+  std::string kernel = "libxsmm";
+  cli.add_option("--kernel", kernel, "the networks' product kernel")->check(CLI::IsMember({"libxsmm", "blas"}));
   CLI11_PARSE(cli, argc, argv);
+  use_product_kernel(kernel == "blas" ? ProductKernel::Blas : ProductKernel::Libxsmm);
   const double peak = matmul_peak_gflops(H);
-  std::printf("float32 matrix-product peak (OpenBLAS sgemm through impulse's Linear, %d threads, 40000x%d * %dx%d): %.1f GFLOP/s\n",
-              tbb::this_task_arena::max_concurrency(), 3 * H, 3 * H, H, peak);
-  std::printf("networks: latent %d, %d layers\n\n", H, L);
+  std::printf("float32 product peak (libxsmm, %ld x %d * %d x %d in cache, on %d threads at once): %.1f GFLOP/s\n",
+              kRowBlock, H, H, H, tbb::this_task_arena::max_concurrency(), peak);
+  std::printf("networks: latent %d, %d layers, products on %s\n\n", H, L, kernel.c_str());
 
   TetMesh arm = read_msh_tet_mesh(mesh_path);
   arm.vertices /= arm.vertices.col(1).maxCoeff() - arm.vertices.col(1).minCoeff();

@@ -17,6 +17,10 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(impulse_ipopt INTERFACE)
 target_link_libraries(impulse_ipopt INTERFACE PkgConfig::IPOPT)
 
+# libxsmm (BSD-3): JIT-generated kernels for the networks' small products
+# (neural/matrix_product.hpp). Debian ships it as static, position-independent libraries.
+pkg_check_modules(LIBXSMM REQUIRED IMPORTED_TARGET libxsmm)
+
 # Gmsh (GPL): MSH reading and primitive generation.
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)

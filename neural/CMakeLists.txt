@@ -3,6 +3,7 @@ add_library(impulse_neural
   features.cpp
   graph_network.cpp
   mesh_graph.cpp
+  matrix_product.cpp
   mesh_graph_net_stepper.cpp
   mlp.cpp
   stage_times.cpp
@@ -13,6 +14,7 @@ add_library(impulse_neural
 )
 add_library(impulse::neural ALIAS impulse_neural)
 target_include_directories(impulse_neural PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE ${BLAS_LIBRARIES})
-# Float32 products go to the system BLAS's sgemm (OpenBLAS, with run-time CPU
-# dispatch: about 4x Eigen's portable SSE kernels here, docs/performance.md).
+target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE ${BLAS_LIBRARIES}
+                      PkgConfig::LIBXSMM)
+# Float32 products go to libxsmm's JIT kernels, shapes libxsmm does not generate to the
+# system BLAS's sgemm (OpenBLAS, run-time CPU dispatch); neural/matrix_product.hpp.

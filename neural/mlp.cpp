@@ -4,10 +4,6 @@
 
 #include <unsupported/Eigen/SpecialFunctions>
 
-extern "C" void sgemm_(const char* transa, const char* transb, const int* m, const int* n,
-                       const int* k, const float* alpha, const float* a, const int* lda,
-                       const float* b, const int* ldb, const float* beta, float* c, const int* ldc);
-
 namespace impulse {
 namespace {
 
@@ -15,19 +11,9 @@ using RowsF = Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eig
 
 }  // namespace
 
-void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw,
-              float beta, float* Y, long ldy) {
-  if (rows == 0 || out == 0) return;
-  // Column-major view: Y^T (out x rows) = W (out x k) X^T; row-major W is W^T
-  // column-major, hence transa = 'T'.
-  const int m = int(out), n = int(rows), kk = int(k), lda = int(ldw), ldb = int(ldx), ldc = int(ldy);
-  const float one = 1.0f;
-  sgemm_("T", "N", &m, &n, &kk, &one, W, &lda, X, &ldb, &beta, Y, &ldc);
-}
-
 void Linear::apply(const MatrixF& x, MatrixF* y) const {
   y->resize(x.rows(), out());
-  gemm_xwt(x.data(), x.rows(), in(), x.cols(), weight.data(), out(), weight.cols(), 0.0f, y->data(), out());
+  gemm_xwt(x.data(), x.rows(), in(), x.cols(), weight.data(), out(), weight.rows(), 0.0f, y->data(), out());
   y->rowwise() += bias.transpose();
 }
 
@@ -70,7 +56,7 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
   float* y_rows = y->data() + begin * m;
   {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    gemm_xwt(h, n, width, width, output.weight.data(), m, output.weight.cols(), 0.0f, y_rows, m);
+    gemm_xwt(h, n, width, width, output.weight.data(), m, output.weight.rows(), 0.0f, y_rows, m);
   }
   StageTimes::Scope scope(stages, StageTimes::Pointwise);
   RowsF(y_rows, n, m).rowwise() += output.bias.transpose().array();
@@ -82,7 +68,7 @@ void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes
   auto input_product = [&](long begin, long end, float* h, StageTimes& stages) {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
     gemm_xwt(x.data() + begin * x.cols(), end - begin, k, x.cols(), hidden.weight.data(), hidden.out(),
-             hidden.weight.cols(), 0.0f, h, hidden.out());
+             hidden.weight.rows(), 0.0f, h, hidden.out());
   };
   apply_blocks(x.rows(), input_product, [](long, long, StageTimes&) {}, y, ws, times);
 }

@@ -11,6 +11,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "neural/matrix_product.hpp"
 #include "neural/stage_times.hpp"
 #include "sim/stepper.hpp"
 
@@ -18,9 +19,12 @@ namespace impulse {
 
 using MatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using VectorF = Eigen::VectorXf;
+/// A layer's weight, out x in, stored column-major: the layout the product
+/// kernels take without a transposition (neural/matrix_product.hpp).
+using WeightMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
 
 struct Linear {
-  MatrixF weight;  ///< out x in
+  WeightMatrix weight;  ///< out x in
   VectorF bias;    ///< out
   int in() const { return int(weight.cols()); }
   int out() const { return int(weight.rows()); }
@@ -109,12 +113,5 @@ void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epi
 
 /// GELU in place on n floats, exact erf form (PyTorch's default), vectorized, on the calling thread.
 void gelu_inplace(float* p, long n);
-
-/// Y = beta Y + X W^T, with X (rows x k, leading dimension ldx), W (out x k,
-/// leading dimension ldw; a column block of a wider weight matrix is allowed) and
-/// Y (rows x out, leading dimension ldy), all row-major float32. Runs on the
-/// system BLAS's sgemm (OpenBLAS).
-void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw,
-              float beta, float* Y, long ldy);
 
 }  // namespace impulse

@@ -31,11 +31,17 @@ void write_floats(hid_t parent, const std::string& name, const float* data,
   check(H5Dwrite(set, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
 }
 
+// A weight as the file stores it: out x in, row-major (PyTorch's layout).
+void write_weight(hid_t group, const char* name, const Linear& l) {
+  const MatrixF row_major = l.weight;  // Linear::weight is column-major in memory
+  write_floats(group, name, row_major.data(), {hsize_t(l.out()), hsize_t(l.in())});
+}
+
 void write_mlp(hid_t parent, const std::string& name, const Mlp& m) {
   Handle g = make_group(parent, name);
-  write_floats(g, "hidden_weight", m.hidden.weight.data(), {hsize_t(m.hidden.out()), hsize_t(m.hidden.in())});
+  write_weight(g, "hidden_weight", m.hidden);
   write_floats(g, "hidden_bias", m.hidden.bias.data(), {hsize_t(m.hidden.out())});
-  write_floats(g, "output_weight", m.output.weight.data(), {hsize_t(m.output.out()), hsize_t(m.output.in())});
+  write_weight(g, "output_weight", m.output);
   write_floats(g, "output_bias", m.output.bias.data(), {hsize_t(m.output.out())});
   if (m.has_norm) {
     write_floats(g, "norm_gamma", m.norm.gamma.data(), {hsize_t(m.norm.gamma.size())});

@@ -1,5 +1,5 @@
 add_library(impulse_sim
-  blas_threads.cpp
+  library_threads.cpp
   body_momentum.cpp
   cholmod_solver.cpp
   constrained_implicit_euler_stepper.cpp

@@ -5,6 +5,8 @@
 
 #include <cholmod.h>
 
+#include "sim/library_threads.hpp"
+
 namespace impulse {
 
 struct CholmodSolver::Impl {
@@ -35,7 +37,9 @@ struct CholmodSolver::Impl {
   }
 };
 
-CholmodSolver::CholmodSolver() : impl_(std::make_unique<Impl>()) {}
+CholmodSolver::CholmodSolver() : impl_(std::make_unique<Impl>()) {
+  use_single_threaded_blas();  // sim/library_threads.hpp: why
+}
 CholmodSolver::~CholmodSolver() = default;
 
 bool CholmodSolver::analyzed() const { return impl_->L != nullptr; }
@@ -62,7 +66,10 @@ bool CholmodSolver::factorize(const std::vector<double>& values) {
   Impl& s = *impl_;
   if (!s.L) throw std::logic_error("CholmodSolver::factorize before analyze");
   std::memcpy(s.A->x, values.data(), values.size() * sizeof(double));
-  cholmod_factorize(s.A, s.L, &s.common);
+  {
+    const ScopedSerialOpenMp serial;  // CHOLMOD's OpenMP teams: sim/library_threads.hpp
+    cholmod_factorize(s.A, s.L, &s.common);
+  }
   if (s.common.status == CHOLMOD_NOT_POSDEF) return false;
   if (s.common.status < CHOLMOD_OK)
     throw std::runtime_error("CHOLMOD factorization failed (status " +

@@ -1,5 +1,6 @@
 // The row-blocked network kernels (neural/mlp.hpp, neural/graph_network.cpp):
-// they compute the plain, unblocked MLP within float rounding; the steppers give
+// both product kernels (libxsmm, OpenBLAS) compute the same products; the
+// blocks compute the plain, unblocked MLP within float rounding; the steppers give
 // bitwise the same step for any number of threads; and once each thread has its
 // buffers, the network allocates nothing (this binary counts operator new).
 #include <gtest/gtest.h>
@@ -69,6 +70,34 @@ Mlp random_mlp(int in, int width, int out, bool norm, unsigned seed) {
     m.norm.beta = random_matrix(out, 1, seed + 5, 1.0f);
   }
   return m;
+}
+
+/// Restores the process-wide product kernel when a test ends.
+struct KernelChoice {
+  ProductKernel saved = product_kernel();
+  explicit KernelChoice(ProductKernel k) { use_product_kernel(k); }
+  ~KernelChoice() { use_product_kernel(saved); }
+};
+
+TEST(NetworkKernels, BothProductKernelsComputeYPlusXWTransposed) {
+  // A column block (columns 5 .. 5 + k) of a wider weight, full and partial row
+  // blocks, and beta 0 and 1, as the message MLP's split first layer uses them.
+  for (ProductKernel kernel : {ProductKernel::Libxsmm, ProductKernel::Blas})
+    for (long rows : {kRowBlock, 45L})
+      for (long k : {7L, 32L})
+        for (long out : {32L, 128L})
+          for (float beta : {0.0f, 1.0f}) {
+            const KernelChoice choice(kernel);
+            const MatrixF x = random_matrix(rows, k, 1);
+            const WeightMatrix wide = random_matrix(out, k + 9, 2);
+            MatrixF y = random_matrix(rows, out, 3);
+            const MatrixF expected = beta * y + x * wide.middleCols(5, k).transpose();
+            gemm_xwt(x.data(), rows, k, k, wide.data() + 5 * wide.rows(), out, wide.rows(), beta, y.data(), out);
+            ASSERT_GT(expected.cwiseAbs().maxCoeff(), 0.5f);
+            EXPECT_LE((y - expected).cwiseAbs().maxCoeff(), 1e-5f * expected.cwiseAbs().maxCoeff())
+                << (kernel == ProductKernel::Libxsmm ? "libxsmm" : "OpenBLAS") << ": " << rows << " x " << k
+                << " times " << k << " x " << out << ", beta " << beta;
+          }
 }
 
 TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {

@@ -1,0 +1,46 @@
+#pragma once
+// How many threads the libraries under impulse may start: TBB owns the cores.
+//
+// BLAS. OpenBLAS (libopenblas0-pthread, the Debian BLAS impulse installs) starts
+// one pthread per core, and its threads spin while they wait. Beside TBB's workers
+// (element assembly) or another process they take the cores' time from the work:
+// measured on this 2-core machine (issue 24, docs/performance.md), one OpenBLAS
+// thread made `ie` on the Armadillo 1.1x faster with the machine idle and 1.5x
+// with one other busy process, and a cloth_torus factorization 84 -> 40 ms beside a
+// training job; it was never slower. impulse therefore runs BLAS on one thread.
+//
+// OpenMP. Debian's CHOLMOD 3 is built with OpenMP: its supernodal factorization
+// opens a team of CHOLMOD_OMP_NUM_THREADS (4, fixed at its build, whatever the
+// core count) for the assembly loops of every large supernode, tens of thousands
+// of teams per Armadillo factorization. On 2 cores the team's threads sleep and
+// wake on futexes between them: 353k futex calls in one Armadillo `ie` step
+// (`strace -c -f`), 181k with the teams serial (docs/performance.md, "Threads").
+// The factorization's real work is in the BLAS calls, so impulse runs those
+// regions on the calling thread (ScopedSerialOpenMp).
+namespace impulse {
+
+/// Limits the loaded BLAS to one thread when it is OpenBLAS (found by name at run
+/// time, so impulse does not link OpenBLAS itself). Returns false when the BLAS has
+/// no such setting (the reference BLAS is single-threaded anyway). An explicit
+/// OPENBLAS_NUM_THREADS in the environment is left as the user set it.
+bool use_single_threaded_blas();
+
+/// While alive, every OpenMP parallel region the calling thread opens runs on that
+/// thread alone (OpenMP 5.0, sec. 2.6.1: with max-active-levels-var 0 no region is
+/// active, so each gets one thread). The previous setting comes back on
+/// destruction, so PyTorch's own OpenMP threads, in the same process as the
+/// bindings, are untouched outside the scope. A no-op when no OpenMP runtime is
+/// loaded, or when OMP_MAX_ACTIVE_LEVELS, OMP_THREAD_LIMIT or OMP_NUM_THREADS is
+/// set in the environment (the user decides then).
+class ScopedSerialOpenMp {
+ public:
+  ScopedSerialOpenMp();
+  ~ScopedSerialOpenMp();
+  ScopedSerialOpenMp(const ScopedSerialOpenMp&) = delete;
+  ScopedSerialOpenMp& operator=(const ScopedSerialOpenMp&) = delete;
+
+ private:
+  int saved_levels_ = -1;  // -1: nothing changed
+};
+
+}  // namespace impulse
