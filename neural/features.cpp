@@ -3,12 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "sim/dihedral_angle.hpp"
 
 namespace impulse {
 namespace {
 
 Vec3 at(const Positions& x, int i) { return x.row(i).transpose(); }
+
+/// body(i) for i in [0, n), in parallel: for loops whose iterations write
+/// disjoint entries, so the result does not depend on the thread count.
+template <class Body>
+void for_each_index(size_t n, Body&& body) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+  });
+}
 
 double hinge_angle(const MeshGraph& g, int h, const Positions& x) {
   const auto& v = g.hinges[h];
@@ -57,24 +68,27 @@ MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
 
 void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,
                    std::vector<double>* dihedral_deviation) {
-  const int E = int(g.edges.size());
+  const size_t E = g.edges.size();
   strain->resize(E);
-  for (int e = 0; e < E; ++e)
+  for_each_index(E, [&](size_t e) {
     (*strain)[e] = (x.row(g.edges[e][0]) - x.row(g.edges[e][1])).norm() / g.rest_length[e] - 1.0;
+  });
   if (dihedral_deviation) {
     dihedral_deviation->assign(E, 0.0);
-    for (size_t h = 0; h < g.hinges.size(); ++h)
+    for_each_index(g.hinges.size(), [&](size_t h) {  // one hinge per edge at most
       (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(hinge_angle(g, int(h), x) - g.rest_angle[h]);
+    });
   }
 }
 
 void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<double>* ratio) {
   std::vector<double> J(g.tets.size());
-  for (size_t t = 0; t < g.tets.size(); ++t) J[t] = signed_tet_volume(x, g.tets[t]) / g.tet_rest_volume[t];
+  for_each_index(g.tets.size(), [&](size_t t) { J[t] = signed_tet_volume(x, g.tets[t]) / g.tet_rest_volume[t]; });
   ratio->assign(g.edges.size(), 1.0);
-  for (size_t e = 0; e < g.edges.size(); ++e)
+  for_each_index(g.edges.size(), [&](size_t e) {
     for (int k = g.edge_tet_offset[e]; k < g.edge_tet_offset[e + 1]; ++k)
       (*ratio)[e] = k == g.edge_tet_offset[e] ? J[g.edge_tet[k]] : std::min((*ratio)[e], J[g.edge_tet[k]]);
+  });
 }
 
 MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
@@ -87,8 +101,8 @@ MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
   if (vr >= 0) edge_min_volume_ratio(g, x_m, &ratio);
   const int E = int(g.edges.size());
   MatrixF f(2 * E, int(w.edge_features.size()));
-  for (int e = 0; e < E; ++e) {
-    for (int d = 2 * e; d < 2 * e + 2; ++d) {
+  for_each_index(E, [&](size_t e) {
+    for (size_t d = 2 * e; d < 2 * e + 2; ++d) {
       f(d, 0) = float(std::log10(g.rest_length[e]));
       f(d, 1) = float(strain_m[e]);
       f(d, 2) = float(strain_n[e]);
@@ -100,7 +114,7 @@ MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
       }
       if (vr >= 0) f(d, vr) = float(ratio[e]);
     }
-  }
+  });
   normalize_columns(w.edge_mean, w.edge_std, &f);
   return f;
 }
@@ -122,8 +136,8 @@ MatrixF mgn_edge_features(const MeshGraph& g, const NetworkWeights& w, const Pos
                           const Positions& x_m) {
   const int D = g.directed_edge_count();
   MatrixF f(D, 8);
-  for (int d = 0; d < D; ++d) {
-    const int i = g.receiver(d), j = g.sender(d);
+  for_each_index(D, [&](size_t directed) {
+    const int d = int(directed), i = g.receiver(d), j = g.sender(d);
     const Vec3 dx = at(x_m, j) - at(x_m, i), dX = at(rest, j) - at(rest, i);
     for (int c = 0; c < 3; ++c) {
       f(d, c) = float(dx[c]);
@@ -131,7 +145,7 @@ MatrixF mgn_edge_features(const MeshGraph& g, const NetworkWeights& w, const Pos
     }
     f(d, 3) = float(dx.norm());
     f(d, 7) = float(dX.norm());
-  }
+  });
   normalize_columns(w.edge_mean, w.edge_std, &f);
   return f;
 }

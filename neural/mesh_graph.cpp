@@ -40,19 +40,22 @@ MeshGraph build_mesh_graph(const Model& model) {
   MeshGraph g;
   g.nodes = model.vertex_count();
   g.body_of_node = model.body_of_vertex();
-  std::map<std::pair<int, int>, int> index;
-  auto add_edge = [&](int a, int b) {
-    const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
-    const auto [it, inserted] = index.emplace(key, int(g.edges.size()));
-    if (inserted) g.edges.push_back({key.first, key.second});
-    return it->second;
-  };
+  std::map<std::pair<int, int>, int> index;  // (a, b), a < b -> undirected edge id
+  auto add_edge = [&](int a, int b) { index.emplace(std::pair{std::min(a, b), std::max(a, b)}, 0); };
   for (const Body& b : model.bodies()) {
     for (int t = 0; t < b.tets.rows(); ++t)
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) add_edge(b.tets(t, i), b.tets(t, j));
     for (int t = 0; t < b.triangles.rows(); ++t)
       for (int i = 0; i < 3; ++i) add_edge(b.triangles(t, i), b.triangles(t, (i + 1) % 3));
+  }
+  // Edges in lexicographic (a, b) order: the receivers of the directed edges 2e
+  // then ascend with e, and so do the senders of 2e + 1, so that the network's
+  // gathers of node rows onto edges, and its sums of messages at the receivers,
+  // read memory mostly in order (docs/performance.md, "Edges in vertex order").
+  for (auto& [key, id] : index) {
+    id = int(g.edges.size());
+    g.edges.push_back({key.first, key.second});
   }
   const Positions& X = model.rest_positions();
   for (const auto& e : g.edges) g.rest_length.push_back((X.row(e[0]) - X.row(e[1])).norm());
