@@ -19,11 +19,11 @@ WeightMatrix node_projection_weight(const Linear& first, int H) {
 }  // namespace
 
 GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph) : w_(weights), g_(graph) {
-  // The row-blocked kernels call sgemm from every TBB thread; a multi-threaded
-  // OpenBLAS would start its own threads inside each of those calls (at latent
-  // 128 that made the Armadillo step 1.4x slower than one BLAS thread per
-  // block). The impulse program sets this at start; the Python module and the
-  // benchmarks get it here.
+  // The row-blocked kernels call their products from every TBB thread; where a
+  // product falls back to OpenBLAS (neural/matrix_product.hpp), a multi-threaded
+  // OpenBLAS would start its own threads inside each call (at latent 128 that
+  // made the Armadillo step 1.4x slower than one BLAS thread per block). The
+  // impulse program sets this at start; the Python module and the benchmarks get it here.
   use_single_threaded_blas();
   for (const NetworkLayer& L : w_.layers) node_projection_.push_back(node_projection_weight(L.edge.hidden, w_.latent));
   // Incoming directed edges of every node, in increasing edge order (a counting

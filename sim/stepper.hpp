@@ -45,7 +45,7 @@ const char* stop_reason_name(StopReason r);
 struct NeuralPhaseTimes {
   double momentum_step_ms = 0.0;  ///< x_m with pins and the first contact solve
   double features_ms = 0.0;       ///< input features and eq. 20's per-layer geometry
-  double matmul_ms = 0.0;         ///< sgemm of every MLP, encoders and decoders included, with its bias
+  double matmul_ms = 0.0;         ///< products of every MLP (neural/matrix_product.hpp), encoders and decoders included
   double pointwise_ms = 0.0;      ///< GELU, LayerNorm, residual adds
   double gather_scatter_ms = 0.0; ///< node rows to edges, messages to receivers, edge pooling
   double impulse_ms = 0.0;        ///< impulses from the decoded weights and the position update
