@@ -129,9 +129,20 @@ BuiltScene fine_twisted_box() {
   return build_scene(parse_scene(scene, "t.json"));
 }
 
+/// A bent sheet of about 1,300 vertices (hinges: the shell network's bending decoder).
+BuiltScene bent_sheet() {
+  nlohmann::json scene = {
+      {"time", {{"dt", 0.01}, {"steps", 2}}},
+      {"bodies",
+       {{{"type", "shell"},
+         {"mesh", {{"primitive", "sheet"}, {"size", {0.6, 0.6}}, {"resolution", 0.017}}},
+         {"initial_velocity", {{"linear", {0.0, 0.1, 0.0}}, {"angular", {0.5, 1.5, -1.0}}}}}}}};
+  return build_scene(parse_scene(scene, "t.json"));
+}
+
 template <class StepperType>
-Positions two_steps_on(int threads, const BuiltScene& scene, NetworkKind kind) {
-  auto w = std::make_shared<const NetworkWeights>(random_weights(kind, NetworkBody::Solid, 32, 3, 5, 0.3));
+Positions two_steps_on(int threads, const BuiltScene& scene, NetworkKind kind, NetworkBody body = NetworkBody::Solid) {
+  auto w = std::make_shared<const NetworkWeights>(random_weights(kind, body, 32, 3, 5, 0.3));
   NeuralOptions options;
   options.allow_out_of_range = true;
   StepperType stepper(w, options);
@@ -160,6 +171,13 @@ TEST(NetworkKernels, StepsAreBitwiseEqualForAnyThreadCount) {
   for (int threads : {2, 8})
     EXPECT_EQ(two_steps_on<MeshGraphNetStepper>(threads, scene, NetworkKind::MeshGraphNet), mgn_one)
         << "mgn with " << threads << " threads";
+  const BuiltScene sheet = bent_sheet();
+  ASSERT_GT(sheet.model.vertex_count(), 2 * kRowBlock);
+  const Positions shell_one = two_steps_on<MomentumGnnStepper>(1, sheet, NetworkKind::MomentumGnn, NetworkBody::Shell);
+  ASSERT_GT((shell_one - sheet.initial.x).cwiseAbs().maxCoeff(), 1e-4) << "the sheet must move";
+  for (int threads : {2, 8})
+    EXPECT_EQ(two_steps_on<MomentumGnnStepper>(threads, sheet, NetworkKind::MomentumGnn, NetworkBody::Shell), shell_one)
+        << "momentum-gnn on a shell with " << threads << " threads";
 }
 
 TEST(NetworkKernels, TheNetworkAllocatesNothingAfterItsFirstPass) {
