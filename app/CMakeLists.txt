@@ -1,4 +1,5 @@
 add_executable(impulse
+  child_process.cpp
   compare_command.cpp
   dataset_command.cpp
   info_command.cpp

@@ -7,8 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <sys/wait.h>
-
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "scenes/comparison.hpp"
 #include "scenes/output_error.hpp"
@@ -231,15 +230,17 @@ int compare_command(const CompareArgs& a) {
                 show(s["rmse_vs_reference"]["all"]), show(s["rmse_vs_converged"]["all"]), show(s["optimality_gap"]["median"]),
                 r.finite ? "yes" : "NO");
   }
-  const std::string cmd = "PYTHONPATH=\"" + std::string(IMPULSE_PYTHON_DIR) + "\" " + IMPULSE_PYTHON +
-                          " -m impulse.report \"" + dir.string() + "\"";
-  const int status = std::system(cmd.c_str());
-  if (WIFEXITED(status) && WEXITSTATUS(status) == kOutputFailed) {  // impulse.report said why, in one line
+  // The figures and report.md: python3 -m impulse.report DIR, by an argument vector (no shell).
+  const int status = run_child(IMPULSE_PYTHON, {IMPULSE_PYTHON, "-m", "impulse.report", dir.string()},
+                               {{std::string("PYTHONPATH=") + IMPULSE_PYTHON_DIR}});
+  if (status == kOutputFailed) {  // impulse.report said why, in one line
     std::fprintf(stderr, "impulse compare: summary.json and series.csv are kept in %s\n", dir.c_str());
     return kOutputFailed;
   }
   if (status != 0) {
-    std::fprintf(stderr, "impulse compare: making the figures and report.md failed (%s)\n", cmd.c_str());
+    std::fprintf(stderr, "impulse compare: making the figures and report.md failed (%s -m impulse.report %s, PYTHONPATH=%s: %s)\n",
+                 IMPULSE_PYTHON, dir.c_str(), IMPULSE_PYTHON_DIR,
+                 status < 0 ? "could not run it" : ("exit status " + std::to_string(status)).c_str());
     return kFailure;
   }
   std::printf("wrote %s/{summary.json, series.csv, report.md, *.png}\n", dir.c_str());

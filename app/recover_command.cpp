@@ -1,18 +1,11 @@
 // `impulse recover FILE`: make a trajectory left open by a killed, crashed or
 // faulted run an ordinary HDF5 file (scenes/trajectory_recovery.hpp).
-#include <fcntl.h>
-#include <spawn.h>
-#include <unistd.h>
-#include <sys/wait.h>
-
-#include <cerrno>
 #include <cstdio>
 
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "scenes/trajectory_file.hpp"
 #include "scenes/trajectory_recovery.hpp"
-
-extern char** environ;
 
 namespace impulse::app {
 
@@ -38,20 +31,9 @@ int recover_command(const RecoverArgs& a) {
 }
 
 bool recover_in_new_process(const std::string& file) {
-  std::string self = "/proc/self/exe", name = "impulse", command = "recover", quiet = "--quiet";
-  std::string path = file;
-  char* argv[] = {name.data(), command.data(), quiet.data(), path.data(), nullptr};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return false;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) && WEXITSTATUS(status) == kOk;
+  ChildOptions quiet;
+  quiet.discard_stderr = true;
+  return run_child("/proc/self/exe", {"impulse", "recover", "--quiet", file}, quiet) == kOk;
 }
 
 }  // namespace impulse::app

@@ -213,13 +213,26 @@ TEST(Cli, CompareWritesSummaryFiguresAndReport) {
       << bad.output;
 }
 
+/// path as one word for the shell that runs the test's command lines: in single
+/// quotes, each ' written as '\''.
+std::string shell_word(const std::filesystem::path& path) {
+  std::string quoted = "'";
+  for (char c : path.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 TEST(Cli, CompareRunsFamiliesAndListsTheirParetoFronts) {
   const auto dir = fresh_directory();
   const auto scene = write_file(dir / "cube.json", cube_scene(6));
+  // The report is made by a child process: a space, a quote and a `$` in the
+  // output path must reach it unchanged (no shell in between).
+  const std::filesystem::path out = dir / "it's a $HOME dir";
   const Result r = run("compare " + scene.string() + " --steppers 'ie,ie-qn:iterations=1|5' --no-speed-sweep "
-                       "--gap-samples 3 --out " + (dir / "cmp").string());
+                       "--gap-samples 3 --out " + shell_word(out));
   ASSERT_EQ(r.code, 0) << r.output;
-  const nlohmann::json s = nlohmann::json::parse(read_text(dir / "cmp/summary.json"));
+  ASSERT_TRUE(std::filesystem::exists(out / "report.md")) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(out / "speed_error.png")) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   for (const char* label : {"ie", "ie-qn iterations=1", "ie-qn iterations=5"}) {
     ASSERT_TRUE(s["steppers"].contains(label)) << label;
     EXPECT_TRUE(s["steppers"][label]["rmse_vs_converged"]["all"].is_number()) << label;
@@ -233,7 +246,7 @@ TEST(Cli, CompareRunsFamiliesAndListsTheirParetoFronts) {
   EXPECT_TRUE(s["pareto"].contains("rmse_vs_converged_all"));
   EXPECT_EQ(s["converged_reference"]["scheme"], "implicit midpoint");
   EXPECT_GE(s["converged_reference"]["substeps"].get<int>(), 4);
-  EXPECT_NE(read_text(dir / "cmp/report.md").find("On the Pareto front"), std::string::npos);
+  EXPECT_NE(read_text(out / "report.md").find("On the Pareto front"), std::string::npos);
 
   const Result bad = run("compare " + scene.string() + " --steppers 'ie,ie-qn:iterations=0' --out " +
                          (dir / "bad").string());
