@@ -48,6 +48,21 @@ if(IMPULSE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# `cmake --install build --prefix P`: P/bin/impulse, and under P/share/impulse the
+# shipped weights and meshes (assets/), the scenes, the Python package with its
+# extension (python/, for PYTHONPATH) and the docs. The installed program finds
+# them from its own location (scenes/install_layout.hpp).
+install(TARGETS impulse RUNTIME DESTINATION bin)
+install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
+install(FILES assets/README.md DESTINATION share/impulse/assets)
+install(DIRECTORY scenes/examples scenes/paper scenes/datasets DESTINATION share/impulse/scenes)
+install(DIRECTORY python/impulse DESTINATION share/impulse/python PATTERN "__pycache__" EXCLUDE)
+if(IMPULSE_BUILD_PYTHON)
+  install(TARGETS _impulse LIBRARY DESTINATION share/impulse/python)
+endif()
+install(DIRECTORY docs/ DESTINATION share/doc/impulse)
+install(FILES README.md LICENSE DESTINATION share/doc/impulse)
+
 option(IMPULSE_BUILD_FUZZERS "Build the libFuzzer targets (clang; tools/fuzz.sh)" OFF)
 if(IMPULSE_BUILD_FUZZERS)
   add_subdirectory(fuzz)

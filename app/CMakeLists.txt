@@ -14,5 +14,4 @@ target_include_directories(impulse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse PRIVATE impulse::scenes impulse::sim CLI11::CLI11)
 # IMPULSE_VERSION: the project() version, the one place it is written.
 target_compile_definitions(impulse PRIVATE IMPULSE_VERSION="impulse ${PROJECT_VERSION}"
-                                          IMPULSE_PYTHON="/usr/bin/python3"
-                                          IMPULSE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
+                                          IMPULSE_PYTHON="/usr/bin/python3")

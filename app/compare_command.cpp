@@ -11,6 +11,7 @@
 #include "app/commands.hpp"
 #include "scenes/comparison.hpp"
 #include "scenes/output_error.hpp"
+#include "scenes/install_layout.hpp"
 #include "scenes/pareto.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/stepper_factory.hpp"
@@ -18,9 +19,6 @@
 
 #ifndef IMPULSE_PYTHON
 #define IMPULSE_PYTHON "/usr/bin/python3"
-#endif
-#ifndef IMPULSE_PYTHON_DIR
-#define IMPULSE_PYTHON_DIR "python"
 #endif
 
 namespace impulse::app {
@@ -231,15 +229,16 @@ int compare_command(const CompareArgs& a) {
                 r.finite ? "yes" : "NO");
   }
   // The figures and report.md: python3 -m impulse.report DIR, by an argument vector (no shell).
+  const std::string python_dir = python_package_dir().string();
   const int status = run_child(IMPULSE_PYTHON, {IMPULSE_PYTHON, "-m", "impulse.report", dir.string()},
-                               {{std::string("PYTHONPATH=") + IMPULSE_PYTHON_DIR}});
+                               {{"PYTHONPATH=" + python_dir}});
   if (status == kOutputFailed) {  // impulse.report said why, in one line
     std::fprintf(stderr, "impulse compare: summary.json and series.csv are kept in %s\n", dir.c_str());
     return kOutputFailed;
   }
   if (status != 0) {
     std::fprintf(stderr, "impulse compare: making the figures and report.md failed (%s -m impulse.report %s, PYTHONPATH=%s: %s)\n",
-                 IMPULSE_PYTHON, dir.c_str(), IMPULSE_PYTHON_DIR,
+                 IMPULSE_PYTHON, dir.c_str(), python_dir.c_str(),
                  status < 0 ? "could not run it" : ("exit status " + std::to_string(status)).c_str());
     return kFailure;
   }

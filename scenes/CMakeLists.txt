@@ -9,6 +9,7 @@ add_library(impulse_scenes
   gmsh_session.cpp
   hdf5_util.cpp
   input_file.cpp
+  install_layout.cpp
   json_reader.cpp
   isolated_call.cpp
   memory_guard.cpp
@@ -31,4 +32,4 @@ add_library(impulse_scenes
 add_library(impulse::scenes ALIAS impulse_scenes)
 target_include_directories(impulse_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse_scenes PUBLIC impulse::sim impulse::contact impulse::neural nlohmann_json::nlohmann_json PRIVATE impulse_gmsh assimp::assimp hdf5::hdf5)
-target_compile_definitions(impulse_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
+target_compile_definitions(impulse_scenes PRIVATE IMPULSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

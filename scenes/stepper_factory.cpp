@@ -4,6 +4,7 @@
 
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
+#include "scenes/install_layout.hpp"
 #include "scenes/weights_file.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
 #include "sim/implicit_euler_stepper.hpp"
@@ -168,7 +169,7 @@ std::string default_weights(const std::string& stepper, const Model& model) {
   if (stepper == "ie" || stepper == "ie-qn" || stepper == "ie-constrained" || model.bodies().empty()) return "";
   const std::string net = stepper == "momentum-gnn" ? "momentum_gnn" : "mgn";
   const std::string body = model.bodies()[0].kind == BodyKind::Solid ? "solid" : "cloth";
-  const std::filesystem::path p = std::filesystem::path(IMPULSE_ASSETS_DIR) / "weights" / (net + "_" + body + ".h5");
+  const std::filesystem::path p = shipped_weights_dir() / (net + "_" + body + ".h5");
   std::error_code ec;
   return std::filesystem::is_regular_file(p, ec) ? p.string() : "";
 }

@@ -109,3 +109,9 @@ endforeach()
 target_compile_definitions(test_hard_cases_full PRIVATE IMPULSE_HARD_CASES_FULL=1)
 gtest_discover_tests(test_hard_cases_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" TEST_PREFIX "short.")
 gtest_discover_tests(test_hard_cases_full DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "hard_cases" TEST_PREFIX "full.")
+
+# The installed program (`cmake --install`), run from another directory
+# (tests/install/test_install.sh).
+add_test(NAME install.InstalledImpulseRunsFromAnotherDirectory
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
+set_tests_properties(install.InstalledImpulseRunsFromAnotherDirectory PROPERTIES LABELS "unit" TIMEOUT 300)
