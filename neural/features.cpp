@@ -3,23 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
-
 #include "sim/dihedral_angle.hpp"
 
 namespace impulse {
 namespace {
 
 Vec3 at(const Positions& x, int i) { return x.row(i).transpose(); }
-
-/// body(i) for i in [0, n), in parallel: for loops whose iterations write
-/// disjoint entries, so the result does not depend on the thread count.
-template <class Body>
-void for_each_index(size_t n, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i) body(i);
-  });
-}
 
 double hinge_angle(const MeshGraph& g, int h, const Positions& x) {
   const auto& v = g.hinges[h];

@@ -14,10 +14,21 @@
 // MeshGraphNets (world frame, not invariant; trained with random rotations):
 //   node: v_n dt (3), pinned, log10 E, nu, log10 rho, [log10 h], log10 dt
 //   edge (directed i <- j): x_m,j - x_m,i (3) and its norm, X_j - X_i (3, rest) and its norm
+#include <tbb/parallel_for.h>
+
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
 
 namespace impulse {
+
+/// body(i) for i in [0, n), in parallel: for loops whose iterations write
+/// disjoint entries, so the result does not depend on the thread count.
+template <class Body>
+void for_each_index(size_t n, Body&& body) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+  });
+}
 
 /// Per-node material and dt inputs shared by both networks (raw, not normalized).
 MatrixF material_node_columns(const Model& model, NetworkBody body);

@@ -6,7 +6,8 @@
 // libxsmm's JIT-generated kernels [Heinecke et al. 2016], the rest to the system
 // BLAS's sgemm (OpenBLAS). On this CPU, one core, a 128-row block times a
 // 32 x 32 weight ran 182 GFLOP/s in libxsmm against 51 in OpenBLAS, 128 x 128
-// 171 against 80 (docs/performance.md, "libxsmm").
+// 171 against 80 (docs/performance.md, "libxsmm products, serial CHOLMOD
+// teams, edges in vertex order").
 //
 // Layouts: X (rows x k) and Y (rows x out) are row-major with leading dimensions
 // ldx and ldy; W (out x k) is column-major with leading dimension ldw >= out

@@ -52,7 +52,8 @@ MeshGraph build_mesh_graph(const Model& model) {
   // Edges in lexicographic (a, b) order: the receivers of the directed edges 2e
   // then ascend with e, and so do the senders of 2e + 1, so that the network's
   // gathers of node rows onto edges, and its sums of messages at the receivers,
-  // read memory mostly in order (docs/performance.md, "Edges in vertex order").
+  // read memory mostly in order (docs/performance.md, "libxsmm products,
+  // serial CHOLMOD teams, edges in vertex order").
   for (auto& [key, id] : index) {
     id = int(g.edges.size());
     g.edges.push_back({key.first, key.second});

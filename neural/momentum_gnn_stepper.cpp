@@ -1,7 +1,5 @@
 #include "neural/momentum_gnn_stepper.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include "neural/features.hpp"
 #include "sim/dihedral_angle.hpp"
 #include "sim/phase_clock.hpp"
@@ -70,13 +68,12 @@ void MomentumGnnStepper::layer_geometry(const Positions& x) {
   edge_geometry(g, x, &strain_, shell ? &dihedral_ : nullptr);
   if (vr >= 0) edge_min_volume_ratio(g, x, &volume_ratio_);
   geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
-  tbb::parallel_for(tbb::blocked_range<int>(0, E, 1024), [&](const tbb::blocked_range<int>& r) {
-    for (int e = r.begin(); e < r.end(); ++e)
-      for (int d = 2 * e; d < 2 * e + 2; ++d) {
-        geometry_(d, 0) = normalized(strain_[e], 1);
-        if (shell) geometry_(d, 1) = normalized(dihedral_[e], 3);
-        if (vr >= 0) geometry_(d, 1) = normalized(volume_ratio_[e], vr);
-      }
+  for_each_index(E, [&](size_t e) {
+    for (size_t d = 2 * e; d < 2 * e + 2; ++d) {
+      geometry_(d, 0) = normalized(strain_[e], 1);
+      if (shell) geometry_(d, 1) = normalized(dihedral_[e], 3);
+      if (vr >= 0) geometry_(d, 1) = normalized(volume_ratio_[e], vr);
+    }
   });
 }
 

@@ -20,8 +20,19 @@ bool user_sets_openmp_threads() {
   return false;
 }
 
-using GetLevels = int (*)();
-using SetLevels = void (*)(int);
+/// OpenMP's max-active-levels accessors, found once in the loaded runtime
+/// (nullptr where none is loaded).
+struct OpenMpLevels {
+  using Get = int (*)();
+  using Set = void (*)(int);
+  Get get = loaded_function<Get>("omp_get_max_active_levels");
+  Set set = loaded_function<Set>("omp_set_max_active_levels");
+};
+
+const OpenMpLevels& openmp_levels() {
+  static const OpenMpLevels levels;
+  return levels;
+}
 
 }  // namespace
 
@@ -35,17 +46,14 @@ bool use_single_threaded_blas() {
 
 ScopedSerialOpenMp::ScopedSerialOpenMp() {
   static const bool user_decides = user_sets_openmp_threads();
-  static const auto get = loaded_function<GetLevels>("omp_get_max_active_levels");
-  static const auto set = loaded_function<SetLevels>("omp_set_max_active_levels");
-  if (user_decides || get == nullptr || set == nullptr) return;
-  saved_levels_ = get();
-  set(0);
+  const OpenMpLevels& omp = openmp_levels();
+  if (user_decides || omp.get == nullptr || omp.set == nullptr) return;
+  saved_levels_ = omp.get();
+  omp.set(0);
 }
 
 ScopedSerialOpenMp::~ScopedSerialOpenMp() {
-  if (saved_levels_ < 0) return;
-  static const auto set = loaded_function<SetLevels>("omp_set_max_active_levels");
-  set(saved_levels_);
+  if (saved_levels_ >= 0) openmp_levels().set(saved_levels_);
 }
 
 }  // namespace impulse
