@@ -54,7 +54,13 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
   c.bend_amplitude = o.number_in("bend_amplitude", 0.2, 0.0, 2.0, false, false);
   c.max_speed = o.number_in("max_speed", 1.0, 0.0, 1e3, false, false);
   c.max_spin = o.number_in("max_spin", 2.0, 0.0, 1e3, false, false);
+  c.pin_placement = o.choice("pin_placement", "vertices", {"vertices", "edge"});
+  if (c.pin_placement == "edge" && o.has("pin_count"))
+    o.fail("pin_count", "applies to \"pin_placement\": \"vertices\"; an edge pins every vertex on its part of the side");
+  if (c.pin_placement == "vertices" && o.has("pin_edge_fraction"))
+    o.fail("pin_edge_fraction", "applies to \"pin_placement\": \"edge\"");
   c.pin_count = interval(o, "pin_count", {1, 4}, 1, 1e6);
+  c.pin_edge_fraction = interval(o, "pin_edge_fraction", {1, 1}, 1e-3, 1);
   c.force_magnitude = interval(o, "force_magnitude", {0, 20}, 0, 1e4);
   c.gravity = o.vec3("gravity", Vec3::Zero());
   c.ie_tolerance = o.positive("ie_tolerance", c.ie_tolerance);
@@ -67,6 +73,8 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
     c.ground.thickness = g->positive("thickness", c.ground.thickness);
     g->finish();
   }
+  if (c.kind != "pinned_cloth" && c.pin_placement != "vertices")
+    o.fail("pin_placement", "applies to pinned_cloth datasets");
   o.finish();
   if (c.resolution.lo <= 0) o.fail("resolution", "must be positive");
   if (solid && c.size_y.lo <= 0) o.fail("size_y", "cuboid edges must be positive");

@@ -45,7 +45,9 @@ struct DatasetConfig {
   double max_speed = 0.0;           ///< |v| ~ U(0, max) in a random direction (m/s)
   double max_spin = 0.0;            ///< |w| ~ U(0, max) about a random axis (rad/s)
   // Pinned cloth.
-  Interval pin_count;               ///< number of pinned vertices, uniform integer
+  std::string pin_placement = "vertices";  ///< "vertices": pin_count random ones; "edge": a side's
+  Interval pin_count;               ///< number of pinned vertices, uniform integer ("vertices")
+  Interval pin_edge_fraction;       ///< "edge": the pinned part of a random side, centred (fraction of its length)
   Interval force_magnitude;         ///< gravity-like acceleration |g| ~ U (m/s^2), random direction
   Vec3 gravity = Vec3::Zero();      ///< solids and free cloth
   GroundConfig ground;              ///< solids: drop onto a ground plane

@@ -1,6 +1,8 @@
 #include "scenes/dataset_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -74,6 +76,44 @@ void bezier_bend(Random& r, double amplitude, Positions* x, nlohmann::json* samp
     (*x)(i, 1) += amplitude * size * B;
   }
   (*sample)["bezier"] = {{"direction", {d.x(), d.z()}}, {"controls", {b[0], b[1], b[2], b[3]}}};
+}
+
+/// `count` ~ U{pin_count} distinct vertices, uniformly at random, sorted.
+std::vector<int> random_vertex_pins(Random& r, const Interval& pin_count, Eigen::Index vertices) {
+  const int n = int(std::lround(r.uniform(pin_count.lo - 0.5 + 1e-9, pin_count.hi + 0.5 - 1e-9)));
+  std::vector<int> pins;
+  while (int(pins.size()) < std::min<int>(n, int(vertices))) {
+    const int v = std::min(int(r.uniform() * vertices), int(vertices) - 1);
+    if (std::find(pins.begin(), pins.end(), v) == pins.end()) pins.push_back(v);
+  }
+  std::sort(pins.begin(), pins.end());
+  return pins;
+}
+
+/// A hanging sheet's pins: every vertex on one of the four sides of the sheet
+/// (in the x-z plane, chosen uniformly) within the centred part of that side
+/// whose length is U(fraction) of the side's, as a line of pins holds a
+/// curtain (the paper scenes cloth_swing and cloth_release).
+std::vector<int> edge_pins(Random& r, const Interval& fraction, const Positions& rest, nlohmann::json* sample) {
+  const int side = std::min(int(r.uniform() * 4), 3);      // -x, +x, -z, +z
+  const int across = side < 2 ? 0 : 2, along = 2 - across;  // the side is a line of constant `across`
+  const double f = r.uniform(fraction);
+  const double extreme = side % 2 == 0 ? rest.col(across).minCoeff() : rest.col(across).maxCoeff();
+  const double lo = rest.col(along).minCoeff(), hi = rest.col(along).maxCoeff();
+  const double mid = 0.5 * (lo + hi), half = 0.5 * f * (hi - lo), tol = 1e-6 * (hi - lo);
+  std::vector<int> pins;
+  for (int i = 0; i < rest.rows(); ++i)
+    if (std::abs(rest(i, across) - extreme) <= tol && std::abs(rest(i, along) - mid) <= half + tol) pins.push_back(i);
+  if (pins.empty()) {  // a segment shorter than one edge: the side's vertex nearest its middle
+    int best = -1;
+    for (int i = 0; i < rest.rows(); ++i)
+      if (std::abs(rest(i, across) - extreme) <= tol &&
+          (best < 0 || std::abs(rest(i, along) - mid) < std::abs(rest(best, along) - mid)))
+        best = i;
+    pins.push_back(best);
+  }
+  (*sample)["pinned_edge"] = {{"side", side}, {"fraction", f}};
+  return pins;
 }
 
 /// Moves the body (rest and start positions alike) so its lowest start vertex
@@ -150,12 +190,8 @@ DatasetTrajectory generate_trajectory(const DatasetConfig& c, int index,
   Positions x0 = t.rest;
   Vec3 v_lin = Vec3::Zero(), w = Vec3::Zero();
   if (c.kind == "pinned_cloth") {
-    const int n = int(std::lround(r.uniform(c.pin_count.lo - 0.5 + 1e-9, c.pin_count.hi + 0.5 - 1e-9)));
-    while (int(t.pins.size()) < std::min<int>(n, int(t.rest.rows()))) {
-      const int v = std::min(int(r.uniform() * t.rest.rows()), int(t.rest.rows()) - 1);
-      if (std::find(t.pins.begin(), t.pins.end(), v) == t.pins.end()) t.pins.push_back(v);
-    }
-    std::sort(t.pins.begin(), t.pins.end());
+    t.pins = c.pin_placement == "edge" ? edge_pins(r, c.pin_edge_fraction, t.rest, &t.sample)
+                                       : random_vertex_pins(r, c.pin_count, t.rest.rows());
     t.gravity = r.direction() * r.uniform(c.force_magnitude);
   } else {
     if (t.shell) bezier_bend(r, c.bend_amplitude, &x0, &t.sample);

@@ -87,6 +87,36 @@ TEST(Datasets, RecordedFramesAreImplicitEulerSolutions) {
   }
 }
 
+// Edge pins: every pinned vertex lies on one side of the sheet, they span the
+// requested part of that side, and the sheet hangs from them under the force
+// (it swings away from its flat start while the pins stay put).
+TEST(Datasets, EdgePinsHoldAWholeSideOfTheSheet) {
+  auto json = tiny("pinned_cloth", 4, 6);
+  json["pin_placement"] = "edge";
+  json["pin_edge_fraction"] = {0.5, 0.5};
+  json["force_magnitude"] = {9.81, 9.81};
+  json["size_x"] = {0.4, 0.4};
+  json["size_z"] = {0.4, 0.4};
+  const DatasetConfig c = parse_dataset_config(json, "tiny.json");
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    const DatasetTrajectory t = generate_trajectory(c, k);
+    ASSERT_GE(t.pins.size(), 2u);
+    const int side = t.sample["pinned_edge"]["side"], across = side < 2 ? 0 : 2, along = 2 - across;
+    const double extreme = side % 2 == 0 ? t.rest.col(across).minCoeff() : t.rest.col(across).maxCoeff();
+    double lo = 1e300, hi = -1e300;
+    for (int p : t.pins) {
+      EXPECT_NEAR(t.rest(p, across), extreme, 1e-9) << "vertex " << p << " is on the side";
+      lo = std::min(lo, t.rest(p, along));
+      hi = std::max(hi, t.rest(p, along));
+      EXPECT_EQ((t.x.back().row(p) - t.rest.row(p)).norm(), 0.0);
+    }
+    EXPECT_LE(hi - lo, 0.5 * 0.4 + 1e-9);
+    EXPECT_GE(hi - lo, 0.5 * 0.4 - 2 * 0.08) << "the pins span half the side, to within an edge";
+    EXPECT_GT((t.x.back() - t.x.front()).rowwise().norm().maxCoeff(), 1e-3) << "the sheet moves";
+  }
+}
+
 // Solids dropped onto the ground plane: the ground stops the fall (without it
 // the body would free-fall 0.44 m below y = 0), the frames are IE solutions
 // with the ground's contact and friction, and the ground survives the file.
@@ -230,6 +260,16 @@ TEST(Datasets, BadConfigsAreClearErrors) {
   c = tiny("solid", 2, 2);
   c["ground"] = {{"friction", {0.5, 0.1}}};
   expect_error(c, "ground.friction: the range is inverted");
+  c = tiny("pinned_cloth", 2, 2);
+  c["pin_placement"] = "edge";
+  c["pin_count"] = {1, 2};
+  expect_error(c, "pin_count: applies to \"pin_placement\": \"vertices\"");
+  c = tiny("pinned_cloth", 2, 2);
+  c["pin_edge_fraction"] = 0.5;
+  expect_error(c, "pin_edge_fraction: applies to \"pin_placement\": \"edge\"");
+  c = tiny("cloth", 2, 2);
+  c["pin_placement"] = "edge";
+  expect_error(c, "pin_placement: applies to pinned_cloth datasets");
   EXPECT_EQ(run("dataset /nonexistent.json --out /tmp/x.h5"), 2);
 }
 
