@@ -7,3 +7,13 @@ add_executable(neural_steppers neural_steppers.cpp)
 target_link_libraries(neural_steppers PRIVATE impulse::neural impulse::scenes CLI11::CLI11 ${BLAS_LIBRARIES})
 target_compile_definitions(neural_steppers PRIVATE
   IMPULSE_MESHES_DIR="${IMPULSE_ASSETS}/meshes")
+
+# oneDNN against impulse's own MLP kernels (docs/performance.md, "oneDNN");
+# built where Debian's libdnnl-dev is installed (tools/setup.sh installs it).
+find_package(dnnl CONFIG QUIET)
+if(dnnl_FOUND)
+  add_executable(mlp_kernels mlp_kernels.cpp)
+  target_link_libraries(mlp_kernels PRIVATE impulse::neural DNNL::dnnl CLI11::CLI11)
+else()
+  message(STATUS "oneDNN (libdnnl-dev) not found: benchmarks/mlp_kernels is not built")
+endif()

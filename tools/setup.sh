@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libsuitesparse-dev libtbb-dev libxsmm-dev
+  libeigen3-dev libsuitesparse-dev libtbb-dev libxsmm-dev libdnnl-dev
   libhdf5-dev hdf5-tools libassimp-dev libopenvdb-dev coinor-libipopt-dev
   libgmsh-dev gmsh python3-gmsh
   nlohmann-json3-dev libcli11-dev
