@@ -32,8 +32,17 @@ set(IMPULSE_ASSETS "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "The project's own as
 add_subdirectory(sim)
 add_subdirectory(contact)
 add_subdirectory(neural)
+add_subdirectory(io)
+add_subdirectory(mesh)
 add_subdirectory(scenes)
+add_subdirectory(datagen)
+add_subdirectory(eval)
 add_subdirectory(app)
+
+# The readers do not link the mesher (cmake/LinkRule.cmake).
+include(cmake/LinkRule.cmake)
+impulse_forbid_links(impulse_io FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
+                     FORBIDDEN_PATTERNS "libgmsh" "libassimp")
 
 option(IMPULSE_BUILD_PYTHON "Build the _impulse Python module" ON)
 if(IMPULSE_BUILD_PYTHON)
@@ -51,7 +60,7 @@ endif()
 # `cmake --install build --prefix P`: P/bin/impulse, and under P/share/impulse the
 # shipped weights and meshes (assets/), the scenes, the Python package with its
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
-# them from its own location (scenes/install_layout.hpp).
+# them from its own location (io/install_layout.hpp).
 install(TARGETS impulse RUNTIME DESTINATION bin)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)

@@ -11,7 +11,7 @@ add_executable(impulse
   weights_command.cpp
 )
 target_include_directories(impulse PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse PRIVATE impulse::scenes impulse::sim CLI11::CLI11)
+target_link_libraries(impulse PRIVATE impulse::eval impulse::datagen impulse::scenes impulse::io impulse::sim CLI11::CLI11)
 # IMPULSE_VERSION: the project() version, the one place it is written.
 target_compile_definitions(impulse PRIVATE IMPULSE_VERSION="impulse ${PROJECT_VERSION}"
                                           IMPULSE_PYTHON="/usr/bin/python3")

@@ -9,11 +9,11 @@
 
 #include "app/child_process.hpp"
 #include "app/commands.hpp"
-#include "scenes/comparison.hpp"
-#include "scenes/output_error.hpp"
-#include "scenes/install_layout.hpp"
-#include "scenes/pareto.hpp"
-#include "scenes/json_reader.hpp"
+#include "eval/comparison.hpp"
+#include "io/output_error.hpp"
+#include "io/install_layout.hpp"
+#include "eval/pareto.hpp"
+#include "io/json_reader.hpp"
 #include "scenes/stepper_factory.hpp"
 #include "scenes/stepper_settings.hpp"
 

@@ -5,9 +5,10 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
-#include "scenes/dataset_file.hpp"
-#include "scenes/json_reader.hpp"
-#include "scenes/output_error.hpp"
+#include "datagen/dataset_generator.hpp"
+#include "io/dataset_file.hpp"
+#include "io/json_reader.hpp"
+#include "io/output_error.hpp"
 
 namespace impulse::app {
 namespace {

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
-#include "scenes/dataset_file.hpp"
-#include "scenes/trajectory_file.hpp"
-#include "scenes/trajectory_recovery.hpp"
+#include "io/dataset_file.hpp"
+#include "io/trajectory_file.hpp"
+#include "io/trajectory_recovery.hpp"
 
 namespace impulse::app {
 

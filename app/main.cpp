@@ -4,7 +4,7 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "scenes/hdf5_program.hpp"
+#include "io/hdf5_program.hpp"
 #include "sim/library_threads.hpp"
 
 int main(int argc, char** argv) {

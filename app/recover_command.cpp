@@ -1,11 +1,11 @@
 // `impulse recover FILE`: make a trajectory left open by a killed, crashed or
-// faulted run an ordinary HDF5 file (scenes/trajectory_recovery.hpp).
+// faulted run an ordinary HDF5 file (io/trajectory_recovery.hpp).
 #include <cstdio>
 
 #include "app/child_process.hpp"
 #include "app/commands.hpp"
-#include "scenes/trajectory_file.hpp"
-#include "scenes/trajectory_recovery.hpp"
+#include "io/trajectory_file.hpp"
+#include "io/trajectory_recovery.hpp"
 
 namespace impulse::app {
 

@@ -7,8 +7,8 @@
 
 #include "app/commands.hpp"
 #include "app/progress.hpp"
-#include "scenes/json_reader.hpp"
-#include "scenes/output_error.hpp"
+#include "io/json_reader.hpp"
+#include "io/output_error.hpp"
 #include "scenes/recorder.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
@@ -90,7 +90,7 @@ void print_phases(long steps, const NeuralPhaseTimes& sum) {
 
 /// The one line of an output fault (exit 4): the file, frame and reason, and
 /// what is kept. A trajectory the fault left open for writing is recovered
-/// (scenes/trajectory_recovery.hpp) in a new process, or named for `impulse recover`.
+/// (io/trajectory_recovery.hpp) in a new process, or named for `impulse recover`.
 int output_failed(const OutputError& e, Recorder& rec) {
   try {
     rec.finish();

@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
-#include "scenes/json_reader.hpp"
+#include "io/json_reader.hpp"
 #include "contact/penalty_contact_system.hpp"
 #include "scenes/scene_builder.hpp"
 

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
-#include "scenes/output_error.hpp"
-#include "scenes/weights_file.hpp"
+#include "io/output_error.hpp"
+#include "io/weights_file.hpp"
 
 namespace impulse::app {
 

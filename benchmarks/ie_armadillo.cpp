@@ -19,7 +19,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include "scenes/tet_mesh_io.hpp"
+#include "mesh/tet_mesh_io.hpp"
 #include "sim/cholmod_solver.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "sim/inertia_energy.hpp"

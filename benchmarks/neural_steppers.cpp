@@ -21,8 +21,8 @@
 
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
-#include "scenes/mesh_generation.hpp"
-#include "scenes/tet_mesh_io.hpp"
+#include "mesh/mesh_generation.hpp"
+#include "mesh/tet_mesh_io.hpp"
 #include "sim/model_builder.hpp"
 
 #ifndef IMPULSE_MESHES_DIR

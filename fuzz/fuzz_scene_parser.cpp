@@ -3,7 +3,7 @@
 // other exception, crash or sanitizer report is a bug. Meshes are not built
 // (that is Gmsh's work, fuzzed through fuzz_msh_reader).
 #include "fuzz/fuzz_input_file.hpp"
-#include "scenes/json_reader.hpp"
+#include "io/json_reader.hpp"
 #include "scenes/scene_spec.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,7 +1,7 @@
 #pragma once
 // The parameters of a MomentumGNN or MeshGraphNets network, in memory. The
 // HDF5 file format (docs/file-formats.md) is read and written by
-// scenes/weights_file.hpp; this header is what the steppers consume.
+// io/weights_file.hpp; this header is what the steppers consume.
 #include <map>
 #include <string>
 #include <vector>

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "contact/mesh_level_set.hpp"
-#include "scenes/surface_mesh_io.hpp"
+#include "mesh/surface_mesh_io.hpp"
 
 namespace impulse {
 namespace {

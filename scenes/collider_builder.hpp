@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "contact/penalty_contact_system.hpp"
-#include "scenes/json_reader.hpp"
+#include "io/json_reader.hpp"
 
 namespace impulse {
 

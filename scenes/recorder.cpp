@@ -3,8 +3,8 @@
 #include <cerrno>
 #include <cstdio>
 
-#include "scenes/frame_export.hpp"
-#include "scenes/output_error.hpp"
+#include "io/frame_export.hpp"
+#include "io/output_error.hpp"
 
 namespace impulse {
 

@@ -12,8 +12,8 @@
 #include <memory>
 
 #include "scenes/scene_builder.hpp"
-#include "scenes/trajectory_file.hpp"
-#include "scenes/xdmf_writer.hpp"
+#include "io/trajectory_file.hpp"
+#include "io/xdmf_writer.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/stepper.hpp"
 

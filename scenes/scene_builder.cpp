@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 
 #include "scenes/collider_builder.hpp"
-#include "scenes/json_reader.hpp"
-#include "scenes/surface_mesh_io.hpp"
+#include "io/json_reader.hpp"
+#include "mesh/surface_mesh_io.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/model_builder.hpp"
 

@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 
 #include "scenes/collider_builder.hpp"
-#include "scenes/input_file.hpp"
-#include "scenes/json_reader.hpp"
+#include "io/input_file.hpp"
+#include "io/json_reader.hpp"
 #include "scenes/scene_spec.hpp"
 #include "scenes/stepper_factory.hpp"
 

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contact/contact_energies.hpp"
-#include "scenes/mesh_generation.hpp"
+#include "mesh/mesh_generation.hpp"
 #include "sim/model.hpp"
 
 namespace impulse {

@@ -4,8 +4,8 @@
 
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
-#include "scenes/install_layout.hpp"
-#include "scenes/weights_file.hpp"
+#include "io/install_layout.hpp"
+#include "io/weights_file.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "sim/quasi_newton_stepper.hpp"

@@ -2,7 +2,7 @@
 // `midpoint`: the implicit midpoint rule, second order and momentum conserving,
 // as a minimization solved by the same Newton and CHOLMOD as `ie`. It is the
 // integrator of `impulse compare`'s converged reference (run at a sub-step
-// dt/N: scenes/converged_reference.hpp), the error axis against the true motion.
+// dt/N: eval/converged_reference.hpp), the error axis against the true motion.
 //
 // The rule  x_{n+1} = x_n + h (v_n + v_{n+1})/2,  M (v_{n+1} - v_n) = h f(y),
 // y = (x_n + x_{n+1})/2, f = -grad E + M g. Since y - x_n = h (v_n + v_{n+1})/4,

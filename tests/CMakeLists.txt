@@ -7,7 +7,7 @@ add_library(impulse_test_support
   support/test_meshes.cpp
 )
 target_include_directories(impulse_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_test_support PUBLIC impulse::sim impulse::scenes GTest::gtest)
+target_link_libraries(impulse_test_support PUBLIC impulse::sim impulse::io impulse::mesh impulse::scenes impulse::datagen impulse::eval GTest::gtest)
 
 # One executable per source folder; tests mirror the source tree.
 add_executable(test_sim
@@ -115,3 +115,14 @@ gtest_discover_tests(test_hard_cases_full DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 add_test(NAME install.InstalledImpulseRunsFromAnotherDirectory
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
 set_tests_properties(install.InstalledImpulseRunsFromAnotherDirectory PROPERTIES LABELS "unit" TIMEOUT 300)
+
+# The repository alone, copied where no shared/ is beside it, builds its
+# benchmarks and runs one (tests/install/test_repository_copy.sh).
+add_test(NAME install.RepositoryCopyBuildsAndRunsTheBenchmarks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_repository_copy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND})
+set_tests_properties(install.RepositoryCopyBuildsAndRunsTheBenchmarks PROPERTIES LABELS "unit" TIMEOUT 900)
+
+# The layout's dependency rule fires when broken (tests/cmake/test_link_rule.sh).
+add_test(NAME build.LinkRuleFailsWhenAReaderLinksTheMesher
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_link_rule.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND})
+set_tests_properties(build.LinkRuleFailsWhenAReaderLinksTheMesher PROPERTIES LABELS "unit" TIMEOUT 120)

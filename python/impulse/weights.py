@@ -1,5 +1,5 @@
 """Weights files (docs/file-formats.md, Weights) from and to the PyTorch models.
-The layout is the C++ loader's (scenes/weights_file.cpp); export validates the
+The layout is the C++ loader's (io/weights_file.cpp); export validates the
 file with it."""
 import json
 import math

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scenes/trajectory_file.hpp"
+#include "io/trajectory_file.hpp"
 #include "tests/support/cli_runner.hpp"
 #include "tests/support/temp_files.hpp"
 

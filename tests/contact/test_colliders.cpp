@@ -6,9 +6,9 @@
 
 #include "contact/collider.hpp"
 #include "contact/mesh_level_set.hpp"
-#include "scenes/json_reader.hpp"
+#include "io/json_reader.hpp"
 #include "scenes/scene_builder.hpp"
-#include "scenes/surface_mesh_io.hpp"
+#include "mesh/surface_mesh_io.hpp"
 #include "tests/support/temp_files.hpp"
 
 namespace impulse::testing {

@@ -5,7 +5,7 @@
 
 #include "contact/contact_energies.hpp"
 #include "contact/mesh_level_set.hpp"
-#include "scenes/surface_mesh_io.hpp"
+#include "mesh/surface_mesh_io.hpp"
 #include "tests/support/test_meshes.hpp"
 
 namespace impulse::testing {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `cmake --install` into a fresh prefix, then the installed impulse, run from
 # another directory, finds its shipped weights and its report generator there
-# (scenes/install_layout.hpp), with an output path holding a space, a quote and a $.
+# (io/install_layout.hpp), with an output path holding a space, a quote and a $.
 # Usage: test_install.sh BUILD_DIR CMAKE
 set -euo pipefail
 build=$1 cmake=$2

@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "neural/momentum_gnn_stepper.hpp"
-#include "scenes/hdf5_util.hpp"
+#include "io/hdf5_util.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
-#include "scenes/weights_file.hpp"
+#include "io/weights_file.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/momentum_step.hpp"
 #include "tests/support/temp_files.hpp"

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "neural/momentum_gnn_stepper.hpp"
-#include "scenes/step_problem.hpp"
+#include "eval/step_problem.hpp"
 #include "sim/diagnostics.hpp"
 #include "tests/support/test_meshes.hpp"
 

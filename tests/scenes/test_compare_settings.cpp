@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "scenes/comparison.hpp"
-#include "scenes/pareto.hpp"
+#include "eval/comparison.hpp"
+#include "eval/pareto.hpp"
 #include "scenes/stepper_settings.hpp"
 
 namespace impulse::testing {

@@ -8,8 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/dataset_file.hpp"
-#include "scenes/json_reader.hpp"
+#include "datagen/dataset_generator.hpp"
+#include "io/dataset_file.hpp"
+#include "io/json_reader.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "tests/support/temp_files.hpp"
 

@@ -2,9 +2,9 @@
 // primitives at a requested resolution or vertex count, tetrahedralization.
 #include <gtest/gtest.h>
 
-#include "scenes/mesh_generation.hpp"
-#include "scenes/surface_mesh_io.hpp"
-#include "scenes/tet_mesh_io.hpp"
+#include "mesh/mesh_generation.hpp"
+#include "mesh/surface_mesh_io.hpp"
+#include "mesh/tet_mesh_io.hpp"
 #include "sim/mesh_topology.hpp"
 #include "tests/support/temp_files.hpp"
 

@@ -2,7 +2,7 @@
 // path (or the mesh file) of what is wrong.
 #include <gtest/gtest.h>
 
-#include "scenes/json_reader.hpp"
+#include "io/json_reader.hpp"
 #include "scenes/scene_builder.hpp"
 #include "tests/support/temp_files.hpp"
 

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/hdf5_util.hpp"
-#include "scenes/output_error.hpp"
-#include "scenes/trajectory_file.hpp"
-#include "scenes/xdmf_writer.hpp"
+#include "io/hdf5_util.hpp"
+#include "io/output_error.hpp"
+#include "io/trajectory_file.hpp"
+#include "io/xdmf_writer.hpp"
 #include "tests/support/temp_files.hpp"
 #include "tests/support/test_meshes.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // Small structured meshes for unit tests (scenes use Gmsh-generated ones).
-#include "scenes/tet_mesh_io.hpp"
+#include "mesh/tet_mesh_io.hpp"
 #include "sim/model_builder.hpp"
 
 namespace impulse::testing {
