@@ -55,7 +55,8 @@ std::string series_csv(const std::vector<Rollout>& rollouts) {
 /// The settings of --steppers (scenes/stepper_settings.hpp), each checked by
 /// building its stepper, plus ie's speed sweep unless --no-speed-sweep.
 std::vector<StepperSetting> compare_settings(const CompareArgs& a, const SceneSpec& spec, const BuiltScene& scene,
-                                             const std::map<std::string, std::string>& weights) {
+                                             const std::map<std::string, std::string>& weights,
+                                             WeightsCache* cache) {
   std::vector<StepperSetting> settings;
   auto add = [&](const StepperSetting& s) {
     for (const StepperSetting& t : settings)
@@ -69,7 +70,7 @@ std::vector<StepperSetting> compare_settings(const CompareArgs& a, const SceneSp
         scene_stepper_options(spec.stepper_options, scene.model, name, w == weights.end() ? "" : w->second);
     options.update(spec_of.options);
     try {
-      make_stepper(name, options, "steppers." + name)->prepare(scene.model);
+      make_stepper(name, options, "steppers." + name, cache)->prepare(scene.model);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(spec_of.label + ": " + e.what());
     }
@@ -162,9 +163,10 @@ int compare_command(const CompareArgs& a) {
     if (eq == std::string::npos) return invalid("--weights: expected NAME=FILE, got '" + kv + "'");
     weights[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
+  WeightsCache weights_read;  // each weights file read once, for the checks and every setting
   std::vector<StepperSetting> settings;
   try {
-    settings = compare_settings(a, spec, scene, weights);
+    settings = compare_settings(a, spec, scene, weights, &weights_read);
   } catch (const std::invalid_argument& e) {
     return invalid(e.what());
   }
@@ -185,6 +187,7 @@ int compare_command(const CompareArgs& a) {
   opt.gap_budget_seconds = a.gap_budget;
   opt.converged_reference = !a.no_converged;
   opt.converged.substeps = a.converged_substeps;
+  opt.weights = &weights_read;
   Rollout reference;
   ConvergedReference converged;
   std::vector<Rollout> rollouts;

@@ -5,6 +5,7 @@
 #include "io/json_reader.hpp"
 #include "contact/penalty_contact_system.hpp"
 #include "scenes/scene_builder.hpp"
+#include "scenes/stepper_factory.hpp"
 
 namespace impulse::app {
 
@@ -20,6 +21,18 @@ int validate_command(const std::string& file) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "impulse validate: %s\n", e.what());
     return kInvalidInput;
+  }
+  // Parsing checks that a scene's weights files exist; their contents are read
+  // (once each) by building the network steppers the scene configures.
+  WeightsCache weights;
+  for (const auto& [name, options] : s.spec.stepper_options.items()) {
+    if (!options.contains("weights")) continue;
+    try {
+      make_stepper(name, options, "steppers." + name, &weights);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "impulse validate: %s: %s\n", file.c_str(), e.what());
+      return kInvalidInput;
+    }
   }
   const Model& m = s.model;
   std::printf("scene %s: valid\n", s.spec.name.c_str());

@@ -182,7 +182,7 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
   std::vector<Rollout> out;
   for (const StepperSetting& setting : settings) {
     if (progress) progress(setting.label);
-    auto stepper = make_stepper(setting.name, setting.options, "steppers." + setting.name);
+    auto stepper = make_stepper(setting.name, setting.options, "steppers." + setting.name, options.weights);
     stepper->prepare(m);
     std::vector<State> states, starts;
     Rollout r = roll_out(scene, stepper.get(), steps, &states, &starts);

@@ -9,6 +9,7 @@
 
 #include "eval/converged_reference.hpp"
 #include "scenes/scene_builder.hpp"
+#include "scenes/stepper_factory.hpp"
 #include "sim/stepper.hpp"
 
 namespace impulse {
@@ -49,6 +50,9 @@ struct ComparisonOptions {
   double gap_budget_seconds = 30;
   bool converged_reference = true;  ///< also measure against the converged reference
   ConvergedReferenceOptions converged;
+  /// The command's network weights (each file read once for all settings);
+  /// nullptr: every setting reads its own.
+  WeightsCache* weights = nullptr;
 };
 
 /// 0 .. n-1 ordered coarse to fine: 0, n-1, then the midpoints of the

@@ -2,10 +2,11 @@
 
 #include <filesystem>
 
-#include "neural/mesh_graph_net_stepper.hpp"
-#include "neural/momentum_gnn_stepper.hpp"
+#include "io/input_file.hpp"
 #include "io/install_layout.hpp"
 #include "io/weights_file.hpp"
+#include "neural/mesh_graph_net_stepper.hpp"
+#include "neural/momentum_gnn_stepper.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "sim/quasi_newton_stepper.hpp"
@@ -146,7 +147,7 @@ NeuralOptions neural_options(const std::string& name, const nlohmann::json& opti
 }
 
 std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann::json& options,
-                                        const std::string& path) {
+                                        const std::string& path, WeightsCache* cache) {
   std::string weights;
   const NeuralOptions o = neural_options(name, options, path, weights);
   if (weights.empty())
@@ -155,7 +156,8 @@ std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann:
         " (make untrained ones with `impulse weights init`, or train them: docs/training.md)");
   const NetworkKind kind = name == "momentum-gnn" ? NetworkKind::MomentumGnn : NetworkKind::MeshGraphNet;
   try {
-    auto w = std::make_shared<const NetworkWeights>(read_weights(weights, kind));
+    WeightsCache own;
+    const auto w = (cache ? cache : &own)->get(weights, kind);
     if (kind == NetworkKind::MomentumGnn) return std::make_unique<MomentumGnnStepper>(w, o);
     return std::make_unique<MeshGraphNetStepper>(w, o);
   } catch (const std::invalid_argument& e) {
@@ -164,6 +166,20 @@ std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann:
 }
 
 }  // namespace
+
+std::shared_ptr<const NetworkWeights> WeightsCache::get(const std::string& file, NetworkKind kind) {
+  auto& slot = loaded_[{file, kind}];
+  if (!slot) {
+    ++reads_;
+    try {
+      slot = std::make_shared<const NetworkWeights>(read_weights(file, kind));
+    } catch (...) {
+      loaded_.erase({file, kind});
+      throw;
+    }
+  }
+  return slot;
+}
 
 std::string default_weights(const std::string& stepper, const Model& model) {
   if (stepper == "ie" || stepper == "ie-qn" || stepper == "ie-constrained" || model.bodies().empty()) return "";
@@ -188,18 +204,24 @@ nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options
 void validate_stepper_options(const std::string& name, const nlohmann::json& options,
                               const std::string& json_path) {
   const bool network = name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
-  if (network && options.is_object() && !options.contains("weights")) {
-    std::string weights;
-    neural_options(name, options, json_path, weights);  // the weights come later (CLI or shipped)
+  if (!network) {
+    make_stepper(name, options, json_path);
     return;
   }
-  make_stepper(name, options, json_path);
+  if (!options.is_object())
+    throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) + ": expected an object, got " +
+                             options.dump());
+  std::string weights;
+  neural_options(name, options, json_path, weights);
+  if (weights.empty()) return;  // the weights come later (the command line or the shipped ones)
+  if (const std::string why = input_file_problem(weights, "no such weights file"); !why.empty())
+    throw StepperConfigError(at(json_path, "weights") + ": " + weights + ": " + why);
 }
 
 std::vector<std::string> stepper_names() { return {"ie", "ie-qn", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,
-                                      const std::string& json_path) {
+                                      const std::string& json_path, WeightsCache* weights) {
   if (!options.is_object())
     throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) +
                              ": expected an object, got " + options.dump());
@@ -208,7 +230,7 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::j
   if (name == "ie-constrained")
     return std::make_unique<ConstrainedImplicitEulerStepper>(constrained_options(options, json_path));
   if (name == "momentum-gnn" || name == "mgn" || name == "mgn-vp")
-    return neural_stepper(name, options, json_path);
+    return neural_stepper(name, options, json_path, weights);
   throw StepperConfigError("unknown stepper '" + name + "' (valid: " + joined(stepper_names()) +
                            ")");
 }

@@ -3,13 +3,16 @@
 // `mgn-vp`, `ie-constrained`). Options come as a JSON object (the scene file's
 // `steppers.<name>` section or the command line); unknown names and unknown or
 // mistyped options are errors that list what is valid.
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "neural/network_weights.hpp"
 #include "sim/stepper.hpp"
 
 namespace impulse {
@@ -17,6 +20,24 @@ namespace impulse {
 class StepperConfigError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
+};
+
+/// The network weights one command has read, by file and network kind, so that
+/// each weights file is read (and checked) once per command, however many
+/// steppers, settings and checks use it (`impulse compare` builds a family's
+/// settings from one file). Owned by the command and passed to make_stepper;
+/// nothing else keeps it.
+class WeightsCache {
+ public:
+  /// The weights in `file` for a `kind` network, read on first use; read errors
+  /// are read_weights' (io/weights_file.hpp) and are not cached.
+  std::shared_ptr<const NetworkWeights> get(const std::string& file, NetworkKind kind);
+  /// How many files were read (for the tests).
+  int reads() const { return reads_; }
+
+ private:
+  std::map<std::pair<std::string, NetworkKind>, std::shared_ptr<const NetworkWeights>> loaded_;
+  int reads_ = 0;
 };
 
 /// The shipped weights a network stepper uses by default for a model's bodies
@@ -28,17 +49,20 @@ std::string default_weights(const std::string& stepper, const Model& model);
 /// own, else the shipped default (for the network steppers).
 nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options, const Model& model,
                                      const std::string& name, const std::string& weights_override = "");
-/// Checks a scene's `steppers.<name>` options (names, types, and the weights
-/// file when one is given) without needing weights for a network stepper: those
-/// may come from the command line or the shipped defaults.
+/// Checks a scene's `steppers.<name>` options (names, types, and that a weights
+/// file, when one is given, exists) without reading weights: the command that
+/// builds the stepper reads them once (`impulse validate` builds every network
+/// stepper a scene configures, so a broken file is still found there).
 void validate_stepper_options(const std::string& name, const nlohmann::json& options,
                               const std::string& json_path);
 /// Names of the steppers this build provides.
 std::vector<std::string> stepper_names();
 
 /// Creates a stepper. `json_path` prefixes error messages (e.g. "steppers.ie").
+/// Network weights come from `weights` when given (read there once), else
+/// from the file directly.
 std::unique_ptr<Stepper> make_stepper(const std::string& name,
                                       const nlohmann::json& options = nlohmann::json::object(),
-                                      const std::string& json_path = "");
+                                      const std::string& json_path = "", WeightsCache* weights = nullptr);
 
 }  // namespace impulse

@@ -71,3 +71,43 @@ TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
 
 }  // namespace
 }  // namespace impulse
+
+namespace impulse {
+namespace {
+
+// One command reads a weights file once (issue 25): every stepper built through
+// the same WeightsCache shares one NetworkWeights, a different network kind or
+// file is a new read, and a failed read is not remembered as a success.
+TEST(StepperFactory, AWeightsCacheReadsEachFileOnce) {
+  const std::string solid = std::string(IMPULSE_ASSETS_DIR) + "/weights/momentum_gnn_solid.h5";
+  const std::string mgn = std::string(IMPULSE_ASSETS_DIR) + "/weights/mgn_solid.h5";
+  WeightsCache cache;
+  for (int refine : {0, 1, 2})
+    make_stepper("momentum-gnn", {{"weights", solid}, {"refine_iterations", refine}}, "steppers.momentum-gnn", &cache);
+  EXPECT_EQ(cache.reads(), 1) << "three settings of one family, one read";
+  EXPECT_EQ(cache.get(solid, NetworkKind::MomentumGnn).get(), cache.get(solid, NetworkKind::MomentumGnn).get());
+  make_stepper("mgn", {{"weights", mgn}}, "steppers.mgn", &cache);
+  make_stepper("mgn-vp", {{"weights", mgn}}, "steppers.mgn-vp", &cache);
+  EXPECT_EQ(cache.reads(), 2) << "mgn and mgn-vp share the MeshGraphNets file";
+  EXPECT_THROW(make_stepper("mgn", {{"weights", solid}}, "steppers.mgn", &cache), StepperConfigError)
+      << "MomentumGNN weights are not MeshGraphNets weights";
+  EXPECT_THROW(make_stepper("mgn", {{"weights", solid}}, "steppers.mgn", &cache), StepperConfigError)
+      << "and the failure was not cached as weights";
+  EXPECT_EQ(cache.reads(), 4);
+}
+
+// Checking a scene's options reads no weights, but still finds a missing file.
+TEST(StepperFactory, ValidatingOptionsChecksTheWeightsFileExists) {
+  EXPECT_NO_THROW(validate_stepper_options("momentum-gnn", {{"refine_iterations", 1}}, "steppers.momentum-gnn"));
+  try {
+    validate_stepper_options("mgn", {{"weights", "/nonexistent/w.h5"}}, "steppers.mgn");
+    FAIL();
+  } catch (const StepperConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("steppers.mgn.weights: /nonexistent/w.h5: no such weights file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace impulse
