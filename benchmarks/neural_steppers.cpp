@@ -6,8 +6,9 @@
 // network's time split into matrix products, pointwise passes and gathers
 // (StepStats::neural), with the products' own GFLOP/s.
 //
-// Usage: neural_steppers [--steps N] [--latent H] [--layers L] [--mesh PATH] [--kernel libxsmm|blas]
-// (--kernel blas: every network product on OpenBLAS, neural/matrix_product.hpp)
+// Usage: neural_steppers [--steps N] [--latent H] [--layers L] [--mesh PATH] [--kernel libxsmm|blas] [--bf16]
+// (--kernel blas: every network product on OpenBLAS, neural/matrix_product.hpp;
+// --bf16: the products in bfloat16, NeuralOptions::bf16; the peak stays float32's)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -67,11 +68,17 @@ double matmul_peak_gflops(int H) {
 }
 
 void run(const char* label, const Model& model, NetworkKind kind, NetworkBody body, int H, int L,
-         int steps, double peak) {
+         int steps, double peak, bool bf16) {
   auto w = std::make_shared<const NetworkWeights>(random_weights(kind, body, H, L, 1, 1e-3));
+  NeuralOptions options;
+  options.bf16 = bf16;
   std::unique_ptr<NeuralStepper> s;
-  if (kind == NetworkKind::MomentumGnn) s = std::make_unique<MomentumGnnStepper>(w, NeuralOptions{});
-  else s = std::make_unique<MeshGraphNetStepper>(w, NeuralOptions{false, false});
+  if (kind == NetworkKind::MomentumGnn) {
+    s = std::make_unique<MomentumGnnStepper>(w, options);
+  } else {
+    options.velocity_projection = options.allow_out_of_range = false;
+    s = std::make_unique<MeshGraphNetStepper>(w, options);
+  }
   State state = model.rest_state(), next;
   s->step(model, state, &next);  // binds: graph, buffers
   std::vector<double> ms, matmul, pointwise, gather;
@@ -106,12 +113,18 @@ int main(int argc, char** argv) {
   cli.add_option("--mesh", mesh_path, "the tet mesh (Gmsh MSH)");
   std::string kernel = "libxsmm";
   cli.add_option("--kernel", kernel, "the networks' product kernel")->check(CLI::IsMember({"libxsmm", "blas"}));
+  bool bf16 = false;
+  cli.add_flag("--bf16", bf16, "products in bfloat16 (AVX-512 BF16)");
   CLI11_PARSE(cli, argc, argv);
+  if (bf16 && !bf16_products_supported()) {
+    std::fprintf(stderr, "neural_steppers: --bf16: this CPU has no AVX-512 BF16\n");
+    return 2;
+  }
   use_product_kernel(kernel == "blas" ? ProductKernel::Blas : ProductKernel::Libxsmm);
   const double peak = matmul_peak_gflops(H);
   std::printf("float32 product peak (libxsmm, %ld x %d * %d x %d in cache, on %d threads at once): %.1f GFLOP/s\n",
               kRowBlock, H, H, H, tbb::this_task_arena::max_concurrency(), peak);
-  std::printf("networks: latent %d, %d layers, products on %s\n\n", H, L, kernel.c_str());
+  std::printf("networks: latent %d, %d layers, products on %s%s\n\n", H, L, kernel.c_str(), bf16 ? " in bf16" : "");
 
   TetMesh arm = read_msh_tet_mesh(mesh_path);
   arm.vertices /= arm.vertices.col(1).maxCoeff() - arm.vertices.col(1).minCoeff();
@@ -134,8 +147,8 @@ int main(int argc, char** argv) {
               long(cloth_mesh.triangles.rows()));
 
   for (NetworkKind k : {NetworkKind::MomentumGnn, NetworkKind::MeshGraphNet}) {
-    run("armadillo", armadillo, k, NetworkBody::Solid, H, L, steps, peak);
-    run("cloth (514)", cloth, k, NetworkBody::Shell, H, L, std::max(steps, 10), peak);
+    run("armadillo", armadillo, k, NetworkBody::Solid, H, L, steps, peak, bf16);
+    run("cloth (514)", cloth, k, NetworkBody::Shell, H, L, std::max(steps, 10), peak, bf16);
   }
   return 0;
 }

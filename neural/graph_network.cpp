@@ -7,12 +7,16 @@
 namespace impulse {
 namespace {
 
-/// Rows H .. 3H of the message MLP's first weight, W_r and W_t (each H x H),
-/// stacked into one 2H x H matrix, so that both node projections are one product.
-WeightMatrix node_projection_weight(const Linear& first, int H) {
-  WeightMatrix w(2 * H, H);
-  w.topRows(H) = first.weight.middleCols(H, H);
-  w.bottomRows(H) = first.weight.middleCols(2 * H, H);
+/// Columns H .. 3H of the message MLP's first weight, W_r and W_t (each H x H),
+/// stacked into one 2H x H matrix, so that both node projections are one
+/// product (in bf16 when the layer's products are).
+Linear node_projection_weight(const Linear& first, int H) {
+  Linear w;
+  w.weight.resize(2 * H, H);
+  w.weight.topRows(H) = first.weight.middleCols(H, H);
+  w.weight.bottomRows(H) = first.weight.middleCols(2 * H, H);
+  w.bias = VectorF::Zero(2 * H);
+  if (!first.weight_bf16.empty()) w.use_bf16();
   return w;
 }
 
@@ -57,14 +61,13 @@ void GraphNetwork::process(int l, const MatrixF& geometry) {
 
 // [r_i W_r^T | r_i W_t^T] for every node i (N x 2H), in parallel row blocks.
 void GraphNetwork::project_nodes(int l) {
-  const WeightMatrix& w = node_projection_[l];
+  const Linear& w = node_projection_[l];
   const long H = w_.latent;
   projection_.resize(g_.nodes, 2 * H);
   StageTimes stages(times_);
   for_each_row_block(g_.nodes, [&](long begin, long end) {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    gemm_xwt(R_.data() + begin * H, end - begin, H, H, w.data(), 2 * H, w.rows(), 0.0f,
-             projection_.data() + begin * 2 * H, 2 * H);
+    w.product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f, projection_.data() + begin * 2 * H, 2 * H);
   });
 }
 
@@ -73,14 +76,13 @@ void GraphNetwork::project_nodes(int l) {
 // GELU, output product and LayerNorm give m_d, and s_d <- s_d + m_d.
 void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry) {
   const long H = w_.latent, gdim = L.edge.in() - 3 * H;
-  const WeightMatrix& W = L.edge.hidden.weight;  // H x (3H + g): column blocks W_s, W_r, W_t, W_g
-  const long ld = W.rows();
+  const Linear& W = L.edge.hidden;  // H x (3H + g): column blocks W_s, W_r, W_t, W_g
   auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
     const long n = end - begin;
     {
       StageTimes::Scope scope(stages, StageTimes::Matmul);
-      gemm_xwt(S_.data() + begin * H, n, H, H, W.data(), H, ld, 0.0f, h, H);
-      if (gdim > 0) gemm_xwt(geometry.data() + begin * gdim, n, gdim, gdim, W.data() + 3 * H * ld, H, ld, 1.0f, h, H);
+      W.product(S_.data() + begin * H, n, H, 0, H, 0.0f, h, H);
+      if (gdim > 0) W.product(geometry.data() + begin * gdim, n, gdim, 3 * H, gdim, 1.0f, h, H);
     }
     StageTimes::Scope scope(stages, StageTimes::Gather);
     for (long d = begin; d < end; ++d) {
@@ -115,11 +117,11 @@ void GraphNetwork::aggregate_messages() {
 // as the sum of its two column blocks.
 void GraphNetwork::update_nodes(const NetworkLayer& L) {
   const long H = w_.latent;
-  const WeightMatrix& W = L.node.hidden.weight;  // H x 2H: column blocks for r_i and for the sum
+  const Linear& W = L.node.hidden;  // H x 2H: column blocks for r_i and for the sum
   auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    gemm_xwt(R_.data() + begin * H, end - begin, H, H, W.data(), H, W.rows(), 0.0f, h, H);
-    gemm_xwt(aggregate_.data() + begin * H, end - begin, H, H, W.data() + H * W.rows(), H, W.rows(), 1.0f, h, H);
+    W.product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f, h, H);
+    W.product(aggregate_.data() + begin * H, end - begin, H, H, H, 1.0f, h, H);
   };
   auto residual = [&](long begin, long end, StageTimes& stages) {
     StageTimes::Scope scope(stages, StageTimes::Pointwise);

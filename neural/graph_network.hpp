@@ -41,7 +41,7 @@ class GraphNetwork {
 
   const NetworkWeights& w_;
   const MeshGraph& g_;
-  std::vector<WeightMatrix> node_projection_;  // per layer: [W_r; W_t] (2H x H)
+  std::vector<Linear> node_projection_;  // per layer: [W_r; W_t] (2H x H)
   std::vector<int> incoming_offset_, incoming_;  // incoming directed edges per node (CSR)
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF projection_, message_, aggregate_, node_out_;

@@ -1,6 +1,7 @@
 #include "neural/matrix_product.hpp"
 
 #include <atomic>
+#include <cstring>
 
 #include <libxsmm.h>
 
@@ -24,7 +25,48 @@ libxsmm_smmfunction libxsmm_kernel(int m, int n, int k, int lda, int ldb, int ld
   return libxsmm_smmdispatch(m, n, k, &lda, &ldb, &ldc, &alpha, &beta, nullptr, nullptr);
 }
 
+/// float -> bfloat16, round to nearest even (the upper 16 bits of the float
+/// after adding half an ulp of bf16 and the tie-breaking bit); NaN stays NaN.
+uint16_t to_bf16(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  if ((u & 0x7fffffffu) > 0x7f800000u) return uint16_t((u >> 16) | 0x40u);  // a quiet NaN
+  u += 0x7fffu + ((u >> 16) & 1u);
+  return uint16_t(u >> 16);
+}
+
 }  // namespace
+
+bool bf16_products_supported() {
+  static const bool supported = (libxsmm_init(), libxsmm_get_target_archid() >= LIBXSMM_X86_AVX512_CPX);
+  return supported;
+}
+
+std::vector<uint16_t> pack_bf16_vnni(const float* W, long out, long in, long ldw) {
+  const long pairs = (in + 1) / 2;
+  std::vector<uint16_t> packed(size_t(pairs) * 2 * out, 0);
+  for (long c = 0; c < in; ++c)
+    for (long o = 0; o < out; ++o) packed[((c / 2) * out + o) * 2 + c % 2] = to_bf16(W[c * ldw + o]);
+  return packed;
+}
+
+bool gemm_xwt_bf16(const float* X, long rows, long k, long ldx, const uint16_t* Wb, long out, float beta, float* Y,
+                   long ldy) {
+  if (rows == 0 || out == 0) return true;
+  if (k % 2 != 0 || (beta != 0.0f && beta != 1.0f) || !bf16_products_supported()) return false;
+  const int m = int(out), n = int(rows), kk = int(k), lda = m, ldb = kk, ldc = int(ldy);
+  const float alpha = 1.0f;
+  const int flags = LIBXSMM_GEMM_FLAG_VNNI_A;
+  const libxsmm_bsmmfunction kernel = libxsmm_bsmmdispatch(m, n, kk, &lda, &ldb, &ldc, &alpha, &beta, &flags, nullptr);
+  if (!kernel) return false;
+  // This block's X in bf16, rows of k (libxsmm's column-major B, k x rows).
+  thread_local std::vector<uint16_t> xb;
+  if (xb.size() < size_t(n) * size_t(kk)) xb.resize(size_t(n) * size_t(kk));
+  for (long r = 0; r < rows; ++r)
+    for (long c = 0; c < k; ++c) xb[r * k + c] = to_bf16(X[r * ldx + c]);
+  kernel(reinterpret_cast<const libxsmm_bfloat16*>(Wb), reinterpret_cast<const libxsmm_bfloat16*>(xb.data()), Y);
+  return true;
+}
 
 void use_product_kernel(ProductKernel kernel) { chosen_kernel.store(kernel); }
 ProductKernel product_kernel() { return chosen_kernel.load(); }

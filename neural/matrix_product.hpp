@@ -13,10 +13,36 @@
 // ldx and ldy; W (out x k) is column-major with leading dimension ldw >= out
 // (Linear::weight, neural/mlp.hpp), so a block of W's columns is W.data() + c * ldw.
 // In BLAS terms this is the column-major Y^T = W X^T with no transposition.
+#include <cstdint>
+#include <vector>
+
 namespace impulse {
 
 void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw, float beta, float* Y,
               long ldy);
+
+// Optional bfloat16 products (NeuralOptions::bf16, off by default): X is
+// rounded to bf16 (round to nearest even) block by block, W is a bf16 copy made
+// once, and libxsmm's AVX-512 BF16 kernel accumulates in float32 (vdpbf16ps:
+// two bf16 products per float lane and instruction, so twice the float32 rate).
+// libxsmm takes the weight in its VNNI-2 layout: input columns in pairs, the
+// two entries of a pair adjacent, element (o, c) of W (out x in) at
+// ((c / 2) * out + o) * 2 + c % 2; a column block that starts at an even
+// column c starts at element c * out, as in the float32 layout with ldw = out.
+
+/// Whether this CPU runs libxsmm's bf16 kernels natively (AVX-512 BF16).
+bool bf16_products_supported();
+
+/// W (out x in, column-major, ldw) in bf16, VNNI-2 layout (above); an odd `in`
+/// gets a zero column.
+std::vector<uint16_t> pack_bf16_vnni(const float* W, long out, long in, long ldw);
+
+/// Y = beta Y + bf16(X) Wb^T with float32 accumulation, Wb the packed column
+/// block of k columns (k even) of a weight with `out` rows. Returns false,
+/// computing nothing, where libxsmm has no kernel for the shape (odd k, beta not
+/// 0 or 1, a CPU without AVX-512 BF16); the caller then uses gemm_xwt.
+bool gemm_xwt_bf16(const float* X, long rows, long k, long ldx, const uint16_t* Wb, long out, float beta, float* Y,
+                   long ldy);
 
 /// Which kernel gemm_xwt uses (for the benchmarks and the tests).
 enum class ProductKernel { Libxsmm, Blas };

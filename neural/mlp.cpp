@@ -13,9 +13,18 @@ using RowsF = Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eig
 
 void Linear::apply(const MatrixF& x, MatrixF* y) const {
   y->resize(x.rows(), out());
-  gemm_xwt(x.data(), x.rows(), in(), x.cols(), weight.data(), out(), weight.rows(), 0.0f, y->data(), out());
+  product(x.data(), x.rows(), x.cols(), 0, in(), 0.0f, y->data(), out());
   y->rowwise() += bias.transpose();
 }
+
+void Linear::product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy) const {
+  if (!weight_bf16.empty() && first % 2 == 0 &&
+      gemm_xwt_bf16(X, rows, k, ldx, weight_bf16.data() + first * out(), out(), beta, Y, ldy))
+    return;
+  gemm_xwt(X, rows, k, ldx, weight.data() + first * weight.rows(), out(), weight.rows(), beta, Y, ldy);
+}
+
+void Linear::use_bf16() { weight_bf16 = pack_bf16_vnni(weight.data(), out(), in(), weight.rows()); }
 
 // y = (x - mean) / sqrt(var + eps) * gamma + beta per row, var the biased
 // variance (PyTorch's nn.LayerNorm).
@@ -56,7 +65,7 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
   float* y_rows = y->data() + begin * m;
   {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    gemm_xwt(h, n, width, width, output.weight.data(), m, output.weight.rows(), 0.0f, y_rows, m);
+    output.product(h, n, width, 0, width, 0.0f, y_rows, m);
   }
   StageTimes::Scope scope(stages, StageTimes::Pointwise);
   RowsF(y_rows, n, m).rowwise() += output.bias.transpose().array();
@@ -67,8 +76,7 @@ void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes
   const long k = in();
   auto input_product = [&](long begin, long end, float* h, StageTimes& stages) {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    gemm_xwt(x.data() + begin * x.cols(), end - begin, k, x.cols(), hidden.weight.data(), hidden.out(),
-             hidden.weight.rows(), 0.0f, h, hidden.out());
+    hidden.product(x.data() + begin * x.cols(), end - begin, x.cols(), 0, k, 0.0f, h, hidden.out());
   };
   apply_blocks(x.rows(), input_product, [](long, long, StageTimes&) {}, y, ws, times);
 }

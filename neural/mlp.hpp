@@ -26,10 +26,19 @@ using WeightMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen:
 struct Linear {
   WeightMatrix weight;  ///< out x in
   VectorF bias;    ///< out
+  /// The weight in bf16 (pack_bf16_vnni, neural/matrix_product.hpp) when the
+  /// network runs its products in bf16 (NeuralOptions::bf16); empty otherwise.
+  std::vector<uint16_t> weight_bf16;
   int in() const { return int(weight.cols()); }
   int out() const { return int(weight.rows()); }
   /// y = x W^T + b.
   void apply(const MatrixF& x, MatrixF* y) const;
+  /// Y (rows x out, leading dimension ldy) = beta Y + X W[:, first, first + k)^T,
+  /// X rows x k with leading dimension ldx: in bf16 where this layer holds a bf16
+  /// copy and the block allows it (even first and k), else in float32.
+  void product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy) const;
+  /// Fills weight_bf16 (on CPUs without AVX-512 BF16 the products stay float32).
+  void use_bf16();
   double flops(long rows) const { return 2.0 * rows * in() * out(); }
 };
 
@@ -79,6 +88,11 @@ struct Mlp {
   /// y = MLP(x); with `times`, adds its products and its pointwise work there.
   void apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times = nullptr) const;
   double flops(long rows) const { return hidden.flops(rows) + output.flops(rows); }
+  /// Both layers' products in bf16 from now on (Linear::use_bf16).
+  void use_bf16() {
+    hidden.use_bf16();
+    output.use_bf16();
+  }
 
   /// The general form, for inputs that are not one matrix (the split first
   /// layer of the message MLP, neural/graph_network.hpp):

@@ -166,4 +166,11 @@ NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int laye
   return w;
 }
 
+NetworkWeights with_bf16_products(NetworkWeights w) {
+  for (Mlp* m : {&w.node_encoder, &w.edge_encoder, &w.decoder}) m->use_bf16();
+  for (NetworkLayer& L : w.layers)
+    for (Mlp* m : {&L.edge, &L.node, &L.stretch, &L.bend}) m->use_bf16();
+  return w;
+}
+
 }  // namespace impulse

@@ -73,6 +73,10 @@ std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bo
 /// dihedral deviation for shells, volume ratio for solids that read it).
 int layer_geometry_inputs(NetworkKind k, NetworkBody b, bool volume_ratio = false);
 
+/// The same network with every layer's bf16 weight copy made (Linear::use_bf16):
+/// its products then run in bf16 with float32 accumulation (NeuralOptions::bf16).
+NetworkWeights with_bf16_products(NetworkWeights w);
+
 /// Checks that every matrix has the shape the kind, body, latent size and layer
 /// count imply; throws std::invalid_argument saying what differs.
 void validate_layout(const NetworkWeights& w);

@@ -30,6 +30,7 @@ std::string describe_outside(const std::string& name, double lo, double hi, cons
 NeuralStepper::NeuralStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options)
     : weights_(std::move(weights)), options_(options) {
   validate_layout(*weights_);
+  if (options_.bf16) weights_ = std::make_shared<const NetworkWeights>(with_bf16_products(*weights_));
 }
 
 std::vector<std::string> NeuralStepper::check_model(const Model& model) const {

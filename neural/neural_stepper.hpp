@@ -55,6 +55,10 @@ struct NeuralOptions {
   /// contact solve), before the velocities (docs/neural.md, "Refinement").
   /// 0: none, the stepper as without the option, bit for bit.
   int refine_iterations = 0;
+  /// The network's matrix products in bfloat16 with float32 accumulation
+  /// (neural/matrix_product.hpp; CPUs with AVX-512 BF16). Off: float32, the
+  /// precision the networks were trained and the parity tests run in.
+  bool bf16 = false;
 };
 
 class NeuralStepper : public Stepper {

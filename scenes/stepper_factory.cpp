@@ -5,6 +5,7 @@
 #include "io/input_file.hpp"
 #include "io/install_layout.hpp"
 #include "io/weights_file.hpp"
+#include "neural/matrix_product.hpp"
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
@@ -137,10 +138,15 @@ NeuralOptions neural_options(const std::string& name, const nlohmann::json& opti
       o.contact_spread_rings = value.get<int>();
     } else if (key == "refine_iterations") {
       o.refine_iterations = integer_in(value, where, 0, 100000);
+    } else if (key == "bf16") {
+      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
+      o.bf16 = value.get<bool>();
+      if (o.bf16 && !bf16_products_supported())
+        throw StepperConfigError(where + ": this CPU has no AVX-512 BF16, which the bf16 products need");
     } else {
       throw StepperConfigError(where + ": unknown option for the " + name +
                                " stepper (valid: weights, velocity_projection, allow_out_of_range, "
-                               "contact_after_network, contact_iterations, contact_spread_rings, refine_iterations)");
+                               "contact_after_network, contact_iterations, contact_spread_rings, refine_iterations, bf16)");
     }
   }
   return o;

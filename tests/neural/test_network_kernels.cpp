@@ -1,7 +1,8 @@
 // The row-blocked network kernels (neural/mlp.hpp, neural/graph_network.cpp):
 // both product kernels (libxsmm, OpenBLAS) compute the same products; the
 // blocks compute the plain, unblocked MLP within float rounding; the steppers give
-// bitwise the same step for any number of threads; and once each thread has its
+// bitwise the same step for any number of threads (also with the optional bf16
+// products, which equal the product of bf16-rounded inputs); and once each thread has its
 // buffers, the network allocates nothing (this binary counts operator new).
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <cstring>
 #include <random>
 
 #include <tbb/global_control.h>
@@ -141,10 +143,12 @@ BuiltScene bent_sheet() {
 }
 
 template <class StepperType>
-Positions two_steps_on(int threads, const BuiltScene& scene, NetworkKind kind, NetworkBody body = NetworkBody::Solid) {
+Positions two_steps_on(int threads, const BuiltScene& scene, NetworkKind kind, NetworkBody body = NetworkBody::Solid,
+                       bool bf16 = false) {
   auto w = std::make_shared<const NetworkWeights>(random_weights(kind, body, 32, 3, 5, 0.3));
   NeuralOptions options;
   options.allow_out_of_range = true;
+  options.bf16 = bf16;
   StepperType stepper(w, options);
   State s = scene.initial, next;
   // More threads than this machine's cores, too: the global limit allows them.
@@ -178,6 +182,64 @@ TEST(NetworkKernels, StepsAreBitwiseEqualForAnyThreadCount) {
   for (int threads : {2, 8})
     EXPECT_EQ(two_steps_on<MomentumGnnStepper>(threads, sheet, NetworkKind::MomentumGnn, NetworkBody::Shell), shell_one)
         << "momentum-gnn on a shell with " << threads << " threads";
+}
+
+/// bfloat16 of a float, round to nearest even, as a float.
+float bf16_rounded(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  u = (u + 0x7fffu + ((u >> 16) & 1u)) & 0xffff0000u;
+  std::memcpy(&f, &u, sizeof u);
+  return f;
+}
+
+// The bf16 products (NeuralOptions::bf16) equal the float32 product of the
+// bf16-rounded inputs to float32 accumulation rounding, on the shapes the
+// network uses (a column block at an even column, full and partial row blocks,
+// beta 0 and 1), and refuse what they do not generate (odd k) so that the
+// float32 path takes it.
+TEST(NetworkKernels, Bf16ProductsComputeTheProductOfRoundedInputs) {
+  if (!bf16_products_supported()) GTEST_SKIP() << "this CPU has no AVX-512 BF16";
+  for (long rows : {kRowBlock, 45L})
+    for (long k : {32L, 64L})
+      for (long out : {32L, 128L})
+        for (float beta : {0.0f, 1.0f}) {
+          const MatrixF x = random_matrix(rows, k, 1);
+          const WeightMatrix wide = random_matrix(out, k + 10, 2);
+          const std::vector<uint16_t> packed = pack_bf16_vnni(wide.data(), out, k + 10, wide.rows());
+          MatrixF y = random_matrix(rows, out, 3);
+          const MatrixF xr = x.unaryExpr(&bf16_rounded);
+          const WeightMatrix wr = wide.middleCols(6, k).unaryExpr(&bf16_rounded);
+          const MatrixF expected = beta * y + xr * wr.transpose();
+          const MatrixF exact = beta * y + x * wide.middleCols(6, k).transpose();
+          ASSERT_TRUE(gemm_xwt_bf16(x.data(), rows, k, k, packed.data() + 6 * out, out, beta, y.data(), out));
+          const float scale = expected.cwiseAbs().maxCoeff();
+          ASSERT_GT(scale, 0.5f);
+          EXPECT_LE((y - expected).cwiseAbs().maxCoeff(), 1e-5f * scale) << rows << " x " << k << " x " << out;
+          EXPECT_GT((y - exact).cwiseAbs().maxCoeff(), 0.0f) << "bf16 rounding shows";
+          EXPECT_LE((y - exact).cwiseAbs().maxCoeff(), 2e-2f * scale) << "and stays at bf16's precision";
+        }
+  const MatrixF x = random_matrix(8, 7, 1);
+  const WeightMatrix w = random_matrix(32, 7, 2);
+  const std::vector<uint16_t> packed = pack_bf16_vnni(w.data(), 32, 7, 32);
+  MatrixF y(8, 32);
+  EXPECT_FALSE(gemm_xwt_bf16(x.data(), 8, 7, 7, packed.data(), 32, 0.0f, y.data(), 32)) << "odd k: float32's job";
+}
+
+// With bf16 products a network step stays bitwise equal for any thread count
+// and differs from the float32 step by bf16's rounding only.
+TEST(NetworkKernels, Bf16StepsAreDeterministicAndCloseToFloat32) {
+  if (!bf16_products_supported()) GTEST_SKIP() << "this CPU has no AVX-512 BF16";
+  const BuiltScene scene = fine_twisted_box();
+  const Positions f32 = two_steps_on<MomentumGnnStepper>(1, scene, NetworkKind::MomentumGnn);
+  const Positions one = two_steps_on<MomentumGnnStepper>(1, scene, NetworkKind::MomentumGnn, NetworkBody::Solid, true);
+  for (int threads : {2, 8})
+    EXPECT_EQ(two_steps_on<MomentumGnnStepper>(threads, scene, NetworkKind::MomentumGnn, NetworkBody::Solid, true), one)
+        << "bf16 momentum-gnn with " << threads << " threads";
+  const double motion = (f32 - scene.initial.x).cwiseAbs().maxCoeff();
+  ASSERT_GT(motion, 1e-4);
+  EXPECT_GT((one - f32).cwiseAbs().maxCoeff(), 0.0) << "the products did run in bf16";
+  EXPECT_LT((one - f32).cwiseAbs().maxCoeff(), 0.05 * motion);
 }
 
 TEST(NetworkKernels, TheNetworkAllocatesNothingAfterItsFirstPass) {
