@@ -76,15 +76,23 @@ void measure_gaps(StepProblem& problem, ConstrainedImplicitEulerStepper* constra
     const double phi = problem.potential(s0, states[k + 1].x);
     const double phi_m = problem.potential(s0, problem.momentum_step(s0));
     const double floor = 1e-14 * std::max(1.0, std::abs(phi_m));  // no span to measure against
-    bool converged = false;
+    bool converged = false, out_of_time = false;
     State ie;
     auto t0 = std::chrono::steady_clock::now();
     try {
-      ie = problem.solve(s0, options.gap_tolerance, &converged);
+      // What is left of the budget bounds this solve too, so that one slow
+      // solve cannot overrun it by minutes (the Armadillo's took 70 s of 10);
+      // the first sample is solved in full, so every setting gets one.
+      const double left = options.gap_budget_seconds > 0 && visited > 0 ? options.gap_budget_seconds - spent : 0.0;
+      ie = problem.solve(s0, options.gap_tolerance, &converged, left, &out_of_time);
     } catch (const std::exception&) {
       converged = false;
     }
     r->gap_seconds += seconds_since(t0);
+    if (out_of_time) {  // the budget ran out inside this solve: it and the rest are unmeasured
+      r->gap_skipped_budget = int(order.size() - visited);
+      break;
+    }
     if (!converged) {
       ++r->gap_skipped;  // no trustworthy optimum from this start state
       continue;

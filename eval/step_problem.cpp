@@ -45,16 +45,19 @@ double StepProblem::potential_and_gradient(const State& s, const Positions& x, E
   return value;
 }
 
-State StepProblem::solve(const State& s, double tolerance, bool* converged) {
+State StepProblem::solve(const State& s, double tolerance, bool* converged, double time_limit_seconds,
+                         bool* out_of_time) {
   if (!ie_ || ie_->options().tolerance != tolerance) {
     NewtonOptions o;
     o.tolerance = tolerance;
     o.max_iterations = 200;
     ie_ = std::make_unique<ImplicitEulerStepper>(o);
   }
+  ie_->set_time_limit(time_limit_seconds);
   State next;
   ie_->step(*model_, s, &next);
   if (converged) *converged = ie_->last_stats().converged;
+  if (out_of_time) *out_of_time = ie_->last_stats().stop_reason == StopReason::TimeLimit;
   return next;
 }
 

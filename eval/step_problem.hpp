@@ -30,7 +30,10 @@ class StepProblem {
   /// The IE step from `start` at a tolerance; *converged (if given) says
   /// whether Newton met it within 200 iterations. One `ie` stepper is kept per
   /// tolerance, so its symbolic factorization and caches serve every solve.
-  State solve(const State& start, double tolerance, bool* converged = nullptr);
+  /// With time_limit_seconds > 0 the solve stops once it has run that long
+  /// (not converged; *out_of_time, if given, says so).
+  State solve(const State& start, double tolerance, bool* converged = nullptr, double time_limit_seconds = 0,
+              bool* out_of_time = nullptr);
   std::vector<char> pinned_mask(double t_end) const { return model_->pinned_mask(t_end); }
 
  private:

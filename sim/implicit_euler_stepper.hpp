@@ -23,6 +23,8 @@ class ImplicitEulerStepper final : public Stepper {
   explicit ImplicitEulerStepper(NewtonOptions options = {});
   std::string name() const override { return "ie"; }
   const NewtonOptions& options() const { return newton_.options(); }
+  /// Wall seconds each following step's solve may take (NewtonOptions::time_limit_seconds).
+  void set_time_limit(double seconds) { newton_.set_time_limit(seconds); }
 
   /// The momentum step x_n + dt v_n + dt^2 g (#V by 3), pins not applied.
   static Positions momentum_step(const Model& model, const State& state);

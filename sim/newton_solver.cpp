@@ -94,6 +94,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
   double growth = 2.0;  // the factor of the next rejection's shift increase
   double noise = 0.0;
   for (int it = first; it < options_.max_iterations; ++it) {
+    if (stats->iterations > 0 && out_of_time(stats)) return;  // at least one iteration per solve
     auto t0 = Clock::now();
     if (moved) {
       potential->gradient_and_hessian(*x, false, &gradient_, &exact);
@@ -178,6 +179,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
 
 void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
                             bool pattern_changed, Positions* x, StepStats* stats) {
+  started_ = Clock::now();
   stats->residual_history.reserve(options_.max_iterations + 1);
   stats->newton_trace.reserve(options_.max_iterations + 1);
   stats->converged = false;
@@ -203,6 +205,7 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
   double first_residual = 0.0;
   int slow = 0;  // consecutive projected iterations that shrank the step by less than half
   for (int it = 0; it < options_.max_iterations; ++it) {
+    if (it > 0 && out_of_time(stats)) return;
     const int factorizations = assemble_and_factorize(potential, *x, &use_exact, stats);
     auto t0 = Clock::now();
     rhs_ = -gradient_;
@@ -264,6 +267,14 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     }
   }
   stats->stop_reason = StopReason::Cap;
+}
+
+bool NewtonSolver::out_of_time(StepStats* stats) const {
+  if (options_.time_limit_seconds <= 0 ||
+      std::chrono::duration<double>(Clock::now() - started_).count() <= options_.time_limit_seconds)
+    return false;
+  stats->stop_reason = StopReason::TimeLimit;
+  return true;
 }
 
 int NewtonSolver::assemble_and_factorize(Potential* potential, const Positions& x,

@@ -4,6 +4,8 @@
 // non-finite values and steps that invert elements not inverted at the start of
 // the line search. Stops when ||dx||_inf / dt < tolerance * L (L the scene size,
 // as in IPC [Li et al. 2020]) or at the iteration cap.
+#include <chrono>
+
 #include "sim/cholmod_solver.hpp"
 #include "sim/potential.hpp"
 #include "sim/stepper.hpp"
@@ -34,12 +36,19 @@ struct NewtonOptions {
   /// docs/physics.md), the rest of the solve runs in the Shifted mode.
   int stall_iterations = 5;
   int max_line_search = 40;  ///< halvings before giving up
+  /// Wall seconds one solve may take (<= 0: no limit). Checked before each
+  /// iteration after the first; past it the solve stops, not converged
+  /// (StopReason::TimeLimit). compare gives its gap solves what is left of
+  /// their budget this way.
+  double time_limit_seconds = 0;
 };
 
 class NewtonSolver {
  public:
   explicit NewtonSolver(NewtonOptions options = {}) : options_(options) {}
   const NewtonOptions& options() const { return options_; }
+  /// NewtonOptions::time_limit_seconds for the next solves.
+  void set_time_limit(double seconds) { options_.time_limit_seconds = seconds; }
 
   /// Minimizes `potential` starting from *x (pinned vertices stay). dt and the
   /// scene size L scale the stopping test. Fills stats (iterations, residual,
@@ -67,7 +76,11 @@ class NewtonSolver {
   int assemble_and_factorize(Potential* potential, const Positions& x, bool* use_exact,
                              StepStats* stats);
 
+  /// True (and the stop reason set) once this solve has run past its time limit.
+  bool out_of_time(StepStats* stats) const;
+
   NewtonOptions options_;
+  std::chrono::steady_clock::time_point started_;  ///< of the current solve
   CholmodSolver cholmod_;
   Eigen::VectorXd gradient_, direction_, rhs_, corrected_gradient_, correction_;
   std::vector<double> hessian_;

@@ -23,6 +23,7 @@ const char* stop_reason_name(StopReason r) {
     case StopReason::LineSearch: return "line_search";
     case StopReason::Cap: return "cap";
     case StopReason::Fixed: return "fixed";
+    case StopReason::TimeLimit: return "time_limit";
     case StopReason::None: break;
   }
   return "";

@@ -35,8 +35,9 @@ enum class StopReason {
   LineSearch,  ///< no decrease along a descent direction (not converged)
   Cap,         ///< the iteration cap (not converged)
   Fixed,       ///< a fixed iteration count (ie-qn's `iterations`) was run
+  TimeLimit,   ///< NewtonOptions::time_limit_seconds ran out (not converged)
 };
-/// "tolerance", "rounding", "line_search", "cap", "fixed" or "" (None).
+/// "tolerance", "rounding", "line_search", "cap", "fixed", "time_limit" or "" (None).
 const char* stop_reason_name(StopReason r);
 
 /// Where a network step's time goes (ms; the neural steppers fill it, zero

@@ -74,6 +74,7 @@ TEST(GapSamples, ABudgetStopsTheGapSolvesAndCountsWhatItSkipped) {
   EXPECT_EQ(int(cut[0].gap.size()), 1);
   EXPECT_EQ(cut[0].gap_skipped_budget, 7);
   EXPECT_EQ(cut[0].summary["optimality_gap"]["skipped_budget"], 7);
+  ASSERT_EQ(cut[0].gap.size(), 1u);
   EXPECT_EQ(cut[0].gap[0], all[0].gap[0]) << "the first sample visited is the first step";
 }
 

@@ -142,6 +142,44 @@ TEST(ImplicitEuler, TheShiftedFallbackConvergesOnACompressedSheet) {
       << "projection alone converged in " << projected.last_stats().iterations << " iterations";
 }
 
+// A wall-time limit stops a solve that needs more than one iteration after its
+// first (any positive time exceeds 1e-12 s), not converged and with its reason;
+// without the limit the same solve converges. In both Newton modes' loops.
+TEST(ImplicitEuler, ATimeLimitStopsTheSolveWithItsReason) {
+  const TriMesh sheet = grid_sheet(24, 24, 1.0, 1.0);
+  ModelBuilder b;
+  b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+  b.set_time_step(0.01);
+  const Model model = b.build();
+  State s = model.rest_state(), next;
+  const Vec3 c = s.x.colwise().mean();
+  const Eigen::VectorXd noise = random_vector(int(s.x.rows()), 7, 1e-3);
+  for (int i = 0; i < s.x.rows(); ++i) {
+    s.x(i, 0) = c.x() + 0.9 * (s.x(i, 0) - c.x());
+    s.x(i, 1) += noise[i];
+  }
+  for (HessianProjection mode : {HessianProjection::Adaptive, HessianProjection::Shifted}) {
+    NewtonOptions opt;
+    opt.tolerance = 1e-6;
+    opt.max_iterations = 200;
+    opt.projection = mode;
+    ImplicitEulerStepper unlimited(opt);
+    unlimited.step(model, s, &next);
+    ASSERT_TRUE(unlimited.last_stats().converged);
+    ASSERT_GT(unlimited.last_stats().iterations, 2);
+    opt.time_limit_seconds = 1e-12;
+    ImplicitEulerStepper limited(opt);
+    limited.step(model, s, &next);
+    EXPECT_FALSE(limited.last_stats().converged);
+    EXPECT_EQ(limited.last_stats().stop_reason, StopReason::TimeLimit);
+    EXPECT_STREQ(stop_reason_name(limited.last_stats().stop_reason), "time_limit");
+    EXPECT_LE(limited.last_stats().iterations, 1) << "it stops before its second iteration";
+    limited.set_time_limit(0);
+    limited.step(model, s, &next);
+    EXPECT_TRUE(limited.last_stats().converged) << "a limit of 0 is no limit";
+  }
+}
+
 TEST(ImplicitEuler, SpinningCubeKeepsLinearMomentum) {
   const Model model = cube_model(3, 0.3, {5e4, 0.4, 1000.0}, 1.0 / 60.0, Vec3::Zero());
   ImplicitEulerStepper ie;
