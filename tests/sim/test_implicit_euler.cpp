@@ -107,20 +107,33 @@ TEST(ImplicitEuler, NewtonConvergesQuadraticallyOnStiffBar) {
 // reference stalls from network states"). The adaptive mode's fallback to the
 // shifted (Levenberg-Marquardt) iterations must converge where projection alone
 // does not.
-TEST(ImplicitEuler, TheShiftedFallbackConvergesOnACompressedSheet) {
+/// A 1 m sheet of the paper cloth's material (24 x 24 cells, dt 0.01 s).
+Model cloth_sheet_model() {
   const TriMesh sheet = grid_sheet(24, 24, 1.0, 1.0);
   ModelBuilder b;
   b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
   b.set_time_step(0.01);
-  const Model model = b.build();
-  State s = model.rest_state(), next;
+  return b.build();
+}
+
+/// The sheet squeezed in its plane to `x_factor` and `z_factor` of its size
+/// around its centre, with 1 mm of out-of-plane noise: a buckling start.
+State squeezed_sheet(const Model& model, double x_factor, double z_factor) {
+  State s = model.rest_state();
   const Vec3 c = s.x.colwise().mean();
   const Eigen::VectorXd noise = random_vector(int(s.x.rows()), 7, 1e-3);
   for (int i = 0; i < s.x.rows(); ++i) {
-    s.x(i, 0) = c.x() + 0.9 * (s.x(i, 0) - c.x());
-    s.x(i, 2) = c.z() + 0.9 * (s.x(i, 2) - c.z());
+    s.x(i, 0) = c.x() + x_factor * (s.x(i, 0) - c.x());
+    s.x(i, 2) = c.z() + z_factor * (s.x(i, 2) - c.z());
     s.x(i, 1) += noise[i];
   }
+  return s;
+}
+
+TEST(ImplicitEuler, TheShiftedFallbackConvergesOnACompressedSheet) {
+  const Model model = cloth_sheet_model();
+  const State s = squeezed_sheet(model, 0.9, 0.9);
+  State next;
   NewtonOptions opt;
   opt.tolerance = 1e-6;
   opt.max_iterations = 200;
@@ -146,18 +159,9 @@ TEST(ImplicitEuler, TheShiftedFallbackConvergesOnACompressedSheet) {
 // first (any positive time exceeds 1e-12 s), not converged and with its reason;
 // without the limit the same solve converges. In both Newton modes' loops.
 TEST(ImplicitEuler, ATimeLimitStopsTheSolveWithItsReason) {
-  const TriMesh sheet = grid_sheet(24, 24, 1.0, 1.0);
-  ModelBuilder b;
-  b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
-  b.set_time_step(0.01);
-  const Model model = b.build();
-  State s = model.rest_state(), next;
-  const Vec3 c = s.x.colwise().mean();
-  const Eigen::VectorXd noise = random_vector(int(s.x.rows()), 7, 1e-3);
-  for (int i = 0; i < s.x.rows(); ++i) {
-    s.x(i, 0) = c.x() + 0.9 * (s.x(i, 0) - c.x());
-    s.x(i, 1) += noise[i];
-  }
+  const Model model = cloth_sheet_model();
+  const State s = squeezed_sheet(model, 0.9, 1.0);
+  State next;
   for (HessianProjection mode : {HessianProjection::Adaptive, HessianProjection::Shifted}) {
     NewtonOptions opt;
     opt.tolerance = 1e-6;
