@@ -16,7 +16,8 @@ for _candidate in (_os.environ.get("IMPULSE_BUILD_PYTHON", ""),
 
 import _impulse  # noqa: E402
 from _impulse import (load_scene, make_stepper, read_dataset, read_trajectory,  # noqa: E402,F401
-                      stepper_names, StepProblem, SceneError, WeightsError, DatasetError)
+                      write_dataset, write_trajectory, stepper_names, StepProblem, SceneError,
+                      WeightsError, DatasetError)
 
-__all__ = ["load_scene", "make_stepper", "read_dataset", "read_trajectory", "stepper_names",
-           "StepProblem", "SceneError", "WeightsError", "DatasetError"]
+__all__ = ["load_scene", "make_stepper", "read_dataset", "read_trajectory", "write_dataset",
+           "write_trajectory", "stepper_names", "StepProblem", "SceneError", "WeightsError", "DatasetError"]
