@@ -24,6 +24,12 @@ double percentile(std::vector<double> v, double q) {
 
 nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
+/// The diagonal of the rest shape's bounding box (m): the RMSE's scale.
+double rest_diagonal(const Model& m) {
+  const Positions& rest = m.rest_positions();
+  return (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).norm();
+}
+
 /// Runs one stepper for `steps` steps, recording states and series.
 Rollout roll_out(const BuiltScene& scene, Stepper* stepper, int steps, std::vector<State>* states,
                  std::vector<State>* starts) {
@@ -112,6 +118,112 @@ void measure_gaps(StepProblem& problem, ConstrainedImplicitEulerStepper* constra
   }
 }
 
+/// The IE reference at options.reference_tolerance (its states into *states)
+/// and, unless disabled, the converged reference with its distance from IE.
+void run_references(const BuiltScene& scene, int steps, const ComparisonOptions& options, Rollout* reference,
+                    std::vector<State>* states, ConvergedReference* converged,
+                    const std::function<void(const std::string&)>& progress) {
+  if (progress) {
+    std::ostringstream what;
+    what << "reference (ie, tolerance " << options.reference_tolerance << ")";
+    progress(what.str());
+  }
+  auto ref_stepper = make_stepper("ie", {{"tolerance", options.reference_tolerance}, {"max_iterations", 200}});
+  std::vector<State> starts;
+  *reference = roll_out(scene, ref_stepper.get(), steps, states, &starts);
+  reference->label = "reference";
+
+  *converged = ConvergedReference{};
+  if (!options.converged_reference) return;
+  *converged = converged_reference(scene, steps, options.converged, progress);
+  const double diag = rest_diagonal(scene.model);
+  const std::vector<State>& c = converged->states;
+  for (size_t k = 0; k < c.size(); ++k)
+    converged->rmse_vs_ie.push_back(k < states->size() ? position_rms(c[k].x, (*states)[k].x) / diag : std::nan(""));
+}
+
+/// What every rollout's series are measured against.
+struct SeriesContext {
+  const Model& model;
+  const std::vector<State>& reference;   ///< the IE reference's states
+  const ConvergedReference& converged;
+};
+
+/// The worst values of a rollout's series, for its summary.
+struct SeriesTotals {
+  MomentumDrift drift;
+  double worst_com = 0;
+};
+
+/// A rollout's per-step series: time, momenta, centre-of-mass drift (against
+/// the ballistic path of free bodies, else the reference's), RMSE against both
+/// references (relative to the rest diagonal), penetration, finiteness.
+SeriesTotals fill_series(const SeriesContext& c, const std::vector<State>& states, Rollout* r) {
+  const Model& m = c.model;
+  const int n = m.vertex_count();
+  const double diag = rest_diagonal(m);
+  const bool exchanges = !m.pin_groups().empty() || m.contact() != nullptr;
+  MomentumDriftTracker drift(m, states.front(), exchanges);
+  const Vec3 c0 = center_of_mass(m.masses(), states[0].x, 0, n);
+  const Vec3 p0 = linear_momentum(m.masses(), states[0].v, 0, n);
+  SeriesTotals totals;
+  for (size_t k = 0; k < states.size(); ++k) {
+    const State& s = states[k];
+    const Vec3 com = center_of_mass(m.masses(), s.x, 0, n);
+    r->t.push_back(s.t);
+    r->P.push_back(linear_momentum(m.masses(), s.v, 0, n));
+    r->L.push_back(angular_momentum(m.masses(), s.x, s.v, com, 0, n));
+    const Vec3 expected = !exchanges ? Vec3(c0 + s.t * p0 / m.total_mass() + 0.5 * s.t * s.t * m.gravity())
+                          : k < c.reference.size() ? center_of_mass(m.masses(), c.reference[k].x, 0, n)
+                                                   : com;
+    r->com_drift.push_back((com - expected).norm());
+    totals.worst_com = std::max(totals.worst_com, r->com_drift.back());
+    r->rmse.push_back(k < c.reference.size() ? position_rms(s.x, c.reference[k].x) / diag : std::nan(""));
+    r->rmse_converged.push_back(k < c.converged.states.size() ? position_rms(s.x, c.converged.states[k].x) / diag
+                                                              : std::nan(""));
+    r->penetration.push_back(m.contact() ? m.contact()->statistics(s.x, s.t).max_penetration : 0.0);
+    r->finite = r->finite && s.x.allFinite() && s.v.allFinite();
+    if (k > 0) drift.add(s);
+  }
+  totals.drift = drift.drift();
+  return totals;
+}
+
+/// The summary.json entry of one setting's rollout.
+nlohmann::json summary_of(const StepperSetting& setting, const Rollout& r, const SeriesTotals& totals) {
+  const double med = percentile(r.ms, 0.5);
+  double worst_penetration = 0;
+  for (double y : r.penetration) worst_penetration = std::max(worst_penetration, std::isfinite(y) ? y : worst_penetration);
+  const MomentumDrift& d = totals.drift;
+  nlohmann::json summary = {
+      {"name", setting.name},
+      {"options", setting.options},
+      {"steps_completed", int(r.ms.size())},
+      {"ms_per_step", {{"median", number(med)}, {"min", number(r.ms.empty() ? NAN : *std::min_element(r.ms.begin(), r.ms.end()))},
+                       {"max", number(r.ms.empty() ? NAN : *std::max_element(r.ms.begin(), r.ms.end()))}}},
+      {"fps", number(med > 0 ? 1000.0 / med : NAN)},
+      {"linear_momentum_drift", {{"max_abs", number(d.max_linear_abs)}, {"max_rel", number(d.max_linear_rel())}}},
+      {"angular_momentum_drift", {{"max_abs", number(d.max_angular_abs)}, {"max_rel", number(d.max_angular_rel())}}},
+      {"momentum_drift_applicable", d.applicable},
+      {"com_drift_max", number(totals.worst_com)},
+      {"rmse_vs_reference", rmse_summary(r.rmse)},
+      {"rmse_vs_converged", rmse_summary(r.rmse_converged)},
+      {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
+                          {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped},
+                          {"skipped_budget", r.gap_skipped_budget},
+                          {"seconds", r.gap_seconds}}},
+      {"optimality_gap_constrained",
+       {{"median", number(percentile(r.gap_constrained, 0.5))}, {"p90", number(percentile(r.gap_constrained, 0.9))},
+        {"samples", int(r.gap_constrained.size())}, {"seconds", r.gap_constrained_seconds}}},
+      {"penetration_max", number(worst_penetration)},
+      {"finite", r.finite},
+  };
+  if (!r.failure.empty()) summary["failure"] = r.failure;
+  if (setting.speed_only) summary["speed_error_only"] = true;
+  summary["family"] = setting.family.empty() ? setting.name : setting.family;
+  return summary;
+}
+
 }  // namespace
 
 std::vector<int> coarse_to_fine(int n) {
@@ -156,30 +268,9 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
                                       ConvergedReference* converged,
                                       const std::function<void(const std::string&)>& progress) {
   const Model& m = scene.model;
-  const int n = m.vertex_count();
   const int steps = options.steps > 0 ? options.steps : scene.spec.steps;
-  const Positions& rest = m.rest_positions();
-  const double diag = (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).norm();
-  const bool exchanges = !m.pin_groups().empty() || m.contact() != nullptr;
-
-  // Reference: IE at a tight tolerance.
-  if (progress) {
-    std::ostringstream what;
-    what << "reference (ie, tolerance " << options.reference_tolerance << ")";
-    progress(what.str());
-  }
-  auto ref_stepper = make_stepper("ie", {{"tolerance", options.reference_tolerance}, {"max_iterations", 200}});
-  std::vector<State> ref_states, ref_starts;
-  *reference = roll_out(scene, ref_stepper.get(), steps, &ref_states, &ref_starts);
-  reference->label = "reference";
-
-  *converged = ConvergedReference{};
-  if (options.converged_reference) {
-    *converged = converged_reference(scene, steps, options.converged, progress);
-    const std::vector<State>& c = converged->states;
-    for (size_t k = 0; k < c.size(); ++k)
-      converged->rmse_vs_ie.push_back(k < ref_states.size() ? position_rms(c[k].x, ref_states[k].x) / diag : std::nan(""));
-  }
+  std::vector<State> ref_states;
+  run_references(scene, steps, options, reference, &ref_states, converged, progress);
 
   StepProblem problem(std::shared_ptr<const Model>(&m, [](const Model*) {}));
   ConstrainedOptions constrained_options;
@@ -187,6 +278,7 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
   ConstrainedImplicitEulerStepper constrained(constrained_options);
   bool has_free_body = false;
   for (size_t b = 0; b < m.bodies().size(); ++b) has_free_body = has_free_body || !m.body_is_pinned(int(b), 0.0);
+  const SeriesContext context{m, ref_states, *converged};
   std::vector<Rollout> out;
   for (const StepperSetting& setting : settings) {
     if (progress) progress(setting.label);
@@ -195,63 +287,9 @@ std::vector<Rollout> compare_steppers(const BuiltScene& scene, const std::vector
     std::vector<State> states, starts;
     Rollout r = roll_out(scene, stepper.get(), steps, &states, &starts);
     r.label = setting.label;
-    MomentumDriftTracker drift(m, states.front(), exchanges);
-    const Vec3 c0 = center_of_mass(m.masses(), states[0].x, 0, n);
-    const Vec3 p0 = linear_momentum(m.masses(), states[0].v, 0, n);
-    double worst_com = 0;
-    for (size_t k = 0; k < states.size(); ++k) {
-      const State& s = states[k];
-      const Vec3 c = center_of_mass(m.masses(), s.x, 0, n);
-      r.t.push_back(s.t);
-      r.P.push_back(linear_momentum(m.masses(), s.v, 0, n));
-      r.L.push_back(angular_momentum(m.masses(), s.x, s.v, c, 0, n));
-      // Free bodies: ballistic centre of mass; otherwise: the reference's.
-      const Vec3 expected = !exchanges ? Vec3(c0 + s.t * p0 / m.total_mass() + 0.5 * s.t * s.t * m.gravity())
-                            : k < ref_states.size() ? center_of_mass(m.masses(), ref_states[k].x, 0, n)
-                                                    : c;
-      r.com_drift.push_back((c - expected).norm());
-      worst_com = std::max(worst_com, r.com_drift.back());
-      r.rmse.push_back(k < ref_states.size() ? position_rms(s.x, ref_states[k].x) / diag : std::nan(""));
-      r.rmse_converged.push_back(k < converged->states.size() ? position_rms(s.x, converged->states[k].x) / diag
-                                                              : std::nan(""));
-      r.penetration.push_back(m.contact() ? m.contact()->statistics(s.x, s.t).max_penetration : 0.0);
-      r.finite = r.finite && s.x.allFinite() && s.v.allFinite();
-      if (k > 0) drift.add(s);
-    }
+    const SeriesTotals totals = fill_series(context, states, &r);
     measure_gaps(problem, has_free_body ? &constrained : nullptr, starts, states, options, &r);
-    const double med = percentile(r.ms, 0.5);
-    const auto series_max = [](const std::vector<double>& v) {
-      double x = 0;
-      for (double y : v) x = std::max(x, std::isfinite(y) ? y : x);
-      return x;
-    };
-    const MomentumDrift& d = drift.drift();
-    r.summary = {
-        {"name", setting.name},
-        {"options", setting.options},
-        {"steps_completed", int(r.ms.size())},
-        {"ms_per_step", {{"median", number(med)}, {"min", number(r.ms.empty() ? NAN : *std::min_element(r.ms.begin(), r.ms.end()))},
-                         {"max", number(r.ms.empty() ? NAN : *std::max_element(r.ms.begin(), r.ms.end()))}}},
-        {"fps", number(med > 0 ? 1000.0 / med : NAN)},
-        {"linear_momentum_drift", {{"max_abs", number(d.max_linear_abs)}, {"max_rel", number(d.max_linear_rel())}}},
-        {"angular_momentum_drift", {{"max_abs", number(d.max_angular_abs)}, {"max_rel", number(d.max_angular_rel())}}},
-        {"momentum_drift_applicable", d.applicable},
-        {"com_drift_max", number(worst_com)},
-        {"rmse_vs_reference", rmse_summary(r.rmse)},
-        {"rmse_vs_converged", rmse_summary(r.rmse_converged)},
-        {"optimality_gap", {{"median", number(percentile(r.gap, 0.5))}, {"p90", number(percentile(r.gap, 0.9))},
-                            {"samples", int(r.gap.size())}, {"skipped_unconverged_reference", r.gap_skipped},
-                            {"skipped_budget", r.gap_skipped_budget},
-                            {"seconds", r.gap_seconds}}},
-        {"optimality_gap_constrained",
-         {{"median", number(percentile(r.gap_constrained, 0.5))}, {"p90", number(percentile(r.gap_constrained, 0.9))},
-          {"samples", int(r.gap_constrained.size())}, {"seconds", r.gap_constrained_seconds}}},
-        {"penetration_max", number(series_max(r.penetration))},
-        {"finite", r.finite},
-    };
-    if (!r.failure.empty()) r.summary["failure"] = r.failure;
-    if (setting.speed_only) r.summary["speed_error_only"] = true;
-    r.summary["family"] = setting.family.empty() ? setting.name : setting.family;
+    r.summary = summary_of(setting, r, totals);
     out.push_back(std::move(r));
   }
   return out;
