@@ -101,17 +101,15 @@ std::vector<int> edge_pins(Random& r, const Interval& fraction, const Positions&
   const double extreme = side % 2 == 0 ? rest.col(across).minCoeff() : rest.col(across).maxCoeff();
   const double lo = rest.col(along).minCoeff(), hi = rest.col(along).maxCoeff();
   const double mid = 0.5 * (lo + hi), half = 0.5 * f * (hi - lo), tol = 1e-6 * (hi - lo);
-  std::vector<int> pins;
+  std::vector<int> on_side, pins;
   for (int i = 0; i < rest.rows(); ++i)
-    if (std::abs(rest(i, across) - extreme) <= tol && std::abs(rest(i, along) - mid) <= half + tol) pins.push_back(i);
-  if (pins.empty()) {  // a segment shorter than one edge: the side's vertex nearest its middle
-    int best = -1;
-    for (int i = 0; i < rest.rows(); ++i)
-      if (std::abs(rest(i, across) - extreme) <= tol &&
-          (best < 0 || std::abs(rest(i, along) - mid) < std::abs(rest(best, along) - mid)))
-        best = i;
-    pins.push_back(best);
-  }
+    if (std::abs(rest(i, across) - extreme) <= tol) on_side.push_back(i);
+  const auto off_middle = [&](int i) { return std::abs(rest(i, along) - mid); };
+  for (int i : on_side)
+    if (off_middle(i) <= half + tol) pins.push_back(i);
+  if (pins.empty())  // a segment shorter than one edge: the side's vertex nearest its middle
+    pins.push_back(*std::min_element(on_side.begin(), on_side.end(),
+                                     [&](int a, int b) { return off_middle(a) < off_middle(b); }));
   (*sample)["pinned_edge"] = {{"side", side}, {"fraction", f}};
   return pins;
 }

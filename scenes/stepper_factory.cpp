@@ -210,13 +210,10 @@ nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options
 void validate_stepper_options(const std::string& name, const nlohmann::json& options,
                               const std::string& json_path) {
   const bool network = name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
-  if (!network) {
+  if (!network || !options.is_object()) {  // make_stepper refuses options that are not an object
     make_stepper(name, options, json_path);
     return;
   }
-  if (!options.is_object())
-    throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) + ": expected an object, got " +
-                             options.dump());
   std::string weights;
   neural_options(name, options, json_path, weights);
   if (weights.empty()) return;  // the weights come later (the command line or the shipped ones)

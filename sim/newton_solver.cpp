@@ -94,7 +94,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
   double growth = 2.0;  // the factor of the next rejection's shift increase
   double noise = 0.0;
   for (int it = first; it < options_.max_iterations; ++it) {
-    if (stats->iterations > 0 && out_of_time(stats)) return;  // at least one iteration per solve
+    if (out_of_time(stats)) return;
     auto t0 = Clock::now();
     if (moved) {
       potential->gradient_and_hessian(*x, false, &gradient_, &exact);
@@ -205,7 +205,7 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
   double first_residual = 0.0;
   int slow = 0;  // consecutive projected iterations that shrank the step by less than half
   for (int it = 0; it < options_.max_iterations; ++it) {
-    if (it > 0 && out_of_time(stats)) return;
+    if (out_of_time(stats)) return;
     const int factorizations = assemble_and_factorize(potential, *x, &use_exact, stats);
     auto t0 = Clock::now();
     rhs_ = -gradient_;
@@ -270,7 +270,7 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
 }
 
 bool NewtonSolver::out_of_time(StepStats* stats) const {
-  if (options_.time_limit_seconds <= 0 ||
+  if (options_.time_limit_seconds <= 0 || stats->iterations == 0 ||  // every solve gets one iteration
       std::chrono::duration<double>(Clock::now() - started_).count() <= options_.time_limit_seconds)
     return false;
   stats->stop_reason = StopReason::TimeLimit;

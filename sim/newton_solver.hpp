@@ -76,7 +76,8 @@ class NewtonSolver {
   int assemble_and_factorize(Potential* potential, const Positions& x, bool* use_exact,
                              StepStats* stats);
 
-  /// True (and the stop reason set) once this solve has run past its time limit.
+  /// True (and the stop reason set) once this solve has done an iteration and
+  /// run past its time limit.
   bool out_of_time(StepStats* stats) const;
 
   NewtonOptions options_;
