@@ -2,6 +2,7 @@ add_library(impulse_neural
   contact_impulse_spread.cpp
   features.cpp
   graph_network.cpp
+  impulse_assembly.cpp
   mesh_graph.cpp
   matrix_product.cpp
   mesh_graph_net_stepper.cpp

@@ -10,13 +10,6 @@ namespace {
 
 Vec3 at(const Positions& x, int i) { return x.row(i).transpose(); }
 
-double hinge_angle(const MeshGraph& g, int h, const Positions& x) {
-  const auto& v = g.hinges[h];
-  if (is_degenerate_hinge<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3])))
-    return g.rest_angle[h];
-  return dihedral_angle<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3]));
-}
-
 }  // namespace
 
 MatrixF material_node_columns(const Model& model, NetworkBody body) {
@@ -62,12 +55,24 @@ void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* 
   for_each_index(E, [&](size_t e) {
     (*strain)[e] = (x.row(g.edges[e][0]) - x.row(g.edges[e][1])).norm() / g.rest_length[e] - 1.0;
   });
-  if (dihedral_deviation) {
-    dihedral_deviation->assign(E, 0.0);
-    for_each_index(g.hinges.size(), [&](size_t h) {  // one hinge per edge at most
-      (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(hinge_angle(g, int(h), x) - g.rest_angle[h]);
-    });
-  }
+  if (dihedral_deviation) hinge_geometry(g, x, dihedral_deviation, nullptr);
+}
+
+void hinge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* dihedral_deviation,
+                    std::vector<HingeGradient>* gradient) {
+  dihedral_deviation->assign(g.edges.size(), 0.0);
+  if (gradient) gradient->resize(g.hinges.size());
+  for_each_index(g.hinges.size(), [&](size_t h) {  // one hinge per edge at most
+    const auto& v = g.hinges[h];
+    double theta = 0;
+    HingeGradient d_theta;
+    if (dihedral_angle_and_gradient<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3]), &theta, &d_theta)) {
+      (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(theta - g.rest_angle[h]);
+      if (gradient) (*gradient)[h] = d_theta;
+    } else if (gradient) {
+      (*gradient)[h].setZero();
+    }
+  });
 }
 
 void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<double>* ratio) {

@@ -18,6 +18,7 @@
 
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
+#include "sim/dihedral_angle.hpp"
 
 namespace impulse {
 
@@ -46,6 +47,12 @@ MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
 void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,
                    std::vector<double>* dihedral_deviation);
 
+/// Per hinge h at x, in parallel: its dihedral deviation wrap(theta - theta_rest)
+/// at its edge (dihedral_deviation, per undirected edge, 0 for edges without a
+/// hinge) and, with `gradient`, d theta / dx (H entries). A degenerate hinge
+/// counts as at its rest angle, with a zero gradient.
+void hinge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* dihedral_deviation,
+                    std::vector<HingeGradient>* gradient);
 /// Per undirected edge, min over its tets of J = V(x) / V_rest (1 for edges
 /// without tets): negative where a tet around the edge is inside out.
 void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<double>* ratio);

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "neural/fixed_width.hpp"
 #include "sim/library_threads.hpp"
 
 namespace impulse {
@@ -85,11 +86,13 @@ void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry)
       if (gdim > 0) W.product(geometry.data() + begin * gdim, n, gdim, 3 * H, gdim, 1.0f, h, H);
     }
     StageTimes::Scope scope(stages, StageTimes::Gather);
-    for (long d = begin; d < end; ++d) {
-      Eigen::Map<Eigen::VectorXf> row(h + (d - begin) * H, H);
-      row += projection_.row(g_.receiver(int(d))).head(H).transpose() +
-             projection_.row(g_.sender(int(d))).tail(H).transpose();
-    }
+    with_fixed_width(H, [&](auto width) {
+      constexpr int W = decltype(width)::value;
+      const float* p = projection_.data();
+      for (long d = begin; d < end; ++d)
+        RowArray<W>(h + (d - begin) * H, H) += ConstRowArray<W>(p + g_.receiver(int(d)) * 2 * H, H) +
+                                               ConstRowArray<W>(p + g_.sender(int(d)) * 2 * H + H, H);
+    });
   };
   auto residual = [&](long begin, long end, StageTimes& stages) {
     StageTimes::Scope scope(stages, StageTimes::Pointwise);
@@ -105,11 +108,15 @@ void GraphNetwork::aggregate_messages() {
   StageTimes stages(times_);
   tbb::parallel_for(tbb::blocked_range<int>(0, g_.nodes, 256), [&](const tbb::blocked_range<int>& r) {
     StageTimes::Scope scope(stages, StageTimes::Gather);
-    for (int i = r.begin(); i < r.end(); ++i) {
-      auto sum = aggregate_.row(i);
-      sum.setZero();
-      for (int k = incoming_offset_[i]; k < incoming_offset_[i + 1]; ++k) sum += message_.row(incoming_[k]);
-    }
+    with_fixed_width(H, [&](auto width) {
+      constexpr int W = decltype(width)::value;
+      for (int i = r.begin(); i < r.end(); ++i) {
+        RowArray<W> sum(aggregate_.data() + i * H, H);
+        sum.setZero();
+        for (int k = incoming_offset_[i]; k < incoming_offset_[i + 1]; ++k)
+          sum += ConstRowArray<W>(message_.data() + incoming_[k] * H, H);
+      }
+    });
   });
 }
 
@@ -135,7 +142,15 @@ void GraphNetwork::pooled_edges(MatrixF* out) const {
   StageTimes stages(times_);
   StageTimes::Scope scope(stages, StageTimes::Gather);
   out->resize(E, w_.latent);
-  tbb::parallel_for(0, E, [&](int e) { out->row(e) = S_.row(2 * e).cwiseMax(S_.row(2 * e + 1)); });
+  const long H = w_.latent;
+  with_fixed_width(H, [&](auto width) {
+    constexpr int W = decltype(width)::value;
+    tbb::parallel_for(tbb::blocked_range<int>(0, E, 512), [&](const tbb::blocked_range<int>& r) {
+      for (int e = r.begin(); e < r.end(); ++e)
+        RowArray<W>(out->data() + e * H, H) = ConstRowArray<W>(S_.data() + 2 * e * H, H)
+                                                  .max(ConstRowArray<W>(S_.data() + (2 * e + 1) * H, H));
+    });
+  });
 }
 
 }  // namespace impulse

@@ -4,13 +4,9 @@
 
 #include <unsupported/Eigen/SpecialFunctions>
 
+#include "neural/fixed_width.hpp"
+
 namespace impulse {
-namespace {
-
-using RowsF = Eigen::Map<Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-
-}  // namespace
-
 void Linear::apply(const MatrixF& x, MatrixF* y) const {
   y->resize(x.rows(), out());
   product(x.data(), x.rows(), x.cols(), 0, in(), 0.0f, y->data(), out());
@@ -30,13 +26,26 @@ void Linear::use_bf16() { weight_bf16 = pack_bf16_vnni(weight.data(), out(), in(
 // variance (PyTorch's nn.LayerNorm).
 void LayerNorm::apply_rows(float* rows, long n) const {
   const long d = gamma.size();
-  for (long i = 0; i < n; ++i) {
-    Eigen::Map<Eigen::ArrayXf> row(rows + i * d, d);
-    const float mean = row.sum() / float(d);
-    const float var = (row - mean).square().sum() / float(d);
-    const float inv = 1.0f / std::sqrt(var + eps);
-    row = (row - mean) * inv * gamma.array() + beta.array();
-  }
+  with_fixed_width(d, [&](auto width) {
+    constexpr int W = decltype(width)::value;
+    const ConstRowArray<W> g(gamma.data(), d), b(beta.data(), d);
+    for (long i = 0; i < n; ++i) {
+      RowArray<W> row(rows + i * d, d);
+      const float mean = row.sum() / float(d);
+      const float var = (row - mean).square().sum() / float(d);
+      const float inv = 1.0f / std::sqrt(var + eps);
+      row = (row - mean) * inv * g + b;
+    }
+  });
+}
+
+void add_bias_rows(const VectorF& bias, float* rows, long n) {
+  const long d = bias.size();
+  with_fixed_width(d, [&](auto width) {
+    constexpr int W = decltype(width)::value;
+    const ConstRowArray<W> b(bias.data(), d);
+    for (long i = 0; i < n; ++i) RowArray<W>(rows + i * d, d) += b;
+  });
 }
 
 // GELU(x) = x Phi(x) = x (1 + erf(x / sqrt 2)) / 2 [Hendrycks & Gimpel 2016],
@@ -59,7 +68,7 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
   const long width = hidden.out(), m = out();
   {
     StageTimes::Scope scope(stages, StageTimes::Pointwise);
-    RowsF(h, n, width).rowwise() += hidden.bias.transpose().array();
+    add_bias_rows(hidden.bias, h, n);
     gelu_inplace(h, n * width);
   }
   float* y_rows = y->data() + begin * m;
@@ -68,7 +77,7 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
     output.product(h, n, width, 0, width, 0.0f, y_rows, m);
   }
   StageTimes::Scope scope(stages, StageTimes::Pointwise);
-  RowsF(y_rows, n, m).rowwise() += output.bias.transpose().array();
+  add_bias_rows(output.bias, y_rows, n);
   if (has_norm) norm.apply_rows(y_rows, n);
 }
 

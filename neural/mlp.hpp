@@ -49,6 +49,9 @@ struct LayerNorm {
   void apply_rows(float* rows, long n) const;
 };
 
+/// rows[i] += bias for n contiguous rows of bias.size() floats, on the calling thread.
+void add_bias_rows(const VectorF& bias, float* rows, long n);
+
 /// Rows per block of the row-blocked kernels below. Fixed, so that which rows
 /// share a matrix product, and hence every rounding, does not depend on the
 /// number of threads (results are bitwise identical for any thread count); 128

@@ -1,7 +1,6 @@
 #include "neural/momentum_gnn_stepper.hpp"
 
 #include "neural/features.hpp"
-#include "sim/dihedral_angle.hpp"
 #include "sim/phase_clock.hpp"
 
 namespace impulse {
@@ -17,6 +16,7 @@ MomentumGnnStepper::MomentumGnnStepper(std::shared_ptr<const NetworkWeights> wei
 void MomentumGnnStepper::bind(const Model& model) {
   const MeshGraph& g = graph();
   network_ = std::make_unique<GraphNetwork>(weights(), g);
+  assembly_ = std::make_unique<ImpulseAssembly>(g);
   const Eigen::VectorXd& m = model.masses();
   edge_mass_.resize(g.edges.size());
   for (size_t e = 0; e < g.edges.size(); ++e) edge_mass_[e] = 0.5 * (m[g.edges[e][0]] + m[g.edges[e][1]]);
@@ -65,7 +65,8 @@ void MomentumGnnStepper::layer_geometry(const Positions& x) {
   auto normalized = [&w](double value, int column) {
     return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
   };
-  edge_geometry(g, x, &strain_, shell ? &dihedral_ : nullptr);
+  edge_geometry(g, x, &strain_, nullptr);
+  if (shell) hinge_geometry(g, x, &dihedral_, &hinge_gradient_);  // the gradient for decode_and_move
   if (vr >= 0) edge_min_volume_ratio(g, x, &volume_ratio_);
   geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
   for_each_index(E, [&](size_t e) {
@@ -96,31 +97,26 @@ double MomentumGnnStepper::decode_and_move(const Model& model, const NetworkLaye
   }
   PhaseClock clock(&t->impulse_ms);
   const double dt = model.dt();
-  // Impulses in double: w grad l (eqs. 13-16) and w_b grad theta (eq. 18).
-  impulse_.setZero(g.nodes, 3);
-  for (int e = 0; e < E; ++e) {
-    const int a = g.edges[e][0], b = g.edges[e][1];
-    const Vec3 d = (x->row(a) - x->row(b)).transpose();
+  // Impulses in double: w grad l (eqs. 13-16) and w_b grad theta (eq. 18),
+  // grad theta at x from layer_geometry.
+  edge_impulse_.resize(E, 3);
+  for_each_index(E, [&](size_t e) {
+    const Vec3 d = (x->row(g.edges[e][0]) - x->row(g.edges[e][1])).transpose();
     const double len = d.norm();
-    if (!(len > 0)) continue;
     const double W = double(w_stretch_(e, 0)) * edge_mass_[e] * g.rest_length[e] / dt;
-    const Vec3 p = W * d / len;
-    impulse_.row(a) += p.transpose();
-    impulse_.row(b) -= p.transpose();
-  }
-  if (shell)
-    for (int h = 0; h < H; ++h) {
-      const auto& v = g.hinges[h];
-      const Eigen::Matrix<double, 12, 1> grad = dihedral_angle_gradient<double>(
-          x->row(v[0]).transpose(), x->row(v[1]).transpose(), x->row(v[2]).transpose(),
-          x->row(v[3]).transpose());
-      const double l0 = g.rest_length[g.hinge_edge[h]];
-      const double W = double(w_bend_(h, 0)) * hinge_mass_[h] * l0 * l0 / dt;
-      for (int k = 0; k < 4; ++k) impulse_.row(v[k]) += W * grad.segment<3>(3 * k).transpose();
-    }
+    const Vec3 p = len > 0 ? Vec3(W * d / len) : Vec3::Zero();
+    edge_impulse_.row(e) = p.transpose();
+  });
+  hinge_weight_.resize(shell ? H : 0);
+  for_each_index(hinge_weight_.size(), [&](size_t h) {
+    const double l0 = g.rest_length[g.hinge_edge[h]];
+    hinge_weight_[h] = double(w_bend_(h, 0)) * hinge_mass_[h] * l0 * l0 / dt;
+  });
+  assembly_->assemble(edge_impulse_, hinge_weight_, hinge_gradient_, &impulse_);
   // x^(l) = x^(l-1) + dt^2 a, a_i = impulse_i / (m_i dt)  (eq. 19); pins stay.
-  for (int i = 0; i < g.nodes; ++i)
+  for_each_index(g.nodes, [&](size_t i) {
     if (!pinned[i]) x->row(i) += (dt / model.masses()[i]) * impulse_.row(i);
+  });
   return flops;
 }
 

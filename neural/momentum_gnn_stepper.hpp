@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "neural/graph_network.hpp"
+#include "neural/impulse_assembly.hpp"
 #include "neural/neural_stepper.hpp"
 
 namespace impulse {
@@ -36,10 +37,13 @@ class MomentumGnnStepper final : public NeuralStepper {
   double decode_and_move(const Model& model, const NetworkLayer& L, const std::vector<char>& pinned, Positions* x);
 
   std::unique_ptr<GraphNetwork> network_;
+  std::unique_ptr<ImpulseAssembly> assembly_;
   std::vector<double> edge_mass_, hinge_mass_, strain_, dihedral_, volume_ratio_;
   MatrixF geometry_, pooled_, hinge_pooled_, w_stretch_, w_bend_;
   MlpWorkspace workspace_;
-  Positions impulse_;
+  std::vector<HingeGradient> hinge_gradient_;  // d theta / dx at x^(l-1), per hinge
+  std::vector<double> hinge_weight_;           // w_h of eq. 18, per hinge
+  Positions edge_impulse_, impulse_;
 };
 
 }  // namespace impulse

@@ -69,6 +69,35 @@ Eigen::Matrix<S, 12, 1> dihedral_angle_gradient(const Vec3T<S>& x0, const Vec3T<
   return g;
 }
 
+/// The gradient of one hinge's angle, d theta / d (x0, x1, x2, x3).
+using HingeGradient = Eigen::Matrix<double, 12, 1>;
+
+/// dihedral_angle and dihedral_angle_gradient in one pass, sharing e, n_A and
+/// n_B and the degeneracy test: false, and neither output written, for a
+/// degenerate hinge (whose gradient is zero).
+template <typename S>
+bool dihedral_angle_and_gradient(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2, const Vec3T<S>& x3,
+                                 S* theta, Eigen::Matrix<S, 12, 1>* g) {
+  using std::atan2;
+  using std::sqrt;
+  const Vec3T<S> e = x1 - x0;
+  const S e2 = e.squaredNorm();
+  if (!(e2 > S(0))) return false;
+  const Vec3T<S> nA = e.cross(x2 - x0), nB = (x3 - x0).cross(e);
+  const S nA2 = nA.squaredNorm(), nB2 = nB.squaredNorm();
+  const S floor = S(kDegenerateHinge) * e2;
+  if (!(sqrt(nA2) > floor) || !(sqrt(nB2) > floor)) return false;
+  const S len = sqrt(e2);
+  *theta = atan2(nA.cross(nB).dot(e) / len, nA.dot(nB));
+  const Vec3T<S> g2 = -len / nA2 * nA, g3 = -len / nB2 * nB;
+  const S a2 = (x2 - x0).dot(e) / e2, a3 = (x3 - x0).dot(e) / e2;
+  g->template segment<3>(0) = -(S(1) - a2) * g2 - (S(1) - a3) * g3;
+  g->template segment<3>(3) = -a2 * g2 - a3 * g3;
+  g->template segment<3>(6) = g2;
+  g->template segment<3>(9) = g3;
+  return true;
+}
+
 /// Wraps an angle difference to (-pi, pi].
 inline double wrap_angle(double a) {
   while (a > M_PI) a -= 2.0 * M_PI;

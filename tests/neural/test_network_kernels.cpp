@@ -105,7 +105,7 @@ TEST(NetworkKernels, BothProductKernelsComputeYPlusXWTransposed) {
 TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {
   // 300 rows: two full blocks of kRowBlock and a partial one.
   for (bool norm : {false, true})
-    for (int width : {16, 32, 128}) {
+    for (int width : {16, 20, 32, 128}) {  // 20: the run-time-width path
       const Mlp mlp = random_mlp(7, width, width, norm, 11);
       const MatrixF x = random_matrix(300, 7, 3);
       MatrixF y;

@@ -1,0 +1,41 @@
+#pragma once
+// MomentumGNN's impulse assembly (eqs. 16, 18): the per-vertex sum of the
+// stretch impulses w_e grad l_e of its edges and the bend impulses
+// w_h grad theta_h of its hinges, in parallel over vertices and deterministic.
+//
+// Each vertex gathers its terms through its own incidence lists (CSR), its
+// edges in increasing edge order and then its hinges in increasing hinge
+// order, which is the order in which a serial loop over all edges and then
+// all hinges adds them: the sums are bitwise those of that loop, whatever the
+// thread count.
+#include <Eigen/Core>
+#include <vector>
+
+#include "neural/mesh_graph.hpp"
+#include "sim/dihedral_angle.hpp"
+
+namespace impulse {
+
+class ImpulseAssembly {
+ public:
+  explicit ImpulseAssembly(const MeshGraph& g);
+
+  /// impulse (nodes x 3) = sum over edges e = (a, b) of +p_e at a and -p_e
+  /// at b, plus sum over hinges h of W_h * gradient_h's 3-block of each of its
+  /// four vertices. edge_impulse: E x 3 (p_e = w_e grad_{x_a} l_e);
+  /// hinge_weight: H (empty for solids); hinge_gradient: H.
+  void assemble(const Positions& edge_impulse, const std::vector<double>& hinge_weight,
+                const std::vector<HingeGradient>& hinge_gradient, Positions* impulse) const;
+
+ private:
+  struct Incidence {
+    int item;  // edge or hinge index
+    int slot;  // edge: 0 (vertex a, +) or 1 (vertex b, -); hinge: 0..3
+  };
+  static void add(std::vector<std::vector<Incidence>>& lists, std::vector<int>* offset,
+                  std::vector<Incidence>* flat);
+  std::vector<int> edge_offset_, hinge_offset_;
+  std::vector<Incidence> edge_incidence_, hinge_incidence_;
+};
+
+}  // namespace impulse
