@@ -14,6 +14,7 @@ add_library(impulse_sim
   instance_id.cpp
   materials/discrete_shell_bending.cpp
   materials/neo_hookean.cpp
+  materials/neo_hookean_eigensystem.cpp
   materials/stvk_membrane.cpp
   mesh_topology.cpp
   model.cpp

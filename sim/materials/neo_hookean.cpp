@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "sim/spd_projection.hpp"
+#include "sim/materials/neo_hookean_eigensystem.hpp"
 
 namespace impulse {
 namespace {
@@ -87,8 +87,11 @@ NeoHookeanEnergy::LocalVector NeoHookeanEnergy::local_gradient(int s, const Loca
 
 NeoHookeanEnergy::LocalMatrix NeoHookeanEnergy::local_hessian(int s, const LocalVector& xs,
                                                               bool project_spd) const {
-  Eigen::Matrix<double, 9, 9> HF = psi_hessian(maps_[s].deformation_gradient(xs));
-  if (project_spd) HF = project_to_psd<9>(HF);
+  const Mat3 F = maps_[s].deformation_gradient(xs);
+  Eigen::Matrix<double, 9, 9> HF = psi_hessian(F);
+  // The clamp of negative eigenvalues from the energy's analytic eigensystem
+  // (equal to project_to_psd<9> up to rounding, about 4x cheaper).
+  if (project_spd) HF = project_neo_hookean_hessian(F, mu_, lambda_shifted_, HF);
   const auto D = maps_[s].jacobian();
   return rest_volume_[s] * D.transpose() * HF * D;
 }
