@@ -10,19 +10,10 @@
 #include "neural/features.hpp"
 #include "neural/impulse_assembly.hpp"
 #include "neural/mesh_graph.hpp"
-#include "sim/model_builder.hpp"
 #include "tests/support/test_meshes.hpp"
 
 namespace impulse::testing {
 namespace {
-
-Model bent_sheet_model() {
-  const TriMesh s = grid_sheet(12, 9, 0.6, 0.45);
-  ModelBuilder b;
-  b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
-  b.set_time_step(0.01);
-  return b.build();
-}
 
 /// The serial loops the assembly replaces: every edge in order, then every hinge.
 Positions serial_sum(const MeshGraph& g, const Positions& edge_impulse, const std::vector<double>& hinge_weight,
@@ -38,7 +29,7 @@ Positions serial_sum(const MeshGraph& g, const Positions& edge_impulse, const st
 }
 
 TEST(ImpulseAssembly, IsBitwiseTheSerialSumForAnyThreadCount) {
-  const Model model = bent_sheet_model();
+  const Model model = sheet_model(12, 9, 0.6, 0.45);
   const MeshGraph g = build_mesh_graph(model);
   ASSERT_GT(g.hinges.size(), 100u);
   Positions x = model.rest_positions();

@@ -13,13 +13,7 @@ namespace {
 
 Model free_cube() { return cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero()); }
 
-Model free_sheet() {
-  const TriMesh s = grid_sheet(4, 4, 0.4, 0.4);
-  ModelBuilder b;
-  b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
-  b.set_time_step(0.01);
-  return b.build();
-}
+Model free_sheet() { return sheet_model(4, 4, 0.4, 0.4); }
 
 State spinning(const Model& m) {
   State s = m.rest_state();

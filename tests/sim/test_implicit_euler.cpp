@@ -108,13 +108,7 @@ TEST(ImplicitEuler, NewtonConvergesQuadraticallyOnStiffBar) {
 // shifted (Levenberg-Marquardt) iterations must converge where projection alone
 // does not.
 /// A 1 m sheet of the paper cloth's material (24 x 24 cells, dt 0.01 s).
-Model cloth_sheet_model() {
-  const TriMesh sheet = grid_sheet(24, 24, 1.0, 1.0);
-  ModelBuilder b;
-  b.add_shell("cloth", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
-  b.set_time_step(0.01);
-  return b.build();
-}
+Model cloth_sheet_model() { return sheet_model(24, 24, 1.0, 1.0); }
 
 /// The sheet squeezed in its plane to `x_factor` and `z_factor` of its size
 /// around its centre, with 1 mm of out-of-plane noise: a buckling start.

@@ -87,6 +87,14 @@ Model cube_model(int n, double side, const SolidMaterial& mat, double dt, const 
   return b.build();
 }
 
+Model sheet_model(int nx, int nz, double sx, double sz) {
+  const TriMesh sheet = grid_sheet(nx, nz, sx, sz);
+  ModelBuilder b;
+  b.add_shell("sheet", sheet.vertices, sheet.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+  b.set_time_step(0.01);
+  return b.build();
+}
+
 State stretched_spinning(const Model& model, double stretch) {
   State s = model.rest_state();
   const Vec3 c = center_of_mass(model.masses(), s.x, 0, model.vertex_count());

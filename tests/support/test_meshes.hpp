@@ -18,6 +18,9 @@ Mat3 random_rotation(unsigned seed);
 
 /// A single-body model of a soft cube (side 'side' m, n cells per side).
 Model cube_model(int n, double side, const SolidMaterial& mat, double dt, const Vec3& gravity);
+/// A free grid_sheet of the paper cloth's material (E 1e5 Pa, nu 0.3, 1 mm
+/// thick, 200 kg/m^3, bending 1), dt 0.01 s, no gravity.
+Model sheet_model(int nx, int nz, double sx, double sz);
 /// The model's rest state stretched along y by `stretch` (1.1: 10 %) about its
 /// centre of mass and spinning: v = (0.5, 0.2, -0.1) + (1, 4, 2) x (x - c).
 State stretched_spinning(const Model& model, double stretch);
