@@ -4,7 +4,7 @@
 
 namespace impulse {
 
-void ImpulseAssembly::add(std::vector<std::vector<Incidence>>& lists, std::vector<int>* offset,
+void ImpulseAssembly::flatten(const std::vector<std::vector<Incidence>>& lists, std::vector<int>* offset,
                           std::vector<Incidence>* flat) {
   offset->assign(1, 0);
   for (const auto& list : lists) {
@@ -19,8 +19,8 @@ ImpulseAssembly::ImpulseAssembly(const MeshGraph& g) {
     for (int s = 0; s < 2; ++s) edges[g.edges[e][s]].push_back({int(e), s});
   for (size_t h = 0; h < g.hinges.size(); ++h)
     for (int k = 0; k < 4; ++k) hinges[g.hinges[h][k]].push_back({int(h), k});
-  add(edges, &edge_offset_, &edge_incidence_);
-  add(hinges, &hinge_offset_, &hinge_incidence_);
+  flatten(edges, &edge_offset_, &edge_incidence_);
+  flatten(hinges, &hinge_offset_, &hinge_incidence_);
 }
 
 void ImpulseAssembly::assemble(const Positions& edge_impulse, const std::vector<double>& hinge_weight,

@@ -32,8 +32,9 @@ class ImpulseAssembly {
     int item;  // edge or hinge index
     int slot;  // edge: 0 (vertex a, +) or 1 (vertex b, -); hinge: 0..3
   };
-  static void add(std::vector<std::vector<Incidence>>& lists, std::vector<int>* offset,
-                  std::vector<Incidence>* flat);
+  /// Per-vertex lists as CSR: vertex i's entries are flat[offset[i] .. offset[i + 1]).
+  static void flatten(const std::vector<std::vector<Incidence>>& lists, std::vector<int>* offset,
+                      std::vector<Incidence>* flat);
   std::vector<int> edge_offset_, hinge_offset_;
   std::vector<Incidence> edge_incidence_, hinge_incidence_;
 };

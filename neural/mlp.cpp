@@ -7,10 +7,11 @@
 #include "neural/fixed_width.hpp"
 
 namespace impulse {
+
 void Linear::apply(const MatrixF& x, MatrixF* y) const {
   y->resize(x.rows(), out());
   product(x.data(), x.rows(), x.cols(), 0, in(), 0.0f, y->data(), out());
-  y->rowwise() += bias.transpose();
+  add_bias_rows(bias, y->data(), y->rows());
 }
 
 void Linear::product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy) const {

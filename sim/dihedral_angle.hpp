@@ -28,40 +28,48 @@ using Vec3T = Eigen::Matrix<S, 3, 1>;
 /// doubled area |n| below kDegenerateHinge * |e|^2, or a zero-length edge.
 constexpr double kDegenerateHinge = 1e-10;
 
+/// The quantities every hinge formula above starts from: the edge e = x1 - x0,
+/// |e|^2 and the two face normals n_A, n_B (not normalized).
 template <typename S>
-bool is_degenerate_hinge(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2,
-                         const Vec3T<S>& x3) {
-  using std::sqrt;
-  const Vec3T<S> e = x1 - x0;
-  const S e2 = e.squaredNorm();
-  if (!(e2 > S(0))) return true;
-  const S nA = e.cross(x2 - x0).norm(), nB = (x3 - x0).cross(e).norm();
-  return !(nA > S(kDegenerateHinge) * e2) || !(nB > S(kDegenerateHinge) * e2);
+struct HingeFrame {
+  Vec3T<S> e, nA, nB;
+  S e2;
+};
+
+template <typename S>
+HingeFrame<S> hinge_frame(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2, const Vec3T<S>& x3) {
+  HingeFrame<S> f;
+  f.e = x1 - x0;
+  f.e2 = f.e.squaredNorm();
+  f.nA = f.e.cross(x2 - x0);
+  f.nB = (x3 - x0).cross(f.e);
+  return f;
+}
+
+/// A zero-length edge, or a face whose doubled area |n| is below kDegenerateHinge |e|^2.
+template <typename S>
+bool frame_is_degenerate(const HingeFrame<S>& f) {
+  if (!(f.e2 > S(0))) return true;
+  return !(f.nA.norm() > S(kDegenerateHinge) * f.e2) || !(f.nB.norm() > S(kDegenerateHinge) * f.e2);
 }
 
 template <typename S>
-S dihedral_angle(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2, const Vec3T<S>& x3) {
+S frame_angle(const HingeFrame<S>& f) {
   using std::atan2;
   using std::sqrt;
-  const Vec3T<S> e = x1 - x0;
-  const Vec3T<S> nA = e.cross(x2 - x0), nB = (x3 - x0).cross(e);
-  return atan2(nA.cross(nB).dot(e) / sqrt(e.squaredNorm()), nA.dot(nB));
+  return atan2(f.nA.cross(f.nB).dot(f.e) / sqrt(f.e2), f.nA.dot(f.nB));
 }
 
-/// Gradient of dihedral_angle with respect to (x0, x1, x2, x3), as a 12-vector.
-/// Zero for a degenerate hinge.
+/// The closed-form gradient (the header's formulas) of a non-degenerate hinge.
 template <typename S>
-Eigen::Matrix<S, 12, 1> dihedral_angle_gradient(const Vec3T<S>& x0, const Vec3T<S>& x1,
-                                                const Vec3T<S>& x2, const Vec3T<S>& x3) {
+Eigen::Matrix<S, 12, 1> frame_gradient(const HingeFrame<S>& f, const Vec3T<S>& x0, const Vec3T<S>& x2,
+                                    const Vec3T<S>& x3) {
   using std::sqrt;
-  Eigen::Matrix<S, 12, 1> g = Eigen::Matrix<S, 12, 1>::Zero();
-  if (is_degenerate_hinge(x0, x1, x2, x3)) return g;
-  const Vec3T<S> e = x1 - x0;
-  const S e2 = e.squaredNorm(), len = sqrt(e2);
-  const Vec3T<S> nA = e.cross(x2 - x0), nB = (x3 - x0).cross(e);
-  const Vec3T<S> g2 = -len / nA.squaredNorm() * nA;
-  const Vec3T<S> g3 = -len / nB.squaredNorm() * nB;
-  const S a2 = (x2 - x0).dot(e) / e2, a3 = (x3 - x0).dot(e) / e2;
+  const S len = sqrt(f.e2);
+  const Vec3T<S> g2 = -len / f.nA.squaredNorm() * f.nA;
+  const Vec3T<S> g3 = -len / f.nB.squaredNorm() * f.nB;
+  const S a2 = (x2 - x0).dot(f.e) / f.e2, a3 = (x3 - x0).dot(f.e) / f.e2;
+  Eigen::Matrix<S, 12, 1> g;
   g.template segment<3>(0) = -(S(1) - a2) * g2 - (S(1) - a3) * g3;
   g.template segment<3>(3) = -a2 * g2 - a3 * g3;
   g.template segment<3>(6) = g2;
@@ -69,32 +77,39 @@ Eigen::Matrix<S, 12, 1> dihedral_angle_gradient(const Vec3T<S>& x0, const Vec3T<
   return g;
 }
 
+template <typename S>
+bool is_degenerate_hinge(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2,
+                         const Vec3T<S>& x3) {
+  return frame_is_degenerate(hinge_frame(x0, x1, x2, x3));
+}
+
+template <typename S>
+S dihedral_angle(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2, const Vec3T<S>& x3) {
+  return frame_angle(hinge_frame(x0, x1, x2, x3));
+}
+
+/// Gradient of dihedral_angle with respect to (x0, x1, x2, x3), as a 12-vector.
+/// Zero for a degenerate hinge.
+template <typename S>
+Eigen::Matrix<S, 12, 1> dihedral_angle_gradient(const Vec3T<S>& x0, const Vec3T<S>& x1,
+                                                const Vec3T<S>& x2, const Vec3T<S>& x3) {
+  const HingeFrame<S> f = hinge_frame(x0, x1, x2, x3);
+  if (frame_is_degenerate(f)) return Eigen::Matrix<S, 12, 1>::Zero();
+  return frame_gradient(f, x0, x2, x3);
+}
+
 /// The gradient of one hinge's angle, d theta / d (x0, x1, x2, x3).
 using HingeGradient = Eigen::Matrix<double, 12, 1>;
 
-/// dihedral_angle and dihedral_angle_gradient in one pass, sharing e, n_A and
-/// n_B and the degeneracy test: false, and neither output written, for a
-/// degenerate hinge (whose gradient is zero).
+/// dihedral_angle and dihedral_angle_gradient from one HingeFrame: false, and
+/// neither output written, for a degenerate hinge (whose gradient is zero).
 template <typename S>
 bool dihedral_angle_and_gradient(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2, const Vec3T<S>& x3,
                                  S* theta, Eigen::Matrix<S, 12, 1>* g) {
-  using std::atan2;
-  using std::sqrt;
-  const Vec3T<S> e = x1 - x0;
-  const S e2 = e.squaredNorm();
-  if (!(e2 > S(0))) return false;
-  const Vec3T<S> nA = e.cross(x2 - x0), nB = (x3 - x0).cross(e);
-  const S nA2 = nA.squaredNorm(), nB2 = nB.squaredNorm();
-  const S floor = S(kDegenerateHinge) * e2;
-  if (!(sqrt(nA2) > floor) || !(sqrt(nB2) > floor)) return false;
-  const S len = sqrt(e2);
-  *theta = atan2(nA.cross(nB).dot(e) / len, nA.dot(nB));
-  const Vec3T<S> g2 = -len / nA2 * nA, g3 = -len / nB2 * nB;
-  const S a2 = (x2 - x0).dot(e) / e2, a3 = (x3 - x0).dot(e) / e2;
-  g->template segment<3>(0) = -(S(1) - a2) * g2 - (S(1) - a3) * g3;
-  g->template segment<3>(3) = -a2 * g2 - a3 * g3;
-  g->template segment<3>(6) = g2;
-  g->template segment<3>(9) = g3;
+  const HingeFrame<S> f = hinge_frame(x0, x1, x2, x3);
+  if (frame_is_degenerate(f)) return false;
+  *theta = frame_angle(f);
+  *g = frame_gradient(f, x0, x2, x3);
   return true;
 }
 

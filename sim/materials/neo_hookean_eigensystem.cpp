@@ -30,10 +30,6 @@ Eigen::Matrix<double, 9, 1> mode(const Mat3& U, const Mat3& V, int i, int j, dou
   return Eigen::Map<const Eigen::Matrix<double, 9, 1>>(Q.data());
 }
 
-}  // namespace
-
-namespace {
-
 /// Everything but the eigenvectors: F's SVD frame, the scaling block's
 /// eigenvectors w, and the nine eigenvalues (twists 0-2, flips 3-5, scalings 6-8).
 struct Frame {
