@@ -5,32 +5,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
-#include <map>
 #include <stdexcept>
 
 namespace impulse {
-
-TriList tet_boundary_faces(const TetList& tets) {
-  // Faces of a positively oriented tet (a, b, c, d), each oriented outward.
-  static const int kFaces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;
-  for (int t = 0; t < tets.rows(); ++t)
-    for (const auto& f : kFaces) {
-      std::array<int, 3> oriented{tets(t, f[0]), tets(t, f[1]), tets(t, f[2])};
-      std::array<int, 3> key = oriented;
-      std::sort(key.begin(), key.end());
-      auto& entry = faces[key];
-      entry.first++;
-      entry.second = oriented;
-    }
-  std::vector<std::array<int, 3>> boundary;
-  for (const auto& [key, entry] : faces)
-    if (entry.first == 1) boundary.push_back(entry.second);
-  TriList out(boundary.size(), 3);
-  for (size_t i = 0; i < boundary.size(); ++i)
-    out.row(i) << boundary[i][0], boundary[i][1], boundary[i][2];
-  return out;
-}
 
 TriList model_surface(const Model& model) {
   std::vector<TriList> parts;

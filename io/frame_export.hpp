@@ -3,12 +3,11 @@
 // of every body's surface (shell triangles, and the boundary faces of tet meshes).
 #include <filesystem>
 
+#include "sim/mesh_topology.hpp"  // tet_boundary_faces
 #include "sim/model.hpp"
 
 namespace impulse {
 
-/// Boundary triangles of a tet mesh (faces used by exactly one tet), oriented outward.
-TriList tet_boundary_faces(const TetList& tets);
 /// All surface triangles of the model (global vertex indices).
 TriList model_surface(const Model& model);
 

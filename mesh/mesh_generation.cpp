@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <map>
-#include <queue>
 #include <unordered_map>
 
 #include <gmsh.h>
@@ -206,58 +205,10 @@ TriMesh generate_surface_primitive(const PrimitiveSpec& spec) {
 }
 
 void orient_consistently(TriMesh* mesh, const std::string& label) {
-  TriList& F = mesh->triangles;
-  const int nf = static_cast<int>(F.rows());
-  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
-  for (int t = 0; t < nf; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(t, k), b = F(t, (k + 1) % 3);
-      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(t);
-    }
-  for (const auto& [e, faces] : edge_faces)
-    if (faces.size() > 2)
-      throw MeshError(label + ": non-manifold edge (" + std::to_string(e.first) + ", " +
-                      std::to_string(e.second) + ") shared by " + std::to_string(faces.size()) +
-                      " triangles");
-  auto has_directed = [&](int t, int a, int b) {
-    for (int k = 0; k < 3; ++k)
-      if (F(t, k) == a && F(t, (k + 1) % 3) == b) return true;
-    return false;
-  };
-  std::vector<int> component(nf, -1);
-  int components = 0;
-  for (int seed = 0; seed < nf; ++seed) {
-    if (component[seed] >= 0) continue;
-    std::queue<int> q;
-    q.push(seed);
-    component[seed] = components;
-    std::vector<int> members;
-    bool closed = true;
-    while (!q.empty()) {
-      const int t = q.front();
-      q.pop();
-      members.push_back(t);
-      for (int k = 0; k < 3; ++k) {
-        const int a = F(t, k), b = F(t, (k + 1) % 3);
-        const auto& faces = edge_faces[{std::min(a, b), std::max(a, b)}];
-        if (faces.size() < 2) closed = false;
-        for (int u : faces) {
-          if (u == t || component[u] >= 0) continue;
-          if (has_directed(u, a, b)) std::swap(F(u, 1), F(u, 2));  // neighbour must use (b, a)
-          component[u] = components;
-          q.push(u);
-        }
-      }
-    }
-    if (closed) {  // outward: positive enclosed volume
-      double volume = 0.0;
-      for (int t : members)
-        volume += mesh->vertices.row(F(t, 0))
-                      .dot(mesh->vertices.row(F(t, 1)).cross(mesh->vertices.row(F(t, 2))));
-      if (volume < 0)
-        for (int t : members) std::swap(F(t, 1), F(t, 2));
-    }
-    ++components;
+  try {
+    impulse::orient_consistently(mesh->vertices, &mesh->triangles);
+  } catch (const std::invalid_argument& e) {
+    throw MeshError(label + ": " + e.what());
   }
 }
 

@@ -33,14 +33,9 @@ GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph
   for (const NetworkLayer& L : w_.layers) node_projection_.push_back(node_projection_weight(L.edge.hidden, w_.latent));
   // Incoming directed edges of every node, in increasing edge order (a counting
   // sort), so that each node sums its messages in the same order as a serial
-  // loop over the edges would, whatever the thread count.
-  const int D = g_.directed_edge_count();
-  incoming_offset_.assign(g_.nodes + 1, 0);
-  for (int d = 0; d < D; ++d) ++incoming_offset_[g_.receiver(d) + 1];
-  for (int i = 0; i < g_.nodes; ++i) incoming_offset_[i + 1] += incoming_offset_[i];
-  incoming_.resize(D);
-  std::vector<int> next(incoming_offset_.begin(), incoming_offset_.end() - 1);
-  for (int d = 0; d < D; ++d) incoming_[next[g_.receiver(d)]++] = d;
+  // loop over the edges would, whatever the thread count (sim/grouped_lists.hpp).
+  incoming_ = group_by_key<int>(
+      g_.nodes, g_.directed_edge_count(), [&](int d) { return g_.receiver(d); }, [](int d) { return d; });
 }
 
 void GraphNetwork::encode(const MatrixF& node_features, const MatrixF& edge_features) {
@@ -113,8 +108,8 @@ void GraphNetwork::aggregate_messages() {
       for (int i = r.begin(); i < r.end(); ++i) {
         RowArray<W> sum(aggregate_.data() + i * H, H);
         sum.setZero();
-        for (int k = incoming_offset_[i]; k < incoming_offset_[i + 1]; ++k)
-          sum += ConstRowArray<W>(message_.data() + incoming_[k] * H, H);
+        for (const int* d = incoming_.begin(i); d != incoming_.end(i); ++d)
+          sum += ConstRowArray<W>(message_.data() + *d * H, H);
       }
     });
   });

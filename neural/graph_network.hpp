@@ -11,6 +11,7 @@
 // node terms once per node instead of once per edge.
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
+#include "sim/grouped_lists.hpp"
 
 namespace impulse {
 
@@ -42,7 +43,7 @@ class GraphNetwork {
   const NetworkWeights& w_;
   const MeshGraph& g_;
   std::vector<Linear> node_projection_;  // per layer: [W_r; W_t] (2H x H)
-  std::vector<int> incoming_offset_, incoming_;  // incoming directed edges per node (CSR)
+  GroupedLists<int> incoming_;  // incoming directed edges per node, in increasing edge order
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF projection_, message_, aggregate_, node_out_;
   MlpWorkspace workspace_;

@@ -13,6 +13,7 @@
 
 #include "neural/mesh_graph.hpp"
 #include "sim/dihedral_angle.hpp"
+#include "sim/grouped_lists.hpp"
 
 namespace impulse {
 
@@ -32,11 +33,7 @@ class ImpulseAssembly {
     int item;  // edge or hinge index
     int slot;  // edge: 0 (vertex a, +) or 1 (vertex b, -); hinge: 0..3
   };
-  /// Per-vertex lists as CSR: vertex i's entries are flat[offset[i] .. offset[i + 1]).
-  static void flatten(const std::vector<std::vector<Incidence>>& lists, std::vector<int>* offset,
-                      std::vector<Incidence>* flat);
-  std::vector<int> edge_offset_, hinge_offset_;
-  std::vector<Incidence> edge_incidence_, hinge_incidence_;
+  GroupedLists<Incidence> edges_, hinges_;  // per vertex, in increasing item order
 };
 
 }  // namespace impulse

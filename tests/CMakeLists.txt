@@ -17,6 +17,7 @@ add_executable(test_sim
   sim/test_implicit_euler.cpp
   sim/test_implicit_midpoint.cpp
   sim/test_library_threads.cpp
+  sim/test_mesh_topology.cpp
   sim/test_spd_projection.cpp
   sim/test_neo_hookean_eigensystem.cpp
   sim/test_quasi_newton.cpp

@@ -1,6 +1,5 @@
 #include "sim/materials/discrete_shell_bending.hpp"
 
-#include <map>
 #include <stdexcept>
 
 #include "sim/dihedral_angle.hpp"
@@ -20,36 +19,6 @@ bool degenerate(const Eigen::Matrix<double, 12, 1>& xs) {
 }
 
 }  // namespace
-
-std::vector<Hinge> find_hinges(const TriList& triangles) {
-  // For each undirected edge, the (triangle, opposite vertex, edge direction) uses.
-  struct Use {
-    int opposite;
-    bool forward;  // the triangle lists the edge as (min, max)
-  };
-  std::map<std::pair<int, int>, std::vector<Use>> edges;
-  for (int t = 0; t < triangles.rows(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = triangles(t, k), b = triangles(t, (k + 1) % 3), c = triangles(t, (k + 2) % 3);
-      edges[{std::min(a, b), std::max(a, b)}].push_back({c, a < b});
-    }
-  std::vector<Hinge> hinges;
-  for (const auto& [edge, uses] : edges) {
-    if (uses.size() > 2)
-      throw std::invalid_argument("non-manifold edge (" + std::to_string(edge.first) + ", " +
-                                  std::to_string(edge.second) + ") shared by " +
-                                  std::to_string(uses.size()) + " triangles");
-    if (uses.size() < 2) continue;
-    const Use& A = uses[0].forward ? uses[0] : uses[1];
-    const Use& B = uses[0].forward ? uses[1] : uses[0];
-    if (A.forward == B.forward)
-      throw std::invalid_argument("inconsistently oriented triangles at edge (" +
-                                  std::to_string(edge.first) + ", " +
-                                  std::to_string(edge.second) + ")");
-    hinges.push_back({{edge.first, edge.second, A.opposite, B.opposite}});
-  }
-  return hinges;
-}
 
 DiscreteShellBendingEnergy::DiscreteShellBendingEnergy(const Positions& rest,
                                                        const TriList& triangles,

@@ -11,19 +11,10 @@
 // al. 2007]. theta - theta_bar is wrapped to (-pi, pi]. Degenerate hinges (a
 // zero-area triangle or zero-length edge) contribute nothing.
 #include "sim/materials/material_parameters.hpp"
+#include "sim/mesh_topology.hpp"
 #include "sim/stencil_energy.hpp"
 
 namespace impulse {
-
-/// One interior edge of a triangle mesh: edge (v0, v1), opposite vertices v2 (in
-/// the triangle that lists v0 before v1) and v3 (in the other triangle).
-struct Hinge {
-  std::array<int, 4> vertices;
-};
-
-/// All interior edges of a manifold triangle mesh, as hinges. An edge shared
-/// by more than two triangles is an error (non-manifold).
-std::vector<Hinge> find_hinges(const TriList& triangles);
 
 class DiscreteShellBendingEnergy final : public StencilEnergy<4> {
  public:
