@@ -38,6 +38,9 @@ add_subdirectory(scenes)
 add_subdirectory(datagen)
 add_subdirectory(eval)
 add_subdirectory(app)
+# Everything that reads files (the scene builder, and through it every program
+# and test) needs the file reader program built (io/guarded_read.hpp).
+add_dependencies(impulse_scenes impulse-file-reader)
 
 # The readers do not link the mesher (cmake/LinkRule.cmake).
 include(cmake/LinkRule.cmake)
@@ -57,11 +60,12 @@ if(IMPULSE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-# `cmake --install build --prefix P`: P/bin/impulse, and under P/share/impulse the
+# `cmake --install build --prefix P`: P/bin/impulse (and the file reader it
+# runs, impulse-file-reader), and under P/share/impulse the
 # shipped weights and meshes (assets/), the scenes, the Python package with its
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
 # them from its own location (io/install_layout.hpp).
-install(TARGETS impulse RUNTIME DESTINATION bin)
+install(TARGETS impulse impulse-file-reader RUNTIME DESTINATION bin)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)
 install(DIRECTORY scenes/examples scenes/paper scenes/datasets DESTINATION share/impulse/scenes)

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/child_process.hpp"
+#include "io/child_process.hpp"
 #include "app/commands.hpp"
 #include "eval/comparison.hpp"
 #include "io/output_error.hpp"

@@ -2,7 +2,7 @@
 // faulted run an ordinary HDF5 file (io/trajectory_recovery.hpp).
 #include <cstdio>
 
-#include "app/child_process.hpp"
+#include "io/child_process.hpp"
 #include "app/commands.hpp"
 #include "io/trajectory_file.hpp"
 #include "io/trajectory_recovery.hpp"

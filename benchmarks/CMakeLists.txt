@@ -1,10 +1,12 @@
 add_executable(ie_armadillo ie_armadillo.cpp)
 target_link_libraries(ie_armadillo PRIVATE impulse::sim impulse::mesh CLI11::CLI11)
+add_dependencies(ie_armadillo impulse-file-reader)  # reads the .msh through it
 target_compile_definitions(ie_armadillo PRIVATE
   IMPULSE_MESHES_DIR="${IMPULSE_ASSETS}/meshes")
 
 add_executable(neural_steppers neural_steppers.cpp)
 target_link_libraries(neural_steppers PRIVATE impulse::neural impulse::mesh CLI11::CLI11 ${BLAS_LIBRARIES})
+add_dependencies(neural_steppers impulse-file-reader)
 target_compile_definitions(neural_steppers PRIVATE
   IMPULSE_MESHES_DIR="${IMPULSE_ASSETS}/meshes")
 

@@ -1,14 +1,16 @@
 # File formats and their record types: scene JSON reading, trajectories, datasets,
-# weights (HDF5), XDMF and frame export, guarded reads, the install layout. The
+# weights (HDF5), XDMF and frame export, guarded reads and child processes, the
+# install layout. The
 # readers must not link Gmsh or assimp (checked by cmake/LinkRule.cmake), so that
 # a program that only reads impulse's files does not carry the mesher.
 add_library(impulse_io
+  child_process.cpp
   dataset_file.cpp
   frame_export.cpp
+  guarded_read.cpp
   hdf5_util.cpp
   input_file.cpp
   install_layout.cpp
-  isolated_call.cpp
   json_reader.cpp
   output_error.cpp
   trajectory_file.cpp
@@ -18,5 +20,6 @@ add_library(impulse_io
 )
 add_library(impulse::io ALIAS impulse_io)
 target_include_directories(impulse_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_io PUBLIC impulse::sim impulse::neural nlohmann_json::nlohmann_json PRIVATE hdf5::hdf5)
-target_compile_definitions(impulse_io PRIVATE IMPULSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(impulse_io PUBLIC impulse::sim impulse::neural nlohmann_json::nlohmann_json PRIVATE hdf5::hdf5 ${CMAKE_DL_LIBS})
+target_compile_definitions(impulse_io PRIVATE IMPULSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             IMPULSE_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -6,7 +6,7 @@
 
 #include "io/hdf5_util.hpp"
 #include "io/input_file.hpp"
-#include "io/isolated_call.hpp"
+#include "io/guarded_read.hpp"
 
 namespace impulse {
 namespace {
@@ -193,7 +193,7 @@ void assemble_dataset(const std::filesystem::path& out, const DatasetHeader& hea
   });
 }
 
-static Dataset read_dataset_unguarded(const std::filesystem::path& path) {
+Dataset read_dataset_in_process(const std::filesystem::path& path) {
   h5::QuietErrors quiet;
   Dataset d;
   try {
@@ -273,7 +273,7 @@ void merge_datasets(const std::filesystem::path& out, const std::vector<std::fil
 }
 
 Dataset read_dataset(const std::filesystem::path& path) {
-  return read_guarded<DatasetError>(path.string(), [&] { return read_dataset_unguarded(path); });
+  return read_guarded<DatasetError>(path, "dataset", [&] { return read_dataset_in_process(path); });
 }
 
 }  // namespace impulse

@@ -73,6 +73,9 @@ struct Dataset {
 };
 /// Reads a dataset file (or, if `path` is a part file, its one trajectory).
 Dataset read_dataset(const std::filesystem::path& path);
+/// The same read in this process, unguarded (io/guarded_read.hpp): for the
+/// file reader program, and for files known good.
+Dataset read_dataset_in_process(const std::filesystem::path& path);
 /// True when the file is an impulse dataset (format attribute).
 bool is_dataset_file(const std::filesystem::path& path);
 

@@ -1,5 +1,6 @@
 #include "io/hdf5_util.hpp"
 
+#include "io/guarded_read.hpp"
 #include "io/hdf5_program.hpp"
 #include "io/output_error.hpp"
 
@@ -287,6 +288,7 @@ void write_file_atomically(const std::filesystem::path& out, const std::string& 
     std::filesystem::remove(tmp, ec);
     throw OutputError(out, what, "renaming " + tmp.string() + ": " + ec.message());
   }
+  remember_known_good(out);  // written by this process: read once (io/guarded_read.hpp)
 }
 
 void require_finite(const std::vector<double>& values, const std::string& name, size_t row_size) {

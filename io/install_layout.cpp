@@ -1,10 +1,16 @@
 #include "io/install_layout.hpp"
 
 #include <cstdlib>
+#include <vector>
 #include <system_error>
+
+#include <dlfcn.h>
 
 #ifndef IMPULSE_SOURCE_DIR
 #define IMPULSE_SOURCE_DIR "."
+#endif
+#ifndef IMPULSE_BINARY_DIR
+#define IMPULSE_BINARY_DIR "."
 #endif
 
 namespace impulse {
@@ -19,7 +25,45 @@ std::filesystem::path installed_data_dir() {
   return std::filesystem::is_directory(data / "assets", ec) ? data : std::filesystem::path{};
 }
 
+constexpr const char* kFileReader = "impulse-file-reader";
+
+std::filesystem::path running_program() {
+  std::error_code ec;
+  return std::filesystem::read_symlink("/proc/self/exe", ec);
+}
+
+/// The shared object or program this code was loaded from (the Python
+/// extension, when the bindings call it).
+std::filesystem::path loaded_module() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&loaded_module), &info) == 0 || info.dli_fname == nullptr) return {};
+  return info.dli_fname;
+}
+
+std::vector<std::filesystem::path> file_reader_candidates() {
+  std::vector<std::filesystem::path> places;
+  if (const char* p = std::getenv("IMPULSE_FILE_READER"); p != nullptr && *p != '\0') places.push_back(p);
+  if (const auto exe = running_program(); !exe.empty()) places.push_back(exe.parent_path() / kFileReader);
+  if (const auto module = loaded_module(); !module.empty())  // <prefix>/share/impulse/python/_impulse.so
+    places.push_back(module.parent_path().parent_path().parent_path().parent_path() / "bin" / kFileReader);
+  places.push_back(std::filesystem::path(IMPULSE_BINARY_DIR) / "bin" / kFileReader);
+  return places;
+}
+
 }  // namespace
+
+std::filesystem::path file_reader_program() {
+  std::error_code ec;
+  for (const auto& p : file_reader_candidates())
+    if (std::filesystem::is_regular_file(p, ec)) return p;
+  return {};
+}
+
+std::string file_reader_search_note() {
+  std::string note = std::string("the program ") + kFileReader + " is in none of";
+  for (const auto& p : file_reader_candidates()) note += " " + p.string();
+  return note + " (build it with the impulse target, or set IMPULSE_FILE_READER to its path)";
+}
 
 std::filesystem::path impulse_data_dir() {
   if (const char* dir = std::getenv("IMPULSE_DATA_DIR"); dir != nullptr && *dir != '\0') return dir;

@@ -9,7 +9,7 @@
 
 #include "io/hdf5_util.hpp"
 #include "io/input_file.hpp"
-#include "io/isolated_call.hpp"
+#include "io/guarded_read.hpp"
 #include "io/output_error.hpp"
 
 namespace impulse {
@@ -257,9 +257,10 @@ void TrajectoryWriter::close() {
     check(H5Fclose(file), "close");
   });
   s.release_writer_lock();
+  remember_known_good(s.path);  // written by this process: read once (io/guarded_read.hpp)
 }
 
-static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
+Trajectory read_trajectory_in_process(const std::filesystem::path& path) {
   h5::QuietErrors quiet;
   const std::string name = path.string();
   if (const std::string why = input_file_problem(path, "no such file"); !why.empty())
@@ -344,7 +345,7 @@ static Trajectory read_trajectory_unguarded(const std::filesystem::path& path) {
 }
 
 Trajectory read_trajectory(const std::filesystem::path& path) {
-  return read_guarded<TrajectoryError>(path.string(), [&] { return read_trajectory_unguarded(path); });
+  return read_guarded<TrajectoryError>(path, "trajectory", [&] { return read_trajectory_in_process(path); });
 }
 
 }  // namespace impulse

@@ -77,6 +77,10 @@ struct Trajectory {
   std::map<std::string, std::vector<double>> diagnostics;
 };
 
+/// Reads a trajectory file, first in a fresh process unless it is known good
+/// (io/guarded_read.hpp).
 Trajectory read_trajectory(const std::filesystem::path& path);
+/// The same read in this process, unguarded: for the file reader program.
+Trajectory read_trajectory_in_process(const std::filesystem::path& path);
 
 }  // namespace impulse

@@ -5,7 +5,7 @@
 
 #include "io/hdf5_util.hpp"
 #include "io/input_file.hpp"
-#include "io/isolated_call.hpp"
+#include "io/guarded_read.hpp"
 
 namespace impulse {
 namespace {
@@ -148,7 +148,7 @@ void write_weights(const std::filesystem::path& path, const NetworkWeights& w) {
   });
 }
 
-static NetworkWeights read_weights_unguarded(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
+NetworkWeights read_weights_in_process(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
   const std::string name = path.string();
   if (const std::string why = input_file_problem(path, "no such weights file"); !why.empty())
     throw WeightsError(name + ": " + why);
@@ -212,7 +212,7 @@ static NetworkWeights read_weights_unguarded(const std::filesystem::path& path, 
 }
 
 NetworkWeights read_weights(const std::filesystem::path& path, std::optional<NetworkKind> expected) {
-  return read_guarded<WeightsError>(path.string(), [&] { return read_weights_unguarded(path, expected); });
+  return read_guarded<WeightsError>(path, "weights", [&] { return read_weights_in_process(path, expected); });
 }
 
 }  // namespace impulse

@@ -20,5 +20,9 @@ void write_weights(const std::filesystem::path& path, const NetworkWeights& w);
 /// rejected naming both.
 NetworkWeights read_weights(const std::filesystem::path& path,
                             std::optional<NetworkKind> expected_kind = std::nullopt);
+/// The same read in this process, unguarded (io/guarded_read.hpp): for the
+/// file reader program.
+NetworkWeights read_weights_in_process(const std::filesystem::path& path,
+                                       std::optional<NetworkKind> expected_kind = std::nullopt);
 
 }  // namespace impulse

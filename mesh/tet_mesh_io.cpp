@@ -9,7 +9,7 @@
 
 #include "mesh/gmsh_session.hpp"
 #include "io/input_file.hpp"
-#include "io/isolated_call.hpp"
+#include "io/guarded_read.hpp"
 
 namespace impulse {
 namespace {
@@ -50,8 +50,9 @@ void unpack(const std::string& in, size_t* at, std::vector<T>* v) {
   *at += n * sizeof(T);
 }
 
-/// Gmsh's view of the file: node tags, coordinates, tet tags and tet nodes, packed.
-std::string read_with_gmsh(const std::string& name) {
+}  // namespace
+
+std::string read_msh_packed_in_process(const std::string& name) {
   GmshSession session;
   std::vector<std::size_t> node_tags, tet_tags, tet_nodes;
   std::vector<double> coords, params;
@@ -73,21 +74,19 @@ std::string read_with_gmsh(const std::string& name) {
   return out;
 }
 
-}  // namespace
-
 TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
   if (const std::string why = input_file_problem(path, "no such mesh file"); !why.empty())
     throw MeshError(name + ": " + why);
   std::vector<std::size_t> node_tags, tet_tags, tet_nodes;
   std::vector<double> coords;
-  // Gmsh crashes on some malformed files; it reads in a child process.
+  // Gmsh crashes on some malformed files; it reads in a fresh process.
   std::string packed;
   try {
-    packed = run_isolated([&] { return read_with_gmsh(name); });
-  } catch (const IsolatedCallCrashed& e) {
+    packed = read_in_fresh_process("msh", path);
+  } catch (const FileReaderCrashed& e) {
     throw MeshError(name + ": Gmsh " + e.what() + " reading the file; it is not a valid MSH file");
-  } catch (const std::runtime_error& e) {
+  } catch (const std::runtime_error& e) {  // Gmsh's own error, or no reader program
     throw MeshError(name + ": " + e.what());
   }
   size_t at = 0;

@@ -3,8 +3,8 @@
 // API. Vertices are renumbered densely (in node-tag order) and only nodes used
 // by tetrahedra are kept; a mesh whose tets are all negatively oriented is
 // reoriented, one with both orientations is an error (an inverted element).
-// Gmsh reads in a child process (io/isolated_call.hpp), so that a file
-// that crashes it is an error, not a crash.
+// Gmsh reads in a fresh process (impulse-file-reader, io/guarded_read.hpp),
+// so that a file that crashes it is an error, not a crash.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -31,5 +31,10 @@ class MeshError : public std::runtime_error {
 
 /// Reads the linear tetrahedra (Gmsh element type 4) of an MSH file.
 TetMesh read_msh_tet_mesh(const std::filesystem::path& path);
+
+/// Gmsh's view of the file, read in this process (for the file reader
+/// program): node tags, coordinates, tet tags and tet nodes, each as a 64-bit
+/// count and the raw values. Throws std::runtime_error with Gmsh's reason.
+std::string read_msh_packed_in_process(const std::string& name);
 
 }  // namespace impulse

@@ -31,6 +31,7 @@ gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 add_executable(test_scenes
   scenes/test_compare_settings.cpp
   scenes/test_datasets.cpp
+  scenes/test_guarded_read.cpp
   scenes/test_meshes.cpp
   scenes/test_paper_scene_ranges.cpp
   scenes/test_scene_validation.cpp

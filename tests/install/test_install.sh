@@ -13,6 +13,7 @@ impulse="$prefix/bin/impulse"
 for f in assets/weights/momentum_gnn_solid.h5 python/impulse/report.py scenes/paper/armadillo.json; do
   [ -f "$prefix/share/impulse/$f" ] || { echo "not installed: share/impulse/$f"; exit 1; }
 done
+[ -x "$prefix/bin/impulse-file-reader" ] || { echo "not installed: bin/impulse-file-reader"; exit 1; }
 mkdir "$work/elsewhere" && cd "$work/elsewhere"
 cat > cube.json <<'SCENE'
 {"time": {"dt": 0.01, "steps": 4},
@@ -32,4 +33,14 @@ import json, sys
 weights = json.load(open(sys.argv[1]))["steppers"]["momentum-gnn"]["options"]["weights"]
 assert weights.startswith(sys.argv[2] + "/share/impulse/assets/weights/"), weights
 PY
+# Reading a file the installed program did not write runs the installed file
+# reader (the one beside it, io/install_layout.hpp), not the build tree's: a
+# wrapper in its place logs each call.
+reader="$prefix/bin/impulse-file-reader"
+mv "$reader" "$reader.real"
+printf '#!/bin/sh\necho "$@" >> "%s"\nexec "%s" "$@"\n' "$work/reader_calls" "$reader.real" > "$reader"
+chmod +x "$reader"
+"$impulse" info "$out/run/trajectory.h5" > /dev/null
+grep -q "^trajectory $out/run/trajectory.h5\$" "$work/reader_calls" \
+  || { echo "the installed impulse did not run $reader for $out/run/trajectory.h5"; exit 1; }
 echo "installed impulse ran from $PWD, weights and report from $prefix"

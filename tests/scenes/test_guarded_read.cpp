@@ -1,0 +1,111 @@
+// The guarded readers (io/guarded_read.hpp): an untrusted file is read first by
+// a fresh process (impulse-file-reader, or the program IMPULSE_FILE_READER
+// names), a file impulse wrote itself or already read is read once, and the
+// reader process's crash becomes the file's error. And the child process
+// runner they use (io/child_process.hpp).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "io/child_process.hpp"
+#include "io/guarded_read.hpp"
+#include "io/weights_file.hpp"
+
+namespace impulse {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A scratch directory, removed at the end, and IMPULSE_FILE_READER restored.
+class GuardedRead : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("impulse_guarded_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    unsetenv("IMPULSE_FILE_READER");
+    fs::remove_all(dir_);
+  }
+  /// An executable shell script with `body`, to stand in for the reader.
+  fs::path script(const std::string& name, const std::string& body) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << "#!/bin/sh\n" << body << "\n";
+    fs::permissions(p, fs::perms::owner_all);
+    return p;
+  }
+  fs::path copy_of_shipped_weights(const std::string& name) {
+    const fs::path p = dir_ / name;
+    fs::copy_file(fs::path(IMPULSE_ASSETS_DIR) / "weights" / "momentum_gnn_cloth.h5", p,
+                  fs::copy_options::overwrite_existing);
+    return p;
+  }
+  static std::string error_of(const fs::path& p) {
+    try {
+      read_weights(p);
+    } catch (const WeightsError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(GuardedRead, AnUntrustedFileIsReadByTheReaderProgramFirst) {
+  const fs::path file = copy_of_shipped_weights("untrusted.h5");
+  setenv("IMPULSE_FILE_READER", script("sanitizer_exit.sh", "exit 1").c_str(), 1);
+  EXPECT_EQ(error_of(file),
+            file.string() + ": the HDF5 library stopped without a result (exit status 1) reading the file; it is corrupt");
+  setenv("IMPULSE_FILE_READER", script("segfault.sh", "kill -SEGV $$").c_str(), 1);
+  EXPECT_EQ(error_of(file),
+            file.string() + ": the HDF5 library crashed (signal 11, Segmentation fault) reading the file; it is corrupt");
+}
+
+TEST_F(GuardedRead, AFileReadCleanlyOrWrittenHereIsReadOnce) {
+  const fs::path file = copy_of_shipped_weights("checked.h5");
+  const fs::path failing = script("fails.sh", "exit 1");
+  EXPECT_GT(read_weights(file).latent, 0);  // the real reader program checks it
+  setenv("IMPULSE_FILE_READER", failing.c_str(), 1);
+  EXPECT_EQ(error_of(file), "") << "a file already read cleanly is not checked again";
+
+  const fs::path written = dir_ / "written.h5";
+  write_weights(written, read_weights_in_process(file));
+  EXPECT_EQ(error_of(written), "") << "a file this process wrote is not checked";
+
+  // Replaced (new contents, a new modification time): untrusted again.
+  copy_of_shipped_weights("checked.h5");
+  fs::last_write_time(file, fs::last_write_time(file) + std::chrono::seconds(5));
+  EXPECT_NE(error_of(file), "") << "a replaced file is checked again";
+}
+
+TEST_F(GuardedRead, TheReadersOwnErrorIsThrownWithItsMessage) {
+  const fs::path text = dir_ / "not_hdf5.h5";
+  std::ofstream(text) << "plain text";
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find(text.string()), std::string::npos) << e;
+  EXPECT_EQ(e.find("crashed"), std::string::npos) << e;
+}
+
+TEST(ChildProcess, CollectsBothStreamsWithoutStallingAndReportsHowItEnded) {
+  // 1 MB on each stream, more than a pipe holds: a reader that drained one
+  // stream first would wait on a child blocked writing the other.
+  const ChildResult r = run_child_capturing(
+      "/bin/sh", {"sh", "-c", "head -c 1000000 /dev/zero >&2; head -c 1000000 /dev/zero; echo done; exit 7"});
+  EXPECT_EQ(r.end, ChildResult::End::Exited);
+  EXPECT_EQ(r.code, 7);
+  EXPECT_EQ(r.out.size(), 1000005u);
+  EXPECT_EQ(r.err.size(), 1000000u);
+  EXPECT_FALSE(r.succeeded());
+
+  const ChildResult killed = run_child_capturing("/bin/sh", {"sh", "-c", "kill -TERM $$"});
+  EXPECT_EQ(killed.end, ChildResult::End::Signaled);
+  EXPECT_EQ(killed.code, 15);
+  EXPECT_EQ(run_child_capturing("/nonexistent/program", {"program"}).end, ChildResult::End::NotStarted);
+  EXPECT_TRUE(run_child_capturing("/bin/true", {"true"}).succeeded());
+}
+
+}  // namespace
+}  // namespace impulse
