@@ -34,6 +34,7 @@ add_subdirectory(contact)
 add_subdirectory(neural)
 add_subdirectory(io)
 add_subdirectory(mesh)
+add_subdirectory(scene_format)
 add_subdirectory(scenes)
 add_subdirectory(datagen)
 add_subdirectory(eval)
@@ -42,10 +43,13 @@ add_subdirectory(app)
 # and test) needs the file reader program built (io/guarded_read.hpp).
 add_dependencies(impulse_scenes impulse-file-reader)
 
-# The readers do not link the mesher (cmake/LinkRule.cmake).
+# The readers (the file formats and the scene format) do not link the mesher
+# (cmake/LinkRule.cmake).
 include(cmake/LinkRule.cmake)
-impulse_forbid_links(impulse_io FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
-                     FORBIDDEN_PATTERNS "libgmsh" "libassimp")
+foreach(reader impulse_io impulse_scene_format)
+  impulse_forbid_links(${reader} FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
+                       FORBIDDEN_PATTERNS "libgmsh" "libassimp")
+endforeach()
 
 option(IMPULSE_BUILD_PYTHON "Build the _impulse Python module" ON)
 if(IMPULSE_BUILD_PYTHON)

@@ -15,7 +15,7 @@
 #include "eval/pareto.hpp"
 #include "io/json_reader.hpp"
 #include "scenes/stepper_factory.hpp"
-#include "scenes/stepper_settings.hpp"
+#include "scene_format/stepper_settings.hpp"
 
 #ifndef IMPULSE_PYTHON
 #define IMPULSE_PYTHON "/usr/bin/python3"
@@ -52,7 +52,7 @@ std::string series_csv(const std::vector<Rollout>& rollouts) {
   return f.str();
 }
 
-/// The settings of --steppers (scenes/stepper_settings.hpp), each checked by
+/// The settings of --steppers (scene_format/stepper_settings.hpp), each checked by
 /// building its stepper, plus ie's speed sweep unless --no-speed-sweep.
 std::vector<StepperSetting> compare_settings(const CompareArgs& a, const SceneSpec& spec, const BuiltScene& scene,
                                              const std::map<std::string, std::string>& weights,

@@ -4,7 +4,7 @@
 // (that is Gmsh's work, fuzzed through fuzz_msh_reader).
 #include "fuzz/fuzz_input_file.hpp"
 #include "io/json_reader.hpp"
-#include "scenes/scene_spec.hpp"
+#include "scene_format/scene_spec.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return impulse::fuzzing::read_expecting<impulse::SceneError>(data, size, ".json", [](const auto& p) { impulse::parse_scene_file(p); });

@@ -125,16 +125,6 @@ std::shared_ptr<const Collider> parse_collider(JsonObject c, size_t index,
 
 }  // namespace
 
-ContactParameters parse_contact_parameters(std::optional<JsonObject> c) {
-  ContactParameters p;
-  if (!c) return p;
-  p.stiffness = c->positive("stiffness", p.stiffness);
-  p.thickness = c->positive("thickness", p.thickness);
-  p.friction_velocity = c->positive("friction_velocity", p.friction_velocity);
-  c->finish();
-  return p;
-}
-
 std::shared_ptr<const PenaltyContactSystem> build_contact(const nlohmann::json& colliders,
                                                           const ContactParameters& params,
                                                           const std::filesystem::path& scene_file) {

@@ -1,15 +1,13 @@
 #pragma once
-// Parsing the scene's `colliders` and `contact` sections and building the
-// ContactSystem (docs/scene-format.md, Colliders).
+// Building the ContactSystem from the scene's `colliders` section
+// (docs/scene-format.md, Colliders); the `contact` parameters are read with the
+// rest of the scene (scene_format/scene_parser.cpp).
 #include <memory>
 
 #include "contact/penalty_contact_system.hpp"
 #include "io/json_reader.hpp"
 
 namespace impulse {
-
-/// Parses contact parameters (`contact` object; absent: defaults).
-ContactParameters parse_contact_parameters(std::optional<JsonObject> contact);
 
 /// Builds the colliders listed under `colliders` (paths resolve relative to
 /// `scene_dir`); errors name the collider's JSON path. Returns null for none.

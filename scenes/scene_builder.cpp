@@ -4,6 +4,7 @@
 
 #include "scenes/collider_builder.hpp"
 #include "io/json_reader.hpp"
+#include "mesh/mesh_generation.hpp"
 #include "mesh/surface_mesh_io.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/model_builder.hpp"

@@ -2,7 +2,7 @@
 // Turns a SceneSpec into the immutable Model and the initial State: loads or
 // generates each body's mesh, applies its transform, material, pins, initial
 // deformation and velocity.
-#include "scenes/scene_spec.hpp"
+#include "scene_format/scene_spec.hpp"
 
 namespace impulse {
 

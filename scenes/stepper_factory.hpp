@@ -1,8 +1,7 @@
 #pragma once
-// Maps stepper names to steppers (docs/design.md: `ie`, `momentum-gnn`, `mgn`,
-// `mgn-vp`, `ie-constrained`). Options come as a JSON object (the scene file's
-// `steppers.<name>` section or the command line); unknown names and unknown or
-// mistyped options are errors that list what is valid.
+// Maps stepper names to steppers (docs/design.md: `ie`, `ie-qn`, `momentum-gnn`,
+// `mgn`, `mgn-vp`, `ie-constrained`), their options read by
+// scene_format/stepper_options.hpp, and the network weights they load.
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -13,14 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "neural/network_weights.hpp"
+#include "scene_format/stepper_options.hpp"  // StepperConfigError, stepper_names, the option readers
 #include "sim/stepper.hpp"
 
 namespace impulse {
-
-class StepperConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 /// The network weights one command has read, by file and network kind, so that
 /// each weights file is read (and checked) once per command, however many
@@ -49,15 +44,6 @@ std::string default_weights(const std::string& stepper, const Model& model);
 /// own, else the shipped default (for the network steppers).
 nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options, const Model& model,
                                      const std::string& name, const std::string& weights_override = "");
-/// Checks a scene's `steppers.<name>` options (names, types, and that a weights
-/// file, when one is given, exists) without reading weights: the command that
-/// builds the stepper reads them once (`impulse validate` builds every network
-/// stepper a scene configures, so a broken file is still found there).
-void validate_stepper_options(const std::string& name, const nlohmann::json& options,
-                              const std::string& json_path);
-/// Names of the steppers this build provides.
-std::vector<std::string> stepper_names();
-
 /// Creates a stepper. `json_path` prefixes error messages (e.g. "steppers.ie").
 /// Network weights come from `weights` when given (read there once), else
 /// from the file directly.

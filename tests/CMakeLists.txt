@@ -28,6 +28,14 @@ add_executable(test_sim
 target_link_libraries(test_sim PRIVATE impulse_test_support GTest::gtest_main)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
+# The scene format linked alone (no test support, which links the mesher).
+add_executable(test_scene_format scene_format/test_scene_format_alone.cpp)
+target_link_libraries(test_scene_format PRIVATE impulse::scene_format GTest::gtest_main)
+target_compile_definitions(test_scene_format PRIVATE IMPULSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+impulse_forbid_links(test_scene_format FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
+                     FORBIDDEN_PATTERNS "libgmsh" "libassimp")
+gtest_discover_tests(test_scene_format DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
 add_executable(test_scenes
   scenes/test_compare_settings.cpp
   scenes/test_datasets.cpp

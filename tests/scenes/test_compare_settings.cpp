@@ -6,7 +6,7 @@
 
 #include "eval/comparison.hpp"
 #include "eval/pareto.hpp"
-#include "scenes/stepper_settings.hpp"
+#include "scene_format/stepper_settings.hpp"
 
 namespace impulse::testing {
 namespace {

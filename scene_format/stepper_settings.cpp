@@ -1,4 +1,4 @@
-#include "scenes/stepper_settings.hpp"
+#include "scene_format/stepper_settings.hpp"
 
 #include <algorithm>
 #include <sstream>

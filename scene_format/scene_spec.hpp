@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contact/contact_energies.hpp"
-#include "mesh/mesh_generation.hpp"
+#include "mesh/primitive_spec.hpp"
 #include "sim/model.hpp"
 
 namespace impulse {

@@ -4,16 +4,26 @@
 
 #include <Eigen/Geometry>
 
-#include "scenes/collider_builder.hpp"
 #include "io/input_file.hpp"
 #include "io/json_reader.hpp"
-#include "scenes/scene_spec.hpp"
-#include "scenes/stepper_factory.hpp"
+#include "scene_format/scene_spec.hpp"
+#include "scene_format/stepper_options.hpp"
 
 namespace impulse {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The `contact` object's parameters (absent: the defaults).
+ContactParameters parse_contact_parameters(std::optional<JsonObject> c) {
+  ContactParameters p;
+  if (!c) return p;
+  p.stiffness = c->positive("stiffness", p.stiffness);
+  p.thickness = c->positive("thickness", p.thickness);
+  p.friction_velocity = c->positive("friction_velocity", p.friction_velocity);
+  c->finish();
+  return p;
+}
 
 Mat3 parse_rotation(JsonObject r) {
   Mat3 R = Mat3::Identity();
