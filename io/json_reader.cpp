@@ -36,7 +36,7 @@ std::string format_number(double x) {
 JsonObject::JsonObject(const nlohmann::json& value, std::string path, std::string file)
     : value_(value), path_(std::move(path)), file_(std::move(file)) {
   if (!value_.is_object())
-    throw SceneError(file_ + ": " + (path_.empty() ? "the document" : path_) +
+    throw SceneError((file_.empty() ? "" : file_ + ": ") + (path_.empty() ? "the document" : path_) +
                      ": expected an object, got " + shown(value_));
 }
 
@@ -47,7 +47,7 @@ std::string JsonObject::path_of(const std::string& key) const {
 bool JsonObject::has(const std::string& key) const { return value_.contains(key); }
 
 void JsonObject::fail(const std::string& key, const std::string& message) const {
-  throw SceneError(file_ + ": " + (key.empty() ? path_ : path_of(key)) + ": " + message);
+  throw SceneError((file_.empty() ? "" : file_ + ": ") + (key.empty() ? path_ : path_of(key)) + ": " + message);
 }
 
 const nlohmann::json& JsonObject::at(const std::string& key) {
@@ -211,12 +211,12 @@ std::vector<Vec3> JsonObject::vec3_list(const std::string& key) {
   return out;
 }
 
-void JsonObject::finish() const {
+void JsonObject::finish(const std::string& what) const {
   for (const auto& [key, v] : value_.items()) {
     if (used_.count(key)) continue;
     std::string valid;
     for (const auto& k : used_) valid += (valid.empty() ? "" : ", ") + k;
-    fail(key, "unknown key (valid here: " + valid + ")");
+    fail(key, "unknown " + what + " (valid here: " + valid + ")");
   }
 }
 

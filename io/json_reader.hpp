@@ -24,7 +24,8 @@ class SceneError : public std::invalid_argument {
 
 class JsonObject {
  public:
-  /// `path` is the JSON path of `value` ("" for the root); `file` prefixes errors.
+  /// `path` is the JSON path of `value` ("" for the root); `file` prefixes
+  /// errors ("" for options that come from no file: a command line).
   JsonObject(const nlohmann::json& value, std::string path, std::string file);
 
   const std::string& path() const { return path_; }
@@ -57,8 +58,9 @@ class JsonObject {
   std::vector<int> integers(const std::string& key);
   std::vector<Vec3> vec3_list(const std::string& key);
 
-  /// Rejects keys that were never asked for.
-  void finish() const;
+  /// Rejects keys that were never asked for: "unknown key (valid here: ...)",
+  /// or with `what` (e.g. "option for the ie stepper"), "unknown WHAT (valid here: ...)".
+  void finish(const std::string& what = "key") const;
 
  private:
   const nlohmann::json& at(const std::string& key);

@@ -1,10 +1,15 @@
 #include "scene_format/stepper_options.hpp"
 
+#include <limits>
+
 #include "io/input_file.hpp"
+#include "io/json_reader.hpp"
 #include "neural/matrix_product.hpp"
 
 namespace impulse {
 namespace {
+
+constexpr int kNoLimit = std::numeric_limits<int>::max();
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -16,136 +21,86 @@ std::string at(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-double positive_number(const nlohmann::json& v, const std::string& where) {
-  if (!v.is_number() || !(v.get<double>() > 0.0))
-    throw StepperConfigError(where + ": expected a positive number, got " + v.dump());
-  return v.get<double>();
+/// read(JsonObject) on `options` at `path`; the JsonObject's errors (the one
+/// reading style of scene files, io/json_reader.hpp) as StepperConfigError.
+template <typename Read>
+auto read_options(const nlohmann::json& options, const std::string& path, Read read) {
+  try {
+    return read(JsonObject(options, path, ""));
+  } catch (const SceneError& e) {
+    throw StepperConfigError(e.what());
+  }
+}
+
+NewtonOptions read_newton(JsonObject c) {
+  NewtonOptions o;
+  o.tolerance = c.positive("tolerance", o.tolerance);
+  o.max_iterations = c.integer("max_iterations", o.max_iterations, 1, kNoLimit);
+  const std::string p = c.choice("projection", "adaptive", {"always", "adaptive", "never", "shifted"});
+  o.projection = p == "always"  ? HessianProjection::Always
+                 : p == "never" ? HessianProjection::Never
+                 : p == "shifted" ? HessianProjection::Shifted
+                                  : HessianProjection::Adaptive;
+  c.finish("option for the ie stepper");
+  return o;
+}
+
+QuasiNewtonOptions read_quasi_newton(JsonObject c) {
+  QuasiNewtonOptions o;
+  if (c.has("iterations") && (c.has("tolerance") || c.has("max_iterations")))
+    c.fail("iterations", "a fixed iteration count excludes tolerance and max_iterations (give one or the other)");
+  o.iterations = c.integer("iterations", o.iterations, 1, 100000);
+  o.tolerance = c.positive("tolerance", o.tolerance);
+  o.max_iterations = c.integer("max_iterations", o.max_iterations, 1, 100000);
+  o.window = c.integer("window", o.window, 0, 100);
+  c.finish("option for the ie-qn stepper");
+  return o;
+}
+
+ConstrainedOptions read_constrained(JsonObject c) {
+  ConstrainedOptions o;
+  o.tolerance = c.positive("tolerance", o.tolerance);
+  o.max_iterations = c.integer("max_iterations", o.max_iterations, 1, kNoLimit);
+  o.print_level = c.integer("print_level", o.print_level, 0, 12);
+  o.linear_solver = c.string("linear_solver", o.linear_solver);
+  if (c.has("ie")) o.warm_start = read_newton(c.object("ie"));
+  c.finish("option for the ie-constrained stepper");
+  return o;
+}
+
+NeuralOptions read_neural(const std::string& name, JsonObject c, std::string* weights) {
+  NeuralOptions o;
+  *weights = c.string("weights", "");
+  o.velocity_projection = c.boolean("velocity_projection", name != "mgn");
+  o.allow_out_of_range = c.boolean("allow_out_of_range", o.allow_out_of_range);
+  o.contact_after_network = c.boolean("contact_after_network", o.contact_after_network);
+  o.contact_iterations = c.integer("contact_iterations", o.contact_iterations, 1, 1000);
+  o.contact_spread_rings = c.integer("contact_spread_rings", o.contact_spread_rings, 0, 20);
+  o.refine_iterations = c.integer("refine_iterations", o.refine_iterations, 0, 100000);
+  o.bf16 = c.boolean("bf16", o.bf16);
+  if (o.bf16 && !bf16_products_supported())
+    c.fail("bf16", "this CPU has no AVX-512 BF16, which the bf16 products need");
+  c.finish("option for the " + name + " stepper");
+  return o;
 }
 
 }  // namespace
 
 NewtonOptions newton_options(const nlohmann::json& options, const std::string& path) {
-  NewtonOptions o;
-  for (const auto& [key, value] : options.items()) {
-    const std::string where = at(path, key);
-    if (key == "tolerance") {
-      o.tolerance = positive_number(value, where);
-    } else if (key == "max_iterations") {
-      if (!value.is_number_integer() || value.get<int>() < 1)
-        throw StepperConfigError(where + ": expected a positive integer, got " + value.dump());
-      o.max_iterations = value.get<int>();
-    } else if (key == "projection") {
-      const std::string p = value.is_string() ? value.get<std::string>() : "";
-      if (p == "always") o.projection = HessianProjection::Always;
-      else if (p == "never") o.projection = HessianProjection::Never;
-      else if (p == "adaptive") o.projection = HessianProjection::Adaptive;
-      else if (p == "shifted") o.projection = HessianProjection::Shifted;
-      else
-        throw StepperConfigError(where + ": expected \"always\", \"adaptive\", \"never\" or \"shifted\", got " +
-                                 value.dump());
-    } else {
-      throw StepperConfigError(where + ": unknown option for the ie stepper (valid: tolerance, "
-                               "max_iterations, projection)");
-    }
-  }
-  return o;
+  return read_options(options, path, read_newton);
 }
-
-namespace {
-
-int integer_in(const nlohmann::json& v, const std::string& where, int lo, int hi) {
-  if (!v.is_number_integer() || v.get<int64_t>() < lo || v.get<int64_t>() > hi)
-    throw StepperConfigError(where + ": expected an integer from " + std::to_string(lo) + " to " +
-                             std::to_string(hi) + ", got " + v.dump());
-  return v.get<int>();
-}
-
-}  // namespace
 
 QuasiNewtonOptions quasi_newton_options(const nlohmann::json& options, const std::string& path) {
-  QuasiNewtonOptions o;
-  for (const auto& [key, value] : options.items()) {
-    const std::string where = at(path, key);
-    if (key == "iterations") o.iterations = integer_in(value, where, 1, 100000);
-    else if (key == "tolerance") o.tolerance = positive_number(value, where);
-    else if (key == "max_iterations") o.max_iterations = integer_in(value, where, 1, 100000);
-    else if (key == "window") o.window = integer_in(value, where, 0, 100);
-    else
-      throw StepperConfigError(where + ": unknown option for the ie-qn stepper (valid: iterations, tolerance, "
-                               "max_iterations, window)");
-  }
-  if (options.contains("iterations") && (options.contains("tolerance") || options.contains("max_iterations")))
-    throw StepperConfigError(at(path, "iterations") +
-                             ": a fixed iteration count excludes tolerance and max_iterations (give one or the other)");
-  return o;
+  return read_options(options, path, read_quasi_newton);
 }
 
 ConstrainedOptions constrained_options(const nlohmann::json& options, const std::string& path) {
-  ConstrainedOptions o;
-  for (const auto& [key, value] : options.items()) {
-    const std::string where = at(path, key);
-    if (key == "tolerance") {
-      o.tolerance = positive_number(value, where);
-    } else if (key == "max_iterations" || key == "print_level") {
-      if (!value.is_number_integer() || value.get<int>() < (key == "print_level" ? 0 : 1))
-        throw StepperConfigError(where + ": expected a " + (key == "print_level" ? "non-negative" : "positive") +
-                                 " integer, got " + value.dump());
-      (key == "print_level" ? o.print_level : o.max_iterations) = value.get<int>();
-    } else if (key == "linear_solver") {
-      if (!value.is_string()) throw StepperConfigError(where + ": expected a string (Debian's Ipopt has \"mumps\")");
-      o.linear_solver = value.get<std::string>();
-    } else if (key == "ie") {
-      if (!value.is_object()) throw StepperConfigError(where + ": expected the warm-start ie options");
-      o.warm_start = newton_options(value, where);
-    } else {
-      throw StepperConfigError(where + ": unknown option for the ie-constrained stepper (valid: tolerance, "
-                               "max_iterations, linear_solver, print_level, ie)");
-    }
-  }
-  return o;
+  return read_options(options, path, read_constrained);
 }
 
 NeuralOptions neural_options(const std::string& name, const nlohmann::json& options, const std::string& path,
                              std::string& weights) {
-  NeuralOptions o;
-  o.velocity_projection = name != "mgn";
-  weights.clear();
-  for (const auto& [key, value] : options.items()) {
-    const std::string where = at(path, key);
-    if (key == "weights") {
-      if (!value.is_string()) throw StepperConfigError(where + ": expected a file name, got " + value.dump());
-      weights = value.get<std::string>();
-    } else if (key == "velocity_projection") {
-      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
-      o.velocity_projection = value.get<bool>();
-    } else if (key == "allow_out_of_range") {
-      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
-      o.allow_out_of_range = value.get<bool>();
-    } else if (key == "contact_after_network") {
-      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
-      o.contact_after_network = value.get<bool>();
-    } else if (key == "contact_iterations") {
-      if (!value.is_number_integer() || value.get<int64_t>() < 1 || value.get<int64_t>() > 1000)
-        throw StepperConfigError(where + ": expected an integer from 1 to 1000, got " + value.dump());
-      o.contact_iterations = value.get<int>();
-    } else if (key == "contact_spread_rings") {
-      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 20)
-        throw StepperConfigError(where + ": expected an integer from 0 to 20, got " + value.dump());
-      o.contact_spread_rings = value.get<int>();
-    } else if (key == "refine_iterations") {
-      o.refine_iterations = integer_in(value, where, 0, 100000);
-    } else if (key == "bf16") {
-      if (!value.is_boolean()) throw StepperConfigError(where + ": expected true or false");
-      o.bf16 = value.get<bool>();
-      if (o.bf16 && !bf16_products_supported())
-        throw StepperConfigError(where + ": this CPU has no AVX-512 BF16, which the bf16 products need");
-    } else {
-      throw StepperConfigError(where + ": unknown option for the " + name +
-                               " stepper (valid: weights, velocity_projection, allow_out_of_range, "
-                               "contact_after_network, contact_iterations, contact_spread_rings, refine_iterations, bf16)");
-    }
-  }
-  return o;
+  return read_options(options, path, [&](JsonObject c) { return read_neural(name, std::move(c), &weights); });
 }
 
 StepperConfigError unknown_stepper(const std::string& name) {

@@ -251,7 +251,7 @@ TEST(Cli, CompareRunsFamiliesAndListsTheirParetoFronts) {
   const Result bad = run("compare " + scene.string() + " --steppers 'ie,ie-qn:iterations=0' --out " +
                          (dir / "bad").string());
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.output.find("ie-qn iterations=0: steppers.ie-qn.iterations: expected an integer from 1"),
+  EXPECT_NE(bad.output.find("ie-qn iterations=0: steppers.ie-qn.iterations: expected an integer in [1, 100000], got 0"),
             std::string::npos)
       << bad.output;
 }

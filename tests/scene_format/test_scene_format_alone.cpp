@@ -35,7 +35,7 @@ TEST(SceneFormatAlone, RefusesABadStepperOptionNamingItsPath) {
     parse_scene(scene, "inline.json");
     FAIL() << "iterations 0 was accepted";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("steppers.ie-qn.iterations: expected an integer from 1 to 100000, got 0"),
+    EXPECT_NE(std::string(e.what()).find("steppers.ie-qn.iterations: expected an integer in [1, 100000], got 0"),
               std::string::npos)
         << e.what();
   }

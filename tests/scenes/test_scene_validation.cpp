@@ -191,7 +191,7 @@ TEST(SceneValidation, StructuralErrors) {
   expect_scene_error(s, {"steppers.default: unknown stepper 'rk4' (valid: ie"});
   s = valid_scene();
   s["steppers"] = {{"ie", {{"tolerance", "tight"}}}};
-  expect_scene_error(s, {"steppers.ie.tolerance: expected a positive number"});
+  expect_scene_error(s, {"steppers.ie.tolerance: expected a number, got a string \"tight\""});
   s = valid_scene();
   s["steppers"] = {{"mgn", {{"allow_out_of_rang", true}}}};
   expect_scene_error(s, {"steppers.mgn.allow_out_of_rang: unknown option for the mgn stepper"});

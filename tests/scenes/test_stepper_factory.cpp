@@ -43,10 +43,10 @@ void expect_option_errors(const std::string& name, const std::pair<nlohmann::jso
 
 TEST(StepperFactory, BadOptionsNameTheirPath) {
   const std::pair<nlohmann::json, std::string> cases[] = {
-      {{{"tolerance", -1}}, "steppers.ie.tolerance: expected a positive number"},
-      {{{"max_iterations", 2.5}}, "steppers.ie.max_iterations: expected a positive integer"},
+      {{{"tolerance", -1}}, "steppers.ie.tolerance: expected a number in (0, inf), got -1"},
+      {{{"max_iterations", 2.5}}, "steppers.ie.max_iterations: expected an integer, got a number 2.5"},
       {{{"projection", "sometimes"}}, "steppers.ie.projection: expected"},
-      {{{"tolerence", 1e-3}}, "steppers.ie.tolerence: unknown option"},
+      {{{"tolerence", 1e-3}}, "steppers.ie.tolerence: unknown option for the ie stepper (valid here: max_iterations, projection, tolerance)"},
   };
   expect_option_errors("ie", cases);
 }
@@ -54,13 +54,13 @@ TEST(StepperFactory, BadOptionsNameTheirPath) {
 TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
   const std::pair<nlohmann::json, std::string> cases[] = {
       {{{"weights", "w.h5"}, {"contact_iterations", 0}},
-       "steppers.momentum-gnn.contact_iterations: expected an integer from 1 to 1000, got 0"},
+       "steppers.momentum-gnn.contact_iterations: expected an integer in [1, 1000], got 0"},
       {{{"weights", "w.h5"}, {"contact_iterations", 2.5}},
-       "steppers.momentum-gnn.contact_iterations: expected an integer from 1 to 1000"},
+       "steppers.momentum-gnn.contact_iterations: expected an integer, got a number 2.5"},
       {{{"weights", "w.h5"}, {"contact_spread_rings", -1}},
-       "steppers.momentum-gnn.contact_spread_rings: expected an integer from 0 to 20, got -1"},
+       "steppers.momentum-gnn.contact_spread_rings: expected an integer in [0, 20], got -1"},
       {{{"weights", "w.h5"}, {"contact_spread_rings", "2"}},
-       "steppers.momentum-gnn.contact_spread_rings: expected an integer from 0 to 20"},
+       "steppers.momentum-gnn.contact_spread_rings: expected an integer, got a string \"2\""},
       {{{"weights", "w.h5"}, {"contact_after_network", 1}},
        "steppers.momentum-gnn.contact_after_network: expected true or false"},
       {{{"weights", "w.h5"}, {"contact_iteration", 3}},
