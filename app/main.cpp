@@ -6,11 +6,13 @@
 #include "app/commands.hpp"
 #include "io/hdf5_program.hpp"
 #include "sim/library_threads.hpp"
+#include "sim/warnings.hpp"
 
 int main(int argc, char** argv) {
   using namespace impulse::app;
   impulse::configure_hdf5_for_program();
   impulse::use_single_threaded_blas();  // sim/library_threads.hpp: why
+  impulse::set_warning_sink(impulse::stderr_warning_sink());
   CLI::App app{"impulse: deformable-body simulation with implicit-Euler and neural steppers"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(IMPULSE_VERSION));

@@ -1,6 +1,5 @@
 #include "neural/neural_stepper.hpp"
 
-#include <cstdio>
 #include <sstream>
 
 #include "neural/contact_impulse_spread.hpp"
@@ -9,6 +8,7 @@
 #include "sim/momentum_step.hpp"
 #include "sim/model.hpp"
 #include "sim/phase_clock.hpp"
+#include "sim/warnings.hpp"
 
 namespace impulse {
 namespace {
@@ -98,8 +98,7 @@ void NeuralStepper::do_prepare(const Model& model) {
   if (bound_ == model.id()) return;
   bound_ = 0;  // until this model is bound: a refused one leaves no half-bound state
   graph_ = build_mesh_graph(model);
-  for (const auto& warning : check_model(model, graph_))
-    std::fprintf(stderr, "%s: warning: %s\n", name().c_str(), warning.c_str());
+  for (const auto& warning : check_model(model, graph_)) report_warning(name(), warning);
   contact_ = model.contact() ? model.contact()->make_momentum_step_contact(model) : nullptr;
   spread_ = contact_ && options_.contact_spread_rings > 0
                 ? std::make_unique<ContactImpulseSpread>(graph_, model.masses(), options_.contact_spread_rings)

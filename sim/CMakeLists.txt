@@ -28,6 +28,7 @@ add_library(impulse_sim
   quasi_newton_stepper.cpp
   step_potential.cpp
   stepper.cpp
+  warnings.cpp
 )
 add_library(impulse::sim ALIAS impulse_sim)
 target_include_directories(impulse_sim PUBLIC ${PROJECT_SOURCE_DIR})

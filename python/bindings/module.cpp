@@ -16,6 +16,7 @@
 #include "io/output_error.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
+#include "sim/warnings.hpp"
 #include "io/trajectory_file.hpp"
 #include "io/weights_file.hpp"
 #include "sim/diagnostics.hpp"
@@ -178,6 +179,7 @@ DatasetTrajectory trajectory_from_dict(const py::dict& d) {
 
 PYBIND11_MODULE(_impulse, m) {
   m.doc() = "impulse: deformable-body simulation with implicit-Euler and neural steppers";
+  set_warning_sink(stderr_warning_sink());  // the library's warnings (sim/warnings.hpp), as the program prints them
 
   py::register_exception<SceneError>(m, "SceneError", PyExc_ValueError);
   py::register_exception<WeightsError>(m, "WeightsError", PyExc_ValueError);

@@ -6,6 +6,7 @@
 #include "io/hdf5_util.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
+#include "sim/warnings.hpp"
 #include "io/weights_file.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/momentum_step.hpp"
@@ -104,9 +105,20 @@ TEST(NeuralSteppers, OutOfRangeScenesAreRefusedUnlessForced) {
   }
   MomentumGnnStepper forced(weights, {true, true});
   EXPECT_EQ(forced.check_model(m).size(), 2u);
+  // Run anyway, the two reach the program's warning sink (sim/warnings.hpp),
+  // once, when the stepper binds the model; library code prints nothing.
+  std::vector<std::string> warned;
+  const WarningSink before = set_warning_sink([&](const std::string& source, const std::string& message) {
+    warned.push_back(source + ": " + message);
+  });
   State s = m.rest_state(), next;
   forced.step(m, s, &next);
-  EXPECT_TRUE(next.x.allFinite());
+  forced.step(m, next, &s);
+  set_warning_sink(before);
+  EXPECT_TRUE(s.x.allFinite());
+  ASSERT_EQ(warned.size(), 2u);
+  EXPECT_EQ(warned[0].rfind("momentum-gnn: ", 0), 0u) << warned[0];
+  EXPECT_NE((warned[0] + warned[1]).find("youngs_modulus"), std::string::npos);
 }
 
 TEST(NeuralSteppers, PinnedBodiesAreNotProjectedAndFreeBodiesAre) {
