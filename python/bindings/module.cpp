@@ -1,6 +1,7 @@
 // _impulse: Python bindings of impulse (docs/python.md). Physics has one
 // implementation: the trainer evaluates the eq. 9 potential and its gradient
-// here, on the same C++ energies the reference stepper uses.
+// here, on the same C++ energies the reference stepper uses. The file formats
+// are bound in _impulse_files (files_module.cpp) and re-exported here.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -89,38 +90,6 @@ py::dict model_dict(const Model& m) {
   return d;
 }
 
-py::dict trajectory_dict(const DatasetTrajectory& t) {
-  py::dict d;
-  d["index"] = t.index;
-  d["seed"] = t.seed;
-  d["sample"] = t.sample.dump();
-  d["body"] = t.shell ? "shell" : "solid";
-  d["rest_positions"] = t.rest;
-  d["masses"] = t.masses;
-  d["tets"] = RowMatrixI(t.tets.cast<int>());
-  d["triangles"] = RowMatrixI(t.triangles.cast<int>());
-  d["youngs_modulus"] = t.youngs_modulus;
-  d["poisson_ratio"] = t.poisson_ratio;
-  d["density"] = t.density;
-  d["thickness"] = t.thickness;
-  d["pins"] = t.pins;
-  d["external_acceleration"] = Eigen::Vector3d(t.gravity);
-  if (t.ground) {
-    py::dict g;
-    g["friction"] = t.ground->friction;
-    g["stiffness"] = t.ground->stiffness;
-    g["thickness"] = t.ground->thickness;
-    d["ground"] = g;
-  } else {
-    d["ground"] = py::none();
-  }
-  d["dt"] = t.dt;
-  d["times"] = t.times;
-  d["x"] = t.x;
-  d["v"] = t.v;
-  return d;
-}
-
 State make_state(double t, const Positions& x, const Positions& v) { return State{t, x, v}; }
 
 /// A (B, V, 3) float64 array's sample b as a (V, 3) matrix.
@@ -135,44 +104,32 @@ void require_batch(const py::array_t<double, py::array::c_style | py::array::for
                                 std::to_string(vertices) + ", 3), one (V, 3) array per sample");
 }
 
-template <class List>
-List elements(const RowMatrixI& m, const char* name) {
-  if (m.rows() > 0 && m.cols() != List::ColsAtCompileTime)
-    throw std::invalid_argument(std::string(name) + " must have " + std::to_string(List::ColsAtCompileTime) +
-                                " columns, got " + std::to_string(m.cols()));
-  List out(m.rows(), List::ColsAtCompileTime);
-  for (Eigen::Index r = 0; r < m.rows(); ++r)
-    for (int c = 0; c < List::ColsAtCompileTime; ++c) out(r, c) = m(r, c);
-  return out;
-}
-
-/// The inverse of trajectory_dict (read_dataset's records), checked by the reader on the way back.
-DatasetTrajectory trajectory_from_dict(const py::dict& d) {
-  DatasetTrajectory t;
-  t.index = d["index"].cast<int>();
-  t.shell = d["body"].cast<std::string>() == "shell";
-  t.rest = d["rest_positions"].cast<Positions>();
-  t.masses = d["masses"].cast<Eigen::VectorXd>();
-  t.seed = d.contains("seed") ? d["seed"].cast<unsigned long long>() : 0;
-  t.tets = elements<TetList>(d["tets"].cast<RowMatrixI>(), "tets");
-  t.triangles = elements<TriList>(d["triangles"].cast<RowMatrixI>(), "triangles");
-  t.youngs_modulus = d["youngs_modulus"].cast<double>();
-  t.poisson_ratio = d["poisson_ratio"].cast<double>();
-  t.density = d["density"].cast<double>();
-  t.thickness = d["thickness"].cast<double>();
-  t.pins = d["pins"].cast<std::vector<int>>();
-  t.gravity = d["external_acceleration"].cast<Eigen::Vector3d>();
-  if (d.contains("ground") && !d["ground"].is_none()) {
-    const py::dict g = d["ground"].cast<py::dict>();
-    t.ground = DatasetGround{g["friction"].cast<double>(), g["stiffness"].cast<double>(),
-                             g["thickness"].cast<double>()};
-  }
-  t.dt = d["dt"].cast<double>();
-  t.times = d["times"].cast<std::vector<double>>();
-  t.x = d["x"].cast<std::vector<Positions>>();
-  t.v = d["v"].cast<std::vector<Positions>>();
-  t.sample = d.contains("sample") ? nlohmann::json::parse(d["sample"].cast<std::string>()) : nlohmann::json::object();
-  return t;
+/// The file bindings live in _impulse_files (python/bindings/files_module.cpp,
+/// which loads without the simulator); _impulse offers them under the same
+/// names, and the file errors its own C++ code throws (weights read by a
+/// stepper, a trajectory written) raise the same Python types.
+void reexport_file_bindings(py::module_& m) {
+  py::module_ files = py::module_::import("_impulse_files");
+  for (const char* name : {"read_dataset", "write_dataset", "read_trajectory", "validate_weights", "WeightsError",
+                           "DatasetError", "TrajectoryError", "OutputError"})
+    m.attr(name) = files.attr(name);
+  static PyObject* weights_error = py::object(files.attr("WeightsError")).release().ptr();
+  static PyObject* dataset_error = py::object(files.attr("DatasetError")).release().ptr();
+  static PyObject* trajectory_error = py::object(files.attr("TrajectoryError")).release().ptr();
+  static PyObject* output_error = py::object(files.attr("OutputError")).release().ptr();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const WeightsError& e) {
+      PyErr_SetString(weights_error, e.what());
+    } catch (const DatasetError& e) {
+      PyErr_SetString(dataset_error, e.what());
+    } catch (const TrajectoryError& e) {
+      PyErr_SetString(trajectory_error, e.what());
+    } catch (const OutputError& e) {
+      PyErr_SetString(output_error, e.what());
+    }
+  });
 }
 
 }  // namespace
@@ -182,10 +139,8 @@ PYBIND11_MODULE(_impulse, m) {
   set_warning_sink(stderr_warning_sink());  // the library's warnings (sim/warnings.hpp), as the program prints them
 
   py::register_exception<SceneError>(m, "SceneError", PyExc_ValueError);
-  py::register_exception<WeightsError>(m, "WeightsError", PyExc_ValueError);
-  py::register_exception<DatasetError>(m, "DatasetError", PyExc_ValueError);
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
-  py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
+  reexport_file_bindings(m);
 
   py::class_<PyScene>(m, "Scene", "A scene file built into a model and an initial state")
       .def_property_readonly("model", [](const PyScene& s) { return model_dict(*s.model); })
@@ -366,37 +321,6 @@ PYBIND11_MODULE(_impulse, m) {
           py::arg("displacement"), py::arg("pinned"),
           "delta_j = sum_b m_b d_b / M_b over the rings holding j (pinned: StepProblem.pinned_mask(t + dt))");
 
-  m.def("read_dataset", [](const std::string& path) {
-    const Dataset d = read_dataset(path);
-    py::dict out;
-    out["kind"] = d.header.kind;
-    out["config"] = d.header.config;
-    out["seed"] = d.header.seed;
-    py::list ts;
-    for (const auto& t : d.trajectories) ts.append(trajectory_dict(t));
-    out["trajectories"] = ts;
-    return out;
-  });
-  m.def(
-      "write_dataset",
-      [](const std::string& path, const py::dict& dataset) {
-        // Each trajectory as a part file, then the assembler (as `impulse dataset` does).
-        const std::filesystem::path parts = path + ".parts";
-        std::filesystem::create_directories(parts);
-        std::vector<std::filesystem::path> files;
-        for (const auto& item : dataset["trajectories"].cast<py::list>()) {
-          const DatasetTrajectory t = trajectory_from_dict(item.cast<py::dict>());
-          files.push_back(parts / (std::to_string(t.index) + ".h5"));
-          write_trajectory_part(files.back(), t);
-        }
-        const DatasetHeader header{dataset["kind"].cast<std::string>(), "impulse python bindings",
-                                   dataset["config"].cast<std::string>(), dataset["seed"].cast<unsigned long>(),
-                                   int(files.size()), ""};
-        assemble_dataset(path, header, files);
-        std::filesystem::remove_all(parts);
-      },
-      py::arg("path"), py::arg("dataset"),
-      "Write a dataset file from a dict shaped like read_dataset's (kind, config, seed, trajectories)");
   m.def(
       "write_trajectory",
       [](const std::string& path, const PyScene& s, const std::vector<double>& times,
@@ -413,19 +337,6 @@ PYBIND11_MODULE(_impulse, m) {
       py::arg("path"), py::arg("scene"), py::arg("times"), py::arg("positions"), py::arg("velocities"),
       py::arg("stepper") = "", py::arg("stepper_options") = "{}",
       "Write frames (for example a PyTorch rollout) as a trajectory file of the scene, frame k at step k");
-  m.def("read_trajectory", [](const std::string& path) {
-    const Trajectory t = read_trajectory(path);
-    py::dict d;
-    d["attributes"] = t.attributes;
-    d["rest_positions"] = t.rest_positions;
-    d["masses"] = t.masses;
-    d["times"] = t.times;
-    d["steps"] = t.steps;
-    d["positions"] = t.positions;
-    d["velocities"] = t.velocities;
-    d["diagnostics"] = t.diagnostics;
-    return d;
-  });
   m.def(
       "write_random_weights",
       [](const std::string& path, const std::string& model, const std::string& body, int latent,
@@ -436,6 +347,4 @@ PYBIND11_MODULE(_impulse, m) {
       },
       py::arg("path"), py::arg("model"), py::arg("body"), py::arg("latent"), py::arg("layers"),
       py::arg("seed") = 0, py::arg("scale") = 1.0, py::arg("volume_ratio") = false);
-  m.def("validate_weights", [](const std::string& path) { read_weights(path); },
-        "Read a weights file with the C++ loader (raises WeightsError saying what differs)");
 }
