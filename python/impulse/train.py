@@ -412,7 +412,12 @@ def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, per_dat
     return gap_summary([g for _, g in gaps])
 
 
-def plot_log(rows, path):
+LOSS_LABELS = {"potential": "loss (Phi(x) - Phi(x_m)) / scale",
+               "log_gap": "loss log(gap + eps)"}
+
+
+def plot_log(rows, path, loss_kind="potential"):
+    """The run's loss per iteration (its running median) and its validation gaps."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -427,7 +432,7 @@ def plot_log(rows, path):
         ax[0].legend(fontsize=8)
     ax[0].set_yscale("symlog", linthresh=1e-2)
     ax[0].set_xlabel("iteration")
-    ax[0].set_ylabel("loss (Phi(x) - Phi(x_m)) / (M lbar^2 / dt^2)")
+    ax[0].set_ylabel(LOSS_LABELS[loss_kind])
     val = [r for r in rows if r["gap_median"] == r["gap_median"] and r["gap_median"] != ""]
     if val:
         ax[1].plot([r["iteration"] for r in val], [r["gap_median"] for r in val], "o-", label="median")
@@ -625,7 +630,7 @@ def train(c, resume=False, device="cpu", log=print):
                 w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
                 w.writeheader()
                 w.writerows(rows)
-            plot_log(rows, os.path.join(c["output"], "loss.png"))
+            plot_log(rows, os.path.join(c["output"], "loss.png"), c["loss"])
         if done:
             break
     return evaluated, rows, gap
