@@ -65,7 +65,10 @@ JsonObject JsonObject::object(const std::string& key) {
 }
 
 std::optional<JsonObject> JsonObject::optional_object(const std::string& key) {
-  if (!has(key)) return std::nullopt;
+  if (!has(key)) {
+    used_.insert(key);  // a valid key all the same (finish() lists it)
+    return std::nullopt;
+  }
   return object(key);
 }
 

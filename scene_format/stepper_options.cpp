@@ -63,7 +63,7 @@ ConstrainedOptions read_constrained(JsonObject c) {
   o.max_iterations = c.integer("max_iterations", o.max_iterations, 1, kNoLimit);
   o.print_level = c.integer("print_level", o.print_level, 0, 12);
   o.linear_solver = c.string("linear_solver", o.linear_solver);
-  if (c.has("ie")) o.warm_start = read_newton(c.object("ie"));
+  if (auto ie = c.optional_object("ie")) o.warm_start = read_newton(std::move(*ie));
   c.finish("option for the ie-constrained stepper");
   return o;
 }

@@ -51,6 +51,17 @@ TEST(StepperFactory, BadOptionsNameTheirPath) {
   expect_option_errors("ie", cases);
 }
 
+TEST(StepperFactory, AnUnknownOptionListsEveryValidOneAbsentOnesToo) {
+  const std::pair<nlohmann::json, std::string> cases[] = {
+      {{{"tolerence", 1e-10}},
+       "steppers.ie-constrained.tolerence: unknown option for the ie-constrained stepper (valid here: ie, "
+       "linear_solver, max_iterations, print_level, tolerance)"},
+      {{{"ie", {{"projection", "sometimes"}}}},
+       "steppers.ie-constrained.ie.projection: expected one of \"always\", \"adaptive\", \"never\", \"shifted\", got \"sometimes\""},
+  };
+  expect_option_errors("ie-constrained", cases);
+}
+
 TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
   const std::pair<nlohmann::json, std::string> cases[] = {
       {{{"weights", "w.h5"}, {"contact_iterations", 0}},
