@@ -1,8 +1,8 @@
 #include "io/install_layout.hpp"
 
 #include <cstdlib>
-#include <vector>
 #include <system_error>
+#include <vector>
 
 #include <dlfcn.h>
 
@@ -16,21 +16,22 @@
 namespace impulse {
 namespace {
 
-/// <prefix>/share/impulse for a program running as <prefix>/bin/NAME, when it exists.
-std::filesystem::path installed_data_dir() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec || exe.parent_path().filename() != "bin") return {};
-  const std::filesystem::path data = exe.parent_path().parent_path() / "share" / "impulse";
-  return std::filesystem::is_directory(data / "assets", ec) ? data : std::filesystem::path{};
-}
-
-constexpr const char* kFileReader = "impulse-file-reader";
-
+/// The running program's path (empty if /proc/self/exe cannot be read).
 std::filesystem::path running_program() {
   std::error_code ec;
   return std::filesystem::read_symlink("/proc/self/exe", ec);
 }
+
+/// <prefix>/share/impulse for a program running as <prefix>/bin/NAME, when it exists.
+std::filesystem::path installed_data_dir() {
+  const std::filesystem::path exe = running_program();
+  if (exe.empty() || exe.parent_path().filename() != "bin") return {};
+  const std::filesystem::path data = exe.parent_path().parent_path() / "share" / "impulse";
+  std::error_code ec;
+  return std::filesystem::is_directory(data / "assets", ec) ? data : std::filesystem::path{};
+}
+
+constexpr const char* kFileReader = "impulse-file-reader";
 
 /// The shared object or program this code was loaded from (the Python
 /// extension, when the bindings call it).
