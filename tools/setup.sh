@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libsuitesparse-dev libtbb-dev libxsmm-dev libdnnl-dev
+  ocl-icd-opencl-dev  # libdnnl-dev's CMake config requires OpenCL, only a Recommends of it
   libhdf5-dev hdf5-tools libassimp-dev libopenvdb-dev coinor-libipopt-dev
   libgmsh-dev gmsh python3-gmsh
   nlohmann-json3-dev libcli11-dev
