@@ -73,6 +73,7 @@ void add_phases(const NeuralPhaseTimes& t, NeuralPhaseTimes* sum) {
   sum->impulse_ms += t.impulse_ms;
   sum->contact_ms += t.contact_ms;
   sum->refine_ms += t.refine_ms;
+  sum->line_search_ms += t.line_search_ms;
   sum->projection_ms += t.projection_ms;
 }
 
@@ -81,11 +82,11 @@ void print_phases(long steps, const NeuralPhaseTimes& sum) {
   if (steps <= 0 || sum.network_ms() == 0.0) return;
   const double n = double(steps);
   std::printf("network step phases ms/step (mean): momentum step %.2f, features %.2f, network %.2f "
-              "(matmul %.2f, pointwise %.2f, gather/scatter %.2f), impulses %.2f, contact %.2f, refine %.2f, "
-              "velocities %.2f\n",
+              "(matmul %.2f, pointwise %.2f, gather/scatter %.2f), impulses %.2f, line search %.2f, contact %.2f, "
+              "refine %.2f, velocities %.2f\n",
               sum.momentum_step_ms / n, sum.features_ms / n, sum.network_ms() / n, sum.matmul_ms / n,
-              sum.pointwise_ms / n, sum.gather_scatter_ms / n, sum.impulse_ms / n, sum.contact_ms / n,
-              sum.refine_ms / n, sum.projection_ms / n);
+              sum.pointwise_ms / n, sum.gather_scatter_ms / n, sum.impulse_ms / n, sum.line_search_ms / n,
+              sum.contact_ms / n, sum.refine_ms / n, sum.projection_ms / n);
 }
 
 /// The one line of an output fault (exit 4): the file, frame and reason, and

@@ -10,6 +10,7 @@ add_library(impulse_neural
   stage_times.cpp
   momentum_gnn_stepper.cpp
   network_weights.cpp
+  network_line_search.cpp
   neural_stepper.cpp
   velocity_projection.cpp
 )

@@ -94,6 +94,15 @@ void NeuralStepper::refine(const Model& model, const State& state, Positions* x,
   stats->newton_trace = std::move(r.newton_trace);
 }
 
+void NeuralStepper::predict_and_search(const Model& model, const State& start,
+                                       const std::vector<char>& pinned, const Positions& x_m,
+                                       Positions* x) {
+  predict(model, start, pinned, x);
+  if (!line_search_) return;
+  PhaseClock clock(&times_->line_search_ms);
+  line_search_->search(x_m, pinned, x);
+}
+
 void NeuralStepper::do_prepare(const Model& model) {
   if (bound_ == model.id()) return;
   bound_ = 0;  // until this model is bound: a refused one leaves no half-bound state
@@ -103,6 +112,7 @@ void NeuralStepper::do_prepare(const Model& model) {
   spread_ = contact_ && options_.contact_spread_rings > 0
                 ? std::make_unique<ContactImpulseSpread>(graph_, model.masses(), options_.contact_spread_rings)
                 : nullptr;
+  line_search_ = options_.line_search ? std::make_unique<NetworkLineSearch>(model) : nullptr;
   bind(model);
   bound_ = model.id();
 }
@@ -126,8 +136,8 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
     }
     x_m = next->x;
   }
-  // 2. Network.
-  predict(model, state, pinned, &next->x);
+  // 2. Network, and 2a. its line search.
+  predict_and_search(model, state, pinned, x_m, &next->x);
   // 2b. Contact again on the network's output; its displacement is a contact
   //     impulse, so it joins the momentum step's for the projection's targets.
   //     With contact_iterations > 1 the network runs again from the momentum
@@ -149,7 +159,7 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
       }
       x_m += spread_ ? spread_->spread(displacement, pinned) : displacement;
       next->x = x_m;
-      predict(model, state, pinned, &next->x);
+      predict_and_search(model, state, pinned, x_m, &next->x);
     }
   }
   // 2c. Refinement: ie-qn iterations on the full eq. 9 potential.

@@ -9,6 +9,8 @@
 //      paper: docs/neural.md), repeated contact_iterations times from x_m plus
 //      the contact displacement so far, optionally spread over the contact
 //      vertices' k-rings (contact_spread_rings);
+//   2a. with line_search (the default), each prediction moved to the lowest
+//      step potential on the ray from x_m through it (neural/network_line_search.hpp);
 //   2c. with refine_iterations k > 0, k ie-qn iterations (L-BFGS on the full
 //      eq. 9 potential, contact and friction included) from that prediction: the
 //      speed-accuracy knob, k = 0 the pure network, large k implicit Euler
@@ -30,6 +32,7 @@
 
 #include "neural/contact_impulse_spread.hpp"
 #include "neural/mesh_graph.hpp"
+#include "neural/network_line_search.hpp"
 #include "neural/network_weights.hpp"
 #include "sim/quasi_newton_stepper.hpp"
 #include "sim/stepper.hpp"
@@ -55,6 +58,11 @@ struct NeuralOptions {
   /// contact solve), before the velocities (docs/neural.md, "Refinement").
   /// 0: none, the stepper as without the option, bit for bit.
   int refine_iterations = 0;
+  /// Moves each network prediction to the lowest step potential on the ray
+  /// from the momentum step through it (neural/network_line_search.hpp;
+  /// docs/neural.md, "Line search along the network's step"). Off: the
+  /// network's prediction as it is, bit for bit.
+  bool line_search = true;
   /// The network's matrix products in bfloat16 with float32 accumulation
   /// (neural/matrix_product.hpp; CPUs with AVX-512 BF16). Off: float32, the
   /// precision the networks were trained and the parity tests run in.
@@ -89,6 +97,9 @@ class NeuralStepper : public Stepper {
   double flops_ = 0;
 
  private:
+  /// Step 2 and 2a: the prediction from x_m (in *x), then its line search.
+  void predict_and_search(const Model& model, const State& start, const std::vector<char>& pinned,
+                          const Positions& x_m, Positions* x);
   /// Step 2c: options().refine_iterations ie-qn iterations from *x.
   void refine(const Model& model, const State& state, Positions* x, StepStats* stats);
 
@@ -99,6 +110,7 @@ class NeuralStepper : public Stepper {
   std::unique_ptr<class MomentumStepContact> contact_;
   std::unique_ptr<ContactImpulseSpread> spread_;
   std::unique_ptr<QuasiNewtonStepper> refiner_;  ///< with refine_iterations > 0
+  std::unique_ptr<NetworkLineSearch> line_search_;  ///< with line_search, for the bound model
   NeuralPhaseTimes* times_ = nullptr;
 };
 

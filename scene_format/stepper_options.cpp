@@ -77,6 +77,7 @@ NeuralOptions read_neural(const std::string& name, JsonObject c, std::string* we
   o.contact_iterations = c.integer("contact_iterations", o.contact_iterations, 1, 1000);
   o.contact_spread_rings = c.integer("contact_spread_rings", o.contact_spread_rings, 0, 20);
   o.refine_iterations = c.integer("refine_iterations", o.refine_iterations, 0, 100000);
+  o.line_search = c.boolean("line_search", o.line_search);
   o.bf16 = c.boolean("bf16", o.bf16);
   if (o.bf16 && !bf16_products_supported())
     c.fail("bf16", "this CPU has no AVX-512 BF16, which the bf16 products need");

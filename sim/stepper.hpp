@@ -50,6 +50,7 @@ struct NeuralPhaseTimes {
   double pointwise_ms = 0.0;      ///< GELU, LayerNorm, residual adds
   double gather_scatter_ms = 0.0; ///< node rows to edges, messages to receivers, edge pooling
   double impulse_ms = 0.0;        ///< impulses from the decoded weights and the position update
+  double line_search_ms = 0.0;    ///< the line search along each network prediction (line_search)
   double contact_ms = 0.0;        ///< the second contact solve(s) on the network's output
   double refine_ms = 0.0;         ///< refine_iterations of ie-qn
   double projection_ms = 0.0;     ///< velocities and their projection (eqs. 21-26)

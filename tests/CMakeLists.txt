@@ -81,6 +81,7 @@ add_executable(test_neural
   neural/test_impulse_assembly.cpp
   neural/test_model_caches.cpp
   neural/test_momentum_conservation.cpp
+  neural/test_network_line_search.cpp
   neural/test_neural_geometry.cpp
   neural/test_neural_steppers.cpp
   neural/test_refinement.cpp

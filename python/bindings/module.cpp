@@ -10,6 +10,7 @@
 
 #include "neural/contact_impulse_spread.hpp"
 #include "neural/mesh_graph.hpp"
+#include "neural/network_line_search.hpp"
 #include "eval/step_problem.hpp"
 #include "datagen/dataset_generator.hpp"
 #include "io/dataset_file.hpp"
@@ -198,6 +199,7 @@ PYBIND11_MODULE(_impulse, m) {
         phases["impulse_ms"] = n.impulse_ms;
         phases["contact_ms"] = n.contact_ms;
         phases["refine_ms"] = n.refine_ms;
+        phases["line_search_ms"] = n.line_search_ms;
         phases["projection_ms"] = n.projection_ms;
         phases["layer_ms"] = n.layer_ms;
         d["neural_phases"] = phases;
@@ -320,6 +322,23 @@ PYBIND11_MODULE(_impulse, m) {
           },
           py::arg("displacement"), py::arg("pinned"),
           "delta_j = sum_b m_b d_b / M_b over the rings holding j (pinned: StepProblem.pinned_mask(t + dt))");
+
+  py::class_<NetworkLineSearch>(m, "NetworkLineSearch",
+                                "The neural steppers' line search along a network's step (line_search): "
+                                "the lowest eq. 9 potential without contact on the ray from x_m through "
+                                "the prediction")
+      .def(py::init([](const StepProblem& p) { return std::make_unique<NetworkLineSearch>(p.model()); }),
+           py::arg("problem"), py::keep_alive<1, 2>())
+      .def(
+          "search",
+          [](NetworkLineSearch& s, const StepProblem& p, double t_end, const Positions& x_m, Positions x) {
+            if (x.rows() != p.model().vertex_count() || x_m.rows() != x.rows())
+              throw py::value_error("x_m and the prediction need one row per vertex");
+            const LineSearchOutcome o = s.search(x_m, p.pinned_mask(t_end), &x);
+            return py::make_tuple(x, o.alpha, o.evaluations);
+          },
+          py::arg("problem"), py::arg("t_end"), py::arg("x_m"), py::arg("predicted"),
+          "(the point returned (V, 3), alpha, potential gradients evaluated) for the step ending at t_end");
 
   m.def(
       "write_trajectory",

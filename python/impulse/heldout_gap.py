@@ -2,7 +2,7 @@
 
     python3 -m impulse.heldout_gap --config python/configs/momentum_gnn_solid_multiscale.json \
         --weights assets/weights/momentum_gnn_solid.h5 runs/momentum_gnn_solid_multiscale/weights.h5 \
-        [--samples 64] [--seed 1] [--json out.json]
+        [--samples 64] [--seed 1] [--line-search] [--json out.json]
 
 The states are the trainer's (impulse.train.split_held_out of the config's
 datasets, then impulse.train.validation_gaps: frames without noise, the IE
@@ -10,7 +10,8 @@ reference re-solved at the config's validation_tolerance), drawn with the same
 seed for every weights file, so the numbers compare networks directly; this is
 how docs/training.md decides whether new weights beat the shipped ones. Prints,
 per weights file, the median and 90th percentile of the gap over all held-out
-states and per dataset.
+states and per dataset. With --line-search, the gap of the point the steppers'
+line search along the network's step returns (their default; impulse.line_search).
 """
 import argparse
 import json
@@ -20,7 +21,7 @@ from . import data, train
 from .weights import load_weights
 
 
-def heldout_gaps(c, weights_paths, samples, seed):
+def heldout_gaps(c, weights_paths, samples, seed, line_search=False):
     """{weights path: {"all": (median, p90, n), dataset path: (median, p90, n), ...}}."""
     trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
     _, held_out = train.split_held_out(trajectories, c["validation_fraction"], c["validation_split"] == "per_dataset")
@@ -29,7 +30,8 @@ def heldout_gaps(c, weights_paths, samples, seed):
         net = load_weights(w)
         net.eval()
         per = {}
-        overall = train.validate(net, held_out, samples, seed, c["validation_tolerance"], c, per_dataset=per)
+        overall = train.validate(net, held_out, samples, seed, c["validation_tolerance"], c, per_dataset=per,
+                                 line_search=line_search)
         out[w] = {"all": overall, **per}
     return out
 
@@ -40,10 +42,12 @@ def main(argv=None):
     p.add_argument("--weights", nargs="+", required=True)
     p.add_argument("--samples", type=int, default=64)
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--line-search", action="store_true",
+                   help="the gap after the steppers' line search along the network's step")
     p.add_argument("--json")
     a = p.parse_args(argv)
     c = train.load_config(a.config, {})
-    results = heldout_gaps(c, a.weights, a.samples, a.seed)
+    results = heldout_gaps(c, a.weights, a.samples, a.seed, a.line_search)
     for w, r in results.items():
         print(f"{w}: all {r['all'][0]:.4g} / {r['all'][1]:.4g} (median / p90, {r['all'][2]} states)")
         for d, (median, p90, n) in r.items():

@@ -5,6 +5,8 @@ implementation)."""
 import numpy as np
 import torch
 
+from . import line_search
+
 
 class StepPotential(torch.autograd.Function):
     """Phi(x_pred) for the step from (t, x, v) of `problem`; dPhi/dx from C++."""
@@ -23,6 +25,34 @@ class StepPotential(torch.autograd.Function):
 
 def step_potential(x_pred, problem, t, x, v):
     return StepPotential.apply(x_pred, problem, t, x, v)
+
+
+class SearchedStepPotential(torch.autograd.Function):
+    """Phi at the point the steppers' line search along the network's step
+    returns, x* = x_m + alpha* (x_pred - x_m) (impulse.line_search; searched on
+    `search_problem`'s potential without contact), what the stepper outputs
+    ("loss_line_search"). By the envelope theorem its gradient in x_pred is
+    alpha* dPhi/dx(x*): phi'(alpha*) = 0 at an interior minimum, and alpha* is
+    locally constant at an end of [0, 4]."""
+
+    @staticmethod
+    def forward(ctx, x_pred, problem, t, x, v, x_m, search_problem, t_end):
+        y = x_pred.detach().cpu().numpy().astype(np.float64)
+        x_star, alpha = line_search.searched(search_problem, t_end, x_m, y)
+        value, grad = problem.potential_and_gradient(t, x, v, x_star)
+        ctx.save_for_backward(torch.as_tensor(alpha * grad, dtype=x_pred.dtype, device=x_pred.device))
+        return x_pred.new_tensor(value)
+
+    @staticmethod
+    def backward(ctx, g):
+        (grad,) = ctx.saved_tensors
+        return g * grad, None, None, None, None, None, None, None
+
+
+def searched_step_potential(x_pred, problem, t, x, v, x_m, t_end, search_problem=None):
+    """SearchedStepPotential; search_problem (default: problem) is the StepProblem
+    whose model the line search uses, t_end the step's end time."""
+    return SearchedStepPotential.apply(x_pred, problem, t, x, v, x_m, search_problem or problem, t_end)
 
 
 class ContactAfterNetwork(torch.autograd.Function):

@@ -1,6 +1,7 @@
 """One step of a PyTorch network on a StepProblem, exactly as the C++ neural
 steppers do it (neural/neural_stepper.cpp): momentum step (pins, contact) from
-C++, the network, with colliders the second contact solve (penalty only) on its
+C++, the network and its line search along the network's step (line_search),
+with colliders the second contact solve (penalty only) on its
 output (repeated with the network contact_iterations times, the contact
 displacements fed back spread over k-rings with contact_spread_rings),
 finite-difference velocities and the velocity projection of every body
@@ -10,13 +11,15 @@ import torch
 
 import _impulse
 
+from . import line_search
 from .model import MeshGraphNet, material_columns, prepare_graph, project_velocities
 
 
 class TorchStepper:
     def __init__(self, net, problem, velocity_projection=True, device="cpu", contact_after_network=True,
-                 contact_iterations=1, contact_spread_rings=0):
+                 contact_iterations=1, contact_spread_rings=0, line_search=True):
         self.net, self.problem, self.vp = net, problem, velocity_projection
+        self.line_search = line_search
         self.contact_after_network = contact_after_network
         self.contact_iterations = contact_iterations
         self.spread = contact_spread(problem, contact_spread_rings)
@@ -40,11 +43,17 @@ class TorchStepper:
             return self.net(self.graph, self.tensors, xs, xm, pinned, torch.as_tensor(v), self.rest)
         return self.net(self.graph, self.tensors, xs, xm, pinned)
 
+    def searched(self, t, x_m, x_next):
+        """The prediction moved by the steppers' line search (with line_search; torch)."""
+        if not self.line_search:
+            return x_next
+        return torch.as_tensor(line_search.searched(self.problem, t + self.model["dt"], x_m, x_next.numpy())[0])
+
     @torch.no_grad()
     def step(self, t, x, v):
         pinned = self.problem.pinned_mask(t + self.model["dt"])
         x_m = contact_momentum_step(self.problem, self.spread, t, x, v, pinned)
-        x_next = self.predict(t, x, v, x_m)
+        x_next = self.searched(t, x_m, self.predict(t, x, v, x_m))
         if self.contact_after_network and self.problem.has_contact:
             # Coupled contact (contact_iterations): rerun the network from the
             # momentum step plus the contact displacement so far (spread).
@@ -54,7 +63,7 @@ class TorchStepper:
                 if not displacement.any():
                     break
                 x_m = x_m + joined_displacement(self.spread, displacement, pinned)
-                x_next = self.predict(t, x, v, x_m)
+                x_next = self.searched(t, x_m, self.predict(t, x, v, x_m))
         return finish_step(self.problem, self.model, self.tensors["masses"], t, x, v, x_m, x_next, self.vp,
                            self.contact_after_network)
 

@@ -30,7 +30,8 @@ import torch.distributed as dist
 
 import _impulse
 from . import batch, data, split_dataset, stepping, threads
-from .loss import contact_after_network, optimality_gap, step_potential
+from . import line_search as line_search_module
+from .loss import contact_after_network, optimality_gap, searched_step_potential, step_potential
 from .model import MeshGraphNet, MomentumGNN
 from .weight_average import WeightAverage
 from .output_files import exit_on_output_failure, replace_atomically, save_figure
@@ -47,7 +48,7 @@ DEFAULTS = {
     "dataset_weights": None, "progress_every": 50, "minutes": None,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
     "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
-    "loss_without_contact": False, "weight_average_decay": None,
+    "loss_without_contact": False, "weight_average_decay": None, "loss_line_search": False,
 }
 
 
@@ -95,6 +96,9 @@ def complete_config(user, path, overrides=None):
         c["output"] = os.path.join("runs", os.path.splitext(os.path.basename(path))[0])
     if c["loss"] not in ("potential", "log_gap"):
         raise SystemExit(f"{path}: loss: expected 'potential' or 'log_gap', got {c['loss']!r}")
+    if c["loss_line_search"] and c["loss_after_contact"]:
+        raise SystemExit(f"{path}: loss_line_search: not with loss_after_contact (the steppers search before "
+                         "their second contact solve)")
     if c["loss_scale"] not in ("inertia", "inertia_and_stiffness"):
         raise SystemExit(f"{path}: loss_scale: expected 'inertia' or 'inertia_and_stiffness', got {c['loss_scale']!r}")
     if not c["datasets"]:
@@ -284,7 +288,10 @@ def prediction_loss(c, s, x_pred):
     if v_loss is not None:
         v = v_loss
     phi_m = problem.potential(t, x, v, s.x_m)
-    phi = step_potential(x_pred, problem, t, x, v)
+    if c["loss_line_search"]:  # the stepper's output: the line search along the network's step
+        phi = searched_step_potential(x_pred, problem, t, x, v, s.x_m, t + traj.model["dt"], traj.problem)
+    else:
+        phi = step_potential(x_pred, problem, t, x, v)
     if c["loss"] == "potential":
         return (phi - phi_m) / loss_scale(c, traj)
     phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, c["validation_tolerance"])[1])
@@ -371,8 +378,10 @@ def learning_rate(c, iteration, seconds=None):
 
 
 @torch.no_grad()
-def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
-    """[(dataset path, optimality gap)] on held-out frames (no noise) against IE steps re-solved at `tolerance`.
+def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, line_search=False):
+    """[(dataset path, optimality gap)] on held-out frames (no noise) against IE steps re-solved at `tolerance`;
+    with line_search, the gap of the point the steppers' line search along the
+    network's step returns (impulse.line_search).
 
     The dataset's next frame is an IE step at the dataset's (looser) tolerance;
     on nearly rigid states Phi(x_m) - Phi(x_IE) is so small that the error of
@@ -390,7 +399,10 @@ def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None):
         phi_ie = problem.potential(t, x, v_problem, problem.solve(t, x, v_problem, tolerance)[1])
         if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
             continue  # the momentum step is already optimal here
-        phi = problem.potential(t, x, v_problem, predict(net, traj, t, x, v, x_m).cpu().numpy())
+        x_net = predict(net, traj, t, x, v, x_m).cpu().numpy()
+        if line_search:  # what the stepper returns (before its second contact solve)
+            x_net = line_search_module.searched(traj.problem, t + traj.model["dt"], x_m, x_net)[0]
+        phi = problem.potential(t, x, v_problem, x_net)
         gaps.append((traj.path, optimality_gap(phi, phi_ie, phi_m)))
     return gaps
 
@@ -401,11 +413,11 @@ def gap_summary(gaps):
     return (float(np.median(g)), float(np.percentile(g, 90)), len(g)) if len(g) else (math.nan, math.nan, 0)
 
 
-def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, per_dataset=None):
+def validate(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, per_dataset=None, line_search=False):
     """(median, p90, count) of validation_gaps over all held-out trajectories;
     with a dict `per_dataset`, also fills it with each dataset's summary of the
     same samples (dataset path -> (median, p90, count))."""
-    gaps = validation_gaps(net, trajectories, samples, seed, tolerance, c)
+    gaps = validation_gaps(net, trajectories, samples, seed, tolerance, c, line_search)
     if per_dataset is not None:
         for path in dict.fromkeys(p for p, _ in gaps):
             per_dataset[path] = gap_summary([g for p, g in gaps if p == path])
@@ -606,7 +618,7 @@ def train(c, resume=False, device="cpu", log=print):
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
             per_dataset = {}
             gap = validate(evaluated, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c,
-                           per_dataset=per_dataset)
+                           per_dataset=per_dataset, line_search=c["loss_line_search"])
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
             export(evaluated, c, ranges, c["output"], it + 1, gap)
             if gap[0] < best_median:  # NaN (no states) never is

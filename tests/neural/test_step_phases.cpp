@@ -26,8 +26,8 @@ BuiltScene box_on_ground() {
 }
 
 double sum_of_phases(const NeuralPhaseTimes& t) {
-  return t.momentum_step_ms + t.features_ms + t.network_ms() + t.impulse_ms + t.contact_ms + t.refine_ms +
-         t.projection_ms;
+  return t.momentum_step_ms + t.features_ms + t.network_ms() + t.impulse_ms + t.line_search_ms + t.contact_ms +
+         t.refine_ms + t.projection_ms;
 }
 
 TEST(StepPhases, EveryPhaseOfAMomentumGnnStepIsTimedInsideItsTotal) {
@@ -47,7 +47,7 @@ TEST(StepPhases, EveryPhaseOfAMomentumGnnStepIsTimedInsideItsTotal) {
     for (const auto& [name, ms] : {std::pair{"momentum_step", t.momentum_step_ms}, {"features", t.features_ms},
                                    {"matmul", t.matmul_ms}, {"pointwise", t.pointwise_ms},
                                    {"gather_scatter", t.gather_scatter_ms}, {"impulse", t.impulse_ms},
-                                   {"contact", t.contact_ms}, {"refine", t.refine_ms},
+                                   {"line_search", t.line_search_ms}, {"contact", t.contact_ms}, {"refine", t.refine_ms},
                                    {"projection", t.projection_ms}})
       EXPECT_GT(ms, 0.0) << name << " at step " << n;
     ASSERT_EQ(int(t.layer_ms.size()), layers) << "one entry per layer, not accumulated over steps";
@@ -63,12 +63,14 @@ TEST(StepPhases, PhasesAStepDoesNotRunStayZero) {
       random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 16, 2, 3, 0.01));
   NeuralOptions options;
   options.contact_after_network = false;
+  options.line_search = false;
   MeshGraphNetStepper mgn(w, options);
   State next;
   mgn.step(scene.model, scene.initial, &next);
   const NeuralPhaseTimes& t = mgn.last_stats().neural;
   EXPECT_EQ(t.contact_ms, 0.0);
   EXPECT_EQ(t.refine_ms, 0.0);
+  EXPECT_EQ(t.line_search_ms, 0.0);
   EXPECT_GT(t.matmul_ms, 0.0);
   EXPECT_GT(t.features_ms, 0.0);
   EXPECT_LE(sum_of_phases(t), mgn.last_stats().total_ms);

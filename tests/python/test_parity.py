@@ -1,5 +1,7 @@
 """The PyTorch models and the C++ steppers agree to float rounding on the same
-weights and inputs, for tets and shells, with and without velocity projection."""
+weights and inputs, for tets and shells, with and without velocity projection,
+and with and without the line search along the network's step (off where the
+network itself is compared: random weights' steps are mostly cut away by it)."""
 import json
 import os
 
@@ -37,41 +39,47 @@ def scene_file(tmp_path, body, ground=False):
     return str(p)
 
 
-@pytest.mark.parametrize("kind", ["momentum-gnn", "mgn"])
+@pytest.mark.parametrize("kind,projection,line_search",
+                         [("momentum-gnn", True, False), ("momentum-gnn", False, False), ("mgn", True, False),
+                          ("mgn", False, False), ("momentum-gnn", True, True)])  # these mgn steps are uphill
 @pytest.mark.parametrize("body", ["solid", "shell"])
-@pytest.mark.parametrize("projection", [True, False])
-def test_torch_matches_cpp(tmp_path, kind, body, projection):
+def test_torch_matches_cpp(tmp_path, kind, body, projection, line_search):
     weights = str(tmp_path / "w.h5")
     _impulse.write_random_weights(weights, kind, body, 16, 3, seed=4, scale=0.3)
     scene = impulse.load_scene(scene_file(tmp_path, body))
-    cpp = impulse.make_stepper(kind, json.dumps({"weights": weights, "velocity_projection": projection}))
+    cpp = impulse.make_stepper(kind, json.dumps({"weights": weights, "velocity_projection": projection,
+                                                 "line_search": line_search}))
     problem = impulse.StepProblem.from_scene(scene)
-    torch_stepper = TorchStepper(load_weights(weights), problem, velocity_projection=projection)
+    torch_stepper = TorchStepper(load_weights(weights), problem, velocity_projection=projection,
+                                 line_search=line_search)
     t, x, v = 0.0, scene.x0, scene.v0
     t1, x1, v1 = cpp.step(scene, t, x, v)
     t2, x2, v2 = torch_stepper.step(t, x, v)
     x_m = problem.momentum_step(t, x, v)
     correction = np.abs(x1 - x_m).max()
-    assert correction > 1e-4, "the network must change the momentum step"
+    assert correction > (1e-6 if line_search else 1e-4), "the network must change the momentum step"
     assert np.abs(x1 - x2).max() <= 1e-5 * correction
     dv = np.abs(v1 - (x_m - x) / 0.01).max()
     assert np.abs(v1 - v2).max() <= 1e-5 * dv
 
 
 @pytest.mark.parametrize("body", ["solid", "shell"])
-@pytest.mark.parametrize("contact_after_network,contact_iterations,rings",
-                         [(True, 1, 0), (False, 1, 0), (True, 3, 0), (True, 3, 2), (False, 1, 1)])
-def test_torch_matches_cpp_with_contact(tmp_path, body, contact_after_network, contact_iterations, rings):
+@pytest.mark.parametrize("contact_after_network,contact_iterations,rings,line_search",
+                         [(True, 1, 0, False), (False, 1, 0, False), (True, 3, 0, False), (True, 3, 2, False),
+                          (False, 1, 1, False), (True, 3, 2, True)])
+def test_torch_matches_cpp_with_contact(tmp_path, body, contact_after_network, contact_iterations, rings,
+                                        line_search):
     weights = str(tmp_path / "w.h5")
     _impulse.write_random_weights(weights, "momentum-gnn", body, 16, 3, seed=4, scale=0.3)
     scene = impulse.load_scene(scene_file(tmp_path, body, ground=True))
-    options = {"weights": weights, "contact_after_network": contact_after_network}
+    options = {"weights": weights, "contact_after_network": contact_after_network, "line_search": line_search}
     cpp = impulse.make_stepper("momentum-gnn", json.dumps({**options, "contact_iterations": contact_iterations,
                                                             "contact_spread_rings": rings}))
     problem = impulse.StepProblem.from_scene(scene)
     assert problem.has_contact
     torch_stepper = TorchStepper(load_weights(weights), problem, contact_after_network=contact_after_network,
-                                 contact_iterations=contact_iterations, contact_spread_rings=rings)
+                                 contact_iterations=contact_iterations, contact_spread_rings=rings,
+                                 line_search=line_search)
     t, x, v = 0.0, scene.x0, scene.v0
     t1, x1, v1 = cpp.step(scene, t, x, v)
     if contact_iterations > 1 or rings:  # passes and spread change the step (else this case tests nothing new)
@@ -81,7 +89,7 @@ def test_torch_matches_cpp_with_contact(tmp_path, body, contact_after_network, c
     x_m = problem.momentum_step(t, x, v)
     assert np.abs(x_m - (x + 0.01 * v + 1e-4 * np.array([0, -9.81, 0]))).max() > 1e-4, "contact acts"
     correction = np.abs(x1 - x_m).max()
-    assert correction > 1e-4
+    assert correction > (1e-6 if line_search else 1e-4)
     assert np.abs(x1 - x2).max() <= 1e-5 * correction
     assert np.abs(v1 - v2).max() <= 1e-5 * np.abs(v1 - (x_m - x) / 0.01).max()
 
@@ -109,11 +117,12 @@ def test_torch_matches_cpp_with_the_volume_ratio_input(tmp_path, projection):
     net = load_weights(weights)
     assert net.volume_ratio and net.edge_features[-1] == VOLUME_RATIO
     scene = impulse.load_scene(scene_file(tmp_path, "solid"))
-    cpp = impulse.make_stepper("momentum-gnn", json.dumps({"weights": weights, "velocity_projection": projection}))
+    cpp = impulse.make_stepper("momentum-gnn", json.dumps({"weights": weights, "velocity_projection": projection,
+                                                           "line_search": False}))
     problem = impulse.StepProblem.from_scene(scene)
     t, x, v = 0.0, scene.x0, scene.v0
     t1, x1, v1 = cpp.step(scene, t, x, v)
-    t2, x2, v2 = TorchStepper(net, problem, velocity_projection=projection).step(t, x, v)
+    t2, x2, v2 = TorchStepper(net, problem, velocity_projection=projection, line_search=False).step(t, x, v)
     x_m = problem.momentum_step(t, x, v)
     correction = np.abs(x1 - x_m).max()
     assert correction > 1e-4

@@ -76,9 +76,10 @@ def config(dataset, out, **kw):
     return str(path)
 
 
-@pytest.mark.parametrize("loss_kind", ["potential", "log_gap"])
-def test_a_few_iterations_lower_the_loss(dataset, tmp_path, loss_kind):
-    c = train.load_config(config(dataset, tmp_path / "run", iterations=30, batch_size=4, loss=loss_kind), {})
+@pytest.mark.parametrize("loss_kind,line_search", [("potential", False), ("log_gap", False), ("log_gap", True)])
+def test_a_few_iterations_lower_the_loss(dataset, tmp_path, loss_kind, line_search):
+    c = train.load_config(config(dataset, tmp_path / "run", iterations=30, batch_size=4, loss=loss_kind,
+                                 loss_line_search=line_search), {})
     c["seed"] = 3
     net = train.make_net(c)
     trajectories = data.load_trajectories(dataset)
