@@ -40,6 +40,9 @@ LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, const std::vec
   d_ = *x - x_m;
   evaluations_ = 0;
   const Point start = evaluate(0.0), network = evaluate(1.0);
+  // A non-finite prediction is left as it is, for the stepper's own check to
+  // report (never hidden behind the momentum step).
+  if (!std::isfinite(network.phi) || !std::isfinite(network.slope)) return {1.0, evaluations_, network.phi, network.phi};
   Point best = network.phi <= start.phi ? network : start;
   auto keep = [&](const Point& p) {
     if (p.phi < best.phi) best = p;

@@ -34,6 +34,12 @@ std::string cube_scene(int steps) {
               "initial_velocity": {"linear": [1, 0, 0], "angular": [0, 2, 0]}}]})";
 }
 
+/// cube_scene with stepper options, e.g. R"("mgn": {"line_search": false})".
+std::string cube_scene_with_steppers(int steps, const std::string& steppers) {
+  std::string s = cube_scene(steps);
+  return s.insert(s.size() - 1, R"(, "steppers": {)" + steppers + "}");
+}
+
 TEST(Cli, VersionIsTheProjectVersion) {
   const Result r = run("--version");
   EXPECT_EQ(r.code, 0);
@@ -172,7 +178,9 @@ TEST(Cli, EveryPaperSceneValidates) {
 
 TEST(Cli, CompareWritesSummaryFiguresAndReport) {
   const auto dir = fresh_directory();
-  const auto scene = write_file(dir / "cube.json", cube_scene(12));
+  // mgn without its line search: these random weights' steps are uphill, and
+  // the search would return the momentum step, which keeps momentum.
+  const auto scene = write_file(dir / "cube.json", cube_scene_with_steppers(12, R"("mgn": {"line_search": false})"));
   for (const char* kind : {"momentum-gnn", "mgn"})
     ASSERT_EQ(run(std::string("weights init --model ") + kind + " --body solid --latent 8 --layers 2 --scale 0.05 --out " +
                   (dir / (std::string(kind) + ".h5")).string()).code, 0);
@@ -334,7 +342,9 @@ TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
 // 3 naming the step and the reason, and every frame written before it finite.
 TEST(Cli, ANetworkThatBlowsUpStopsWithExitThreeAndWritesNoNaN) {
   const auto dir = fresh_directory();
-  const auto scene = write_file(dir / "cube.json", cube_scene(3000));
+  // Without the line search, which would cut a huge but finite prediction back
+  // to the momentum step (a non-finite one it leaves for this check).
+  const auto scene = write_file(dir / "cube.json", cube_scene_with_steppers(3000, R"("mgn": {"line_search": false})"));
   const auto weights = dir / "exploding.h5";
   ASSERT_EQ(run("weights init --model mgn --body solid --latent 4 --layers 1 --scale 1e37 --out " +
                 weights.string()).code, 0);

@@ -45,10 +45,19 @@ Momenta momenta(const Model& m, const State& s) {
 double large_scale(NetworkBody body) { return body == NetworkBody::Solid ? 0.3 : 0.02; }
 double bounded_scale(NetworkBody body) { return body == NetworkBody::Solid ? 0.03 : 0.002; }
 
+/// The network's own conservation: without the line search, which would cut
+/// these random steps back towards the momentum step (and keep momentum too).
+NeuralOptions network_only(bool projection) {
+  NeuralOptions o;
+  o.velocity_projection = projection;
+  o.line_search = false;
+  return o;
+}
+
 std::unique_ptr<NeuralStepper> gnn(NetworkBody body, bool projection, double scale, bool volume_ratio = false) {
   auto w = std::make_shared<const NetworkWeights>(
       random_weights(NetworkKind::MomentumGnn, body, 16, 3, 7, scale, volume_ratio));
-  return std::make_unique<MomentumGnnStepper>(w, NeuralOptions{projection, false});
+  return std::make_unique<MomentumGnnStepper>(w, network_only(projection));
 }
 
 struct Drift {
@@ -164,12 +173,12 @@ TEST(MeshGraphNetConservation, DriftsWithoutProjection) {
   const Model m = free_cube();
   auto w = std::make_shared<const NetworkWeights>(
       random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 16, 3, 7, 1.0));
-  MeshGraphNetStepper mgn(w, NeuralOptions{false, false});
+  MeshGraphNetStepper mgn(w, network_only(false));
   const Drift d = run(m, &mgn, 300);
   std::cout << "  mgn drift after 300 steps: P " << d.total_P << " L " << d.total_L << "\n";
   EXPECT_GT(d.total_P, 1e-3);
   EXPECT_GT(d.total_L, 1e-3);
-  MeshGraphNetStepper mgn_vp(w, NeuralOptions{true, false});
+  MeshGraphNetStepper mgn_vp(w, network_only(true));
   const Drift p = run(m, &mgn_vp, 300);
   EXPECT_LT(p.per_step_P, 1e-10) << "projection restores linear momentum";
   EXPECT_LT(p.per_step_L, 1e-10) << "and angular momentum about the origin";

@@ -68,6 +68,16 @@ TEST(NetworkLineSearch, AnUphillPredictionGivesTheMomentumStepAndTheOptimumStays
   EXPECT_LT(s.gap(x), 1e-6);
 }
 
+TEST(NetworkLineSearch, LeavesANonFinitePredictionForTheStepperToReport) {
+  DeformedStep s;
+  NetworkLineSearch ls(*s.model);
+  Positions x = s.x_ie;
+  x(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  const LineSearchOutcome o = ls.search(s.x_m, s.model->pinned_mask(s.start.t + s.model->dt()), &x);
+  EXPECT_EQ(o.alpha, 1.0);
+  EXPECT_TRUE(std::isnan(x(0, 1)));
+}
+
 TEST(NetworkLineSearch, MomentumGnnWithItKeepsItsMomentumAndLowersTheGap) {
   DeformedStep s;
   const int n = s.model->vertex_count();

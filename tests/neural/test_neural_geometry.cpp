@@ -30,7 +30,9 @@ TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
     }
     auto w = std::make_shared<const NetworkWeights>(
         random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3, volume_ratio));
-    MomentumGnnStepper a(w, {}), b(w, {});
+    NeuralOptions network_only;  // the network's equivariance, without the line search after it
+    network_only.line_search = false;
+    MomentumGnnStepper a(w, network_only), b(w, network_only);
     State s = m.rest_state(), out1, out2;
     flat(s.x) += random_vector(s.x.size(), 5, 0.01);
     flat(s.v) = random_vector(s.v.size(), 6, 0.5);
@@ -53,7 +55,7 @@ TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
     State u = s;
     const Vec3 du(0.7, 0.1, -0.4);
     u.v.rowwise() += du.transpose();
-    MomentumGnnStepper c(w, {});
+    MomentumGnnStepper c(w, network_only);
     State out3;
     c.step(m, u, &out3);
     Positions shifted = out1.x;

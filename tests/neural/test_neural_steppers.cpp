@@ -200,6 +200,7 @@ TEST(NeuralSteppers, ContactAfterTheNetworkKeepsItsOutputOutOfTheCollider) {
   auto deepest_over_run = [&](bool contact_after_network) {
     NeuralOptions o;
     o.contact_after_network = contact_after_network;
+    o.line_search = false;  // the random step pushing into the ground is the point here
     MomentumGnnStepper stepper(w, o);
     State s = built.initial, next;
     double deepest = 0.0;
