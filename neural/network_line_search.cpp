@@ -5,39 +5,42 @@
 #include "sim/model.hpp"
 
 namespace impulse {
-namespace {
 
-std::vector<const Energy*> step_terms(const InertiaEnergy& inertia, const Model& model) {
-  std::vector<const Energy*> terms{&inertia};
-  for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
-  return terms;
+NetworkLineSearch::NetworkLineSearch(const Model& model, double slope_tolerance, int max_evaluations)
+    : slope_tolerance_(slope_tolerance),
+      max_evaluations_(max_evaluations),
+      masses_(model.masses()),
+      dt_(model.dt()) {
+  for (const EnergyPtr& e : model.internal_energies()) {
+    energies_.push_back(e.get());
+    values_.emplace_back(e->stencil_count());
+    gradients_.emplace_back(size_t(e->stencil_count()) * 3 * e->stencil_size());
+  }
 }
-
-}  // namespace
-
-NetworkLineSearch::NetworkLineSearch(const Model& model)
-    : inertia_(model.masses(), model.dt()),
-      potential_(std::make_unique<Potential>(step_terms(inertia_, model), model.vertex_count())) {}
 
 NetworkLineSearch::Point NetworkLineSearch::evaluate(double alpha) {
   trial_ = x_m_ + alpha * d_;
   ++evaluations_;
-  const double phi = potential_->value(trial_);
-  potential_->gradient(trial_, &gradient_);
-  double slope = 0.0;
-  for (int v = 0; v < d_.rows(); ++v) {
-    const int f = potential_->free_dof(v);
-    if (f >= 0) slope += gradient_.segment<3>(f).dot(d_.row(v).transpose());
+  double phi = 0.5 * alpha * alpha * inertia_curvature_, slope = alpha * inertia_curvature_;
+  for (size_t t = 0; t < energies_.size(); ++t) {
+    const Energy& e = *energies_[t];
+    e.evaluate_values(trial_, values_[t].data());
+    e.evaluate_derivatives(trial_, false, gradients_[t].data(), nullptr);
+    const int dofs = 3 * e.stencil_size();
+    const double* g = gradients_[t].data();
+    for (int st = 0; st < e.stencil_count(); ++st) {  // serial: the same sum for any thread count
+      phi += values_[t][st];
+      const int* v = e.stencil_vertices(st);
+      for (int a = 0; a < dofs; ++a) slope += g[size_t(st) * dofs + a] * d_(v[a / 3], a % 3);
+    }
   }
   return {alpha, phi, slope};
 }
 
-LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, const std::vector<char>& pinned,
-                                            Positions* x) {
-  if (pinned != potential_->pinned()) potential_->set_pinned(pinned);
-  inertia_.set_target(x_m);
+LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, Positions* x) {
   x_m_ = x_m;
   d_ = *x - x_m;
+  inertia_curvature_ = (masses_.array() * d_.rowwise().squaredNorm().array()).sum() / (dt_ * dt_);
   evaluations_ = 0;
   const Point start = evaluate(0.0), network = evaluate(1.0);
   // A non-finite prediction is left as it is, for the stepper's own check to
@@ -47,11 +50,11 @@ LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, const std::vec
   auto keep = [&](const Point& p) {
     if (p.phi < best.phi) best = p;
   };
-  const double tolerance = kSlopeTolerance * std::abs(start.slope);
+  const double tolerance = slope_tolerance_ * std::abs(start.slope);
   if (start.slope < 0.0 && std::abs(network.slope) > tolerance) {
     // Bracket: lo has phi' < 0, hi phi' > 0.
     Point lo = start, hi = network;
-    while (hi.slope < 0.0 && hi.alpha < kMaxAlpha && evaluations_ < kMaxEvaluations) {
+    while (hi.slope < 0.0 && hi.alpha < kMaxAlpha && evaluations_ < max_evaluations_) {
       lo = hi;
       hi = evaluate(std::min(2.0 * hi.alpha, kMaxAlpha));
       keep(hi);
@@ -60,7 +63,7 @@ LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, const std::vec
     // slope halved when the same end is kept twice).
     double lo_slope = lo.slope, hi_slope = hi.slope;
     int kept_side = 0;
-    while (hi.slope > 0.0 && evaluations_ < kMaxEvaluations) {
+    while (hi.slope > 0.0 && evaluations_ < max_evaluations_) {
       const double alpha = lo.alpha - lo_slope * (hi.alpha - lo.alpha) / (hi_slope - lo_slope);
       const Point p = evaluate(alpha);
       keep(p);

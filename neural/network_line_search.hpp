@@ -11,7 +11,7 @@
 // phi'(0) < 0 unless d is uphill from x_m; the minimizer is bracketed by
 // doubling alpha from 1 while phi' < 0, then found by regula falsi with the
 // Illinois modification on phi' (a few gradient evaluations: the potential is
-// nearly quadratic along one direction). The returned point is the best one
+// nearly quadratic along one direction: 2.6-2.9 evaluations on average). The returned point is the best one
 // evaluated, so phi(alpha*) <= min(phi(0), phi(1)): never worse than the
 // network alone, nor than the momentum step (optimality gap <= 1).
 //
@@ -21,8 +21,7 @@
 #include <memory>
 #include <vector>
 
-#include "sim/inertia_energy.hpp"
-#include "sim/potential.hpp"
+#include "sim/energy.hpp"
 
 namespace impulse {
 
@@ -38,14 +37,22 @@ struct LineSearchOutcome {
 class NetworkLineSearch {
  public:
   static constexpr double kMaxAlpha = 4.0;
-  /// Stop once |phi'(alpha)| <= kSlopeTolerance |phi'(0)|.
-  static constexpr double kSlopeTolerance = 1e-3;
+  /// Stop once |phi'(alpha)| <= slope_tolerance |phi'(0)|. On a quadratic
+  /// phi that puts alpha within 10 % of alpha*, and phi(alpha) - phi(alpha*)
+  /// within 1 % of the decrease phi(0) - phi(alpha*). Measured on 64 held-out
+  /// states each of solids and cloth with the shipped networks: the same
+  /// median and p90 gaps as 1e-3 (to 4 digits), 2.9 and 2.6 evaluations on
+  /// average instead of 3.1 and 3.9 (docs/training.md, "The line search").
+  static constexpr double kSlopeTolerance = 0.1;
   static constexpr int kMaxEvaluations = 8;
 
-  explicit NetworkLineSearch(const Model& model);
-  /// Moves *x (the network's prediction from x_m; pinned vertices equal in both)
-  /// to the best point found on the ray x_m + alpha (x - x_m).
-  LineSearchOutcome search(const Positions& x_m, const std::vector<char>& pinned, Positions* x);
+  explicit NetworkLineSearch(const Model& model, double slope_tolerance = kSlopeTolerance,
+                             int max_evaluations = kMaxEvaluations);
+  /// Moves *x (the network's prediction from x_m; pinned vertices equal in
+  /// both, so the ray leaves them where they are) to the best point found on
+  /// the ray x_m + alpha (x - x_m).
+  LineSearchOutcome search(const Positions& x_m, Positions* x);
+  int vertex_count() const { return int(masses_.size()); }
 
  private:
   struct Point {
@@ -53,10 +60,17 @@ class NetworkLineSearch {
   };
   Point evaluate(double alpha);
 
-  InertiaEnergy inertia_;
-  std::unique_ptr<Potential> potential_;
+  double slope_tolerance_;
+  int max_evaluations_;
+  // phi(alpha) = alpha^2 / 2 ||d||_M^2 / dt^2 + E_int(x_m + alpha d): the
+  // inertia part in closed form, the internal energies per stencil, their
+  // gradients dotted with d stencil by stencil (no assembled gradient).
+  std::vector<const Energy*> energies_;
+  Eigen::VectorXd masses_;
+  double dt_;
+  std::vector<std::vector<double>> values_, gradients_;  // per energy, per stencil
   Positions x_m_, d_, trial_;
-  Eigen::VectorXd gradient_;
+  double inertia_curvature_ = 0;  // ||d||_M^2 / dt^2
   int evaluations_ = 0;
 };
 

@@ -100,7 +100,7 @@ void NeuralStepper::predict_and_search(const Model& model, const State& start,
   predict(model, start, pinned, x);
   if (!line_search_) return;
   PhaseClock clock(&times_->line_search_ms);
-  line_search_->search(x_m, pinned, x);
+  line_search_->search(x_m, x);
 }
 
 void NeuralStepper::do_prepare(const Model& model) {

@@ -327,18 +327,23 @@ PYBIND11_MODULE(_impulse, m) {
                                 "The neural steppers' line search along a network's step (line_search): "
                                 "the lowest eq. 9 potential without contact on the ray from x_m through "
                                 "the prediction")
-      .def(py::init([](const StepProblem& p) { return std::make_unique<NetworkLineSearch>(p.model()); }),
-           py::arg("problem"), py::keep_alive<1, 2>())
+      .def(py::init([](const StepProblem& p, double slope_tolerance, int max_evaluations) {
+             return std::make_unique<NetworkLineSearch>(p.model(), slope_tolerance, max_evaluations);
+           }),
+           py::arg("problem"), py::arg("slope_tolerance") = NetworkLineSearch::kSlopeTolerance,
+           py::arg("max_evaluations") = NetworkLineSearch::kMaxEvaluations, py::keep_alive<1, 2>())
+      .def_readonly_static("SLOPE_TOLERANCE", &NetworkLineSearch::kSlopeTolerance)
       .def(
           "search",
-          [](NetworkLineSearch& s, const StepProblem& p, double t_end, const Positions& x_m, Positions x) {
-            if (x.rows() != p.model().vertex_count() || x_m.rows() != x.rows())
+          [](NetworkLineSearch& s, const Positions& x_m, Positions x) {
+            if (x.rows() != s.vertex_count() || x_m.rows() != x.rows())
               throw py::value_error("x_m and the prediction need one row per vertex");
-            const LineSearchOutcome o = s.search(x_m, p.pinned_mask(t_end), &x);
+            const LineSearchOutcome o = s.search(x_m, &x);
             return py::make_tuple(x, o.alpha, o.evaluations);
           },
-          py::arg("problem"), py::arg("t_end"), py::arg("x_m"), py::arg("predicted"),
-          "(the point returned (V, 3), alpha, potential gradients evaluated) for the step ending at t_end");
+          py::arg("x_m"), py::arg("predicted"),
+          "(the point returned (V, 3), alpha, potential and gradient evaluations) from x_m through the "
+          "prediction (pinned vertices equal in both)");
 
   m.def(
       "write_trajectory",

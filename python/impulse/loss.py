@@ -27,6 +27,9 @@ def step_potential(x_pred, problem, t, x, v):
     return StepPotential.apply(x_pred, problem, t, x, v)
 
 
+LOSS_SLOPE_TOLERANCE = 1e-3  # phi'(alpha*) ~ 0, so the gradient below is the envelope's
+
+
 class SearchedStepPotential(torch.autograd.Function):
     """Phi at the point the steppers' line search along the network's step
     returns, x* = x_m + alpha* (x_pred - x_m) (impulse.line_search; searched on
@@ -36,9 +39,9 @@ class SearchedStepPotential(torch.autograd.Function):
     locally constant at an end of [0, 4]."""
 
     @staticmethod
-    def forward(ctx, x_pred, problem, t, x, v, x_m, search_problem, t_end):
+    def forward(ctx, x_pred, problem, t, x, v, x_m, search_problem):
         y = x_pred.detach().cpu().numpy().astype(np.float64)
-        x_star, alpha = line_search.searched(search_problem, t_end, x_m, y)
+        x_star, alpha = line_search.searched(search_problem, x_m, y, LOSS_SLOPE_TOLERANCE)
         value, grad = problem.potential_and_gradient(t, x, v, x_star)
         ctx.save_for_backward(torch.as_tensor(alpha * grad, dtype=x_pred.dtype, device=x_pred.device))
         return x_pred.new_tensor(value)
@@ -46,13 +49,13 @@ class SearchedStepPotential(torch.autograd.Function):
     @staticmethod
     def backward(ctx, g):
         (grad,) = ctx.saved_tensors
-        return g * grad, None, None, None, None, None, None, None
+        return g * grad, None, None, None, None, None, None
 
 
-def searched_step_potential(x_pred, problem, t, x, v, x_m, t_end, search_problem=None):
+def searched_step_potential(x_pred, problem, t, x, v, x_m, search_problem=None):
     """SearchedStepPotential; search_problem (default: problem) is the StepProblem
-    whose model the line search uses, t_end the step's end time."""
-    return SearchedStepPotential.apply(x_pred, problem, t, x, v, x_m, search_problem or problem, t_end)
+    whose model the line search uses."""
+    return SearchedStepPotential.apply(x_pred, problem, t, x, v, x_m, search_problem or problem)
 
 
 class ContactAfterNetwork(torch.autograd.Function):

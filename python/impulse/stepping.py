@@ -47,7 +47,7 @@ class TorchStepper:
         """The prediction moved by the steppers' line search (with line_search; torch)."""
         if not self.line_search:
             return x_next
-        return torch.as_tensor(line_search.searched(self.problem, t + self.model["dt"], x_m, x_next.numpy())[0])
+        return torch.as_tensor(line_search.searched(self.problem, x_m, x_next.numpy())[0])
 
     @torch.no_grad()
     def step(self, t, x, v):

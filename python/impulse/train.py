@@ -289,7 +289,7 @@ def prediction_loss(c, s, x_pred):
         v = v_loss
     phi_m = problem.potential(t, x, v, s.x_m)
     if c["loss_line_search"]:  # the stepper's output: the line search along the network's step
-        phi = searched_step_potential(x_pred, problem, t, x, v, s.x_m, t + traj.model["dt"], traj.problem)
+        phi = searched_step_potential(x_pred, problem, t, x, v, s.x_m, traj.problem)
     else:
         phi = step_potential(x_pred, problem, t, x, v)
     if c["loss"] == "potential":
@@ -401,7 +401,7 @@ def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, 
             continue  # the momentum step is already optimal here
         x_net = predict(net, traj, t, x, v, x_m).cpu().numpy()
         if line_search:  # what the stepper returns (before its second contact solve)
-            x_net = line_search_module.searched(traj.problem, t + traj.model["dt"], x_m, x_net)[0]
+            x_net = line_search_module.searched(traj.problem, x_m, x_net)[0]
         phi = problem.potential(t, x, v_problem, x_net)
         gaps.append((traj.path, optimality_gap(phi, phi_ie, phi_m)))
     return gaps

@@ -38,7 +38,7 @@ struct DeformedStep {
   Positions search(double scale, LineSearchOutcome* outcome) {
     NetworkLineSearch ls(*model);
     Positions x = x_m + scale * (x_ie - x_m);
-    *outcome = ls.search(x_m, model->pinned_mask(start.t + model->dt()), &x);
+    *outcome = ls.search(x_m, &x);
     return x;
   }
 };
@@ -51,8 +51,10 @@ TEST(NetworkLineSearch, CutsAnOvershootAndStretchesAnUndershootToTheOptimumOnThe
     const Positions x = s.search(scale, &o);
     std::cout << "  scale " << scale << ": alpha " << o.alpha << ", gap " << s.gap(x) << " (prediction "
               << s.gap(s.x_m + scale * (s.x_ie - s.x_m)) << "), " << o.evaluations << " evaluations\n";
-    EXPECT_NEAR(o.alpha * scale, 1.0, 0.02);
-    EXPECT_LT(s.gap(x), 1e-3);
+    // The stopping test |phi'| <= 0.1 |phi'(0)|: alpha within 10 % of the
+    // optimum on the ray, the potential within about 1 % of the decrease to it.
+    EXPECT_NEAR(o.alpha * scale, 1.0, 0.1);
+    EXPECT_LT(s.gap(x), 1e-2);
     EXPECT_LT(o.phi, o.phi_network);
     EXPECT_LE(o.evaluations, NetworkLineSearch::kMaxEvaluations);
   }
@@ -73,7 +75,7 @@ TEST(NetworkLineSearch, LeavesANonFinitePredictionForTheStepperToReport) {
   NetworkLineSearch ls(*s.model);
   Positions x = s.x_ie;
   x(0, 1) = std::numeric_limits<double>::quiet_NaN();
-  const LineSearchOutcome o = ls.search(s.x_m, s.model->pinned_mask(s.start.t + s.model->dt()), &x);
+  const LineSearchOutcome o = ls.search(s.x_m, &x);
   EXPECT_EQ(o.alpha, 1.0);
   EXPECT_TRUE(std::isnan(x(0, 1)));
 }

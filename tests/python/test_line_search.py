@@ -44,14 +44,14 @@ def gap(step, y):
 def test_an_overshoot_or_undershoot_is_moved_to_the_optimum_on_its_ray(step, scale):
     p, _, _, _, x_m, x_ie, t_end = step
     x_net = x_m + scale * (x_ie - x_m)
-    y, alpha = line_search.searched(p, t_end, x_m, x_net)
-    assert alpha * scale == pytest.approx(1.0, abs=0.02)
-    assert gap(step, y) < 1e-3 < gap(step, x_net)
+    y, alpha = line_search.searched(p, x_m, x_net)
+    assert alpha * scale == pytest.approx(1.0, abs=0.1)  # the stopping test |phi'| <= 0.1 |phi'(0)|
+    assert gap(step, y) < 1e-2 < gap(step, x_net)
 
 
 def test_an_uphill_prediction_gives_the_momentum_step(step):
     p, _, _, _, x_m, x_ie, t_end = step
-    y, alpha = line_search.searched(p, t_end, x_m, x_m - (x_ie - x_m))
+    y, alpha = line_search.searched(p, x_m, x_m - (x_ie - x_m))
     assert alpha == 0.0 and np.array_equal(y, x_m)
 
 
@@ -60,12 +60,12 @@ def test_the_searched_potential_has_the_envelope_gradient(step):
     rng = np.random.default_rng(2)
     y0 = x_m + 1.5 * (x_ie - x_m) + 1e-4 * rng.normal(size=x.shape)
     y = torch.tensor(y0, requires_grad=True)
-    searched_step_potential(y, p, t, x, v, x_m, t_end).backward()
+    searched_step_potential(y, p, t, x, v, x_m).backward()
     grad = y.grad.numpy()
     assert np.abs(grad).max() > 0
     e = rng.normal(size=x.shape)
     h = 1e-6 * np.abs(x_ie - x_m).max() / np.abs(e).max()
-    value = lambda z: float(searched_step_potential(torch.tensor(z), p, t, x, v, x_m, t_end))
+    value = lambda z: float(searched_step_potential(torch.tensor(z), p, t, x, v, x_m))
     lp, lm = value(y0 + h * e), value(y0 - h * e)
     assert lp != lm
     assert (lp - lm) / (2 * h) == pytest.approx(float(np.sum(grad * e)), rel=2e-2)
