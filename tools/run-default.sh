@@ -29,5 +29,5 @@ done
 # sweep), ie-qn at fixed iteration counts, momentum-gnn refined by 0-5 ie-qn
 # iterations, and the MeshGraphNets baselines.
 exec ./build/bin/impulse compare scenes/examples/spinning_cube.json \
-  --steppers 'ie,ie-qn:iterations=1|2|5|10,momentum-gnn:refine_iterations=0|1|2|5,mgn,mgn-vp' \
+  --steppers 'ie,ie-qn:iterations=1|2|5|10,momentum-gnn:refine_iterations=0|1|2|5,momentum-gnn:line_search=false,mgn,mgn-vp' \
   --steps 60 --weights "${weights#,}" --out "$out" --force
