@@ -24,9 +24,10 @@ from .stepping import TorchStepper
 from .weights import load_weights
 
 
-def roll_out(net, record, problem):
-    """The record with its frames replaced by the network's rollout from frame 0."""
-    stepper = TorchStepper(net, problem)
+def roll_out(net, record, problem, line_search=True):
+    """The record with its frames replaced by the network's rollout from frame 0
+    (with the steppers' line search along the network's step unless line_search is False)."""
+    stepper = TorchStepper(net, problem, line_search=line_search)
     t, x, v = record["times"][0], np.asarray(record["x"][0]), np.asarray(record["v"][0])
     times, xs, vs = [t], [x], [v]
     for _ in range(len(record["times"]) - 1):
@@ -39,13 +40,13 @@ def roll_out(net, record, problem):
     return out
 
 
-def rollout_dataset(path, weights, out_path, log=print):
+def rollout_dataset(path, weights, out_path, log=print, line_search=True):
     d = dict(_impulse.read_dataset(path))
     problems = _impulse.StepProblem.all_from_dataset(path)
     net = load_weights(weights)
     trajectories = []
     for n, (record, problem) in enumerate(zip(d["trajectories"], problems)):
-        trajectories.append(roll_out(net, record, problem))
+        trajectories.append(roll_out(net, record, problem, line_search))
         log(f"trajectory {n + 1}/{len(problems)}: {len(trajectories[-1]['times'])} frames")
     d["trajectories"] = trajectories
     _impulse.write_dataset(out_path, d)
@@ -57,9 +58,11 @@ def main(argv=None):
     p.add_argument("dataset")
     p.add_argument("--weights", required=True, help="the network that rolls out (a weights .h5)")
     p.add_argument("--out", required=True)
+    p.add_argument("--no-line-search", action="store_true",
+                   help="the network's own steps, without the steppers' line search along them")
     a = p.parse_args(argv)
     try:
-        rollout_dataset(a.dataset, a.weights, a.out)
+        rollout_dataset(a.dataset, a.weights, a.out, line_search=not a.no_line_search)
     except (_impulse.DatasetError, _impulse.WeightsError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

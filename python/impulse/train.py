@@ -199,12 +199,15 @@ def own_rollout(net, c, traj, frame, steps):
     """The start state `steps` steps of the network's own rollout after dataset
     frame `frame` ("rollout_steps", pushforward training): a rollout drifts into
     states the reference never visits, and the physics loss needs no reference
-    there, so the network learns to correct its own drift. Falls back to the
+    there, so the network learns to correct its own drift. Steps as the
+    steppers do, with the line search along the network's step. Falls back to the
     dataset frame when the rollout leaves the finite numbers."""
     t, x, v = traj.times[frame], traj.x[frame], traj.v[frame]
     for _ in range(steps):
         x_m = traj.problem.momentum_step(t, x, v)
         x_next = predict(net, traj, t, x, v, x_m).cpu()
+        if np.isfinite(x_next.numpy()).all():  # the steppers' line search, as TorchStepper
+            x_next = torch.as_tensor(line_search_module.searched(traj.problem, x_m, x_next.numpy())[0])
         t, x, v = stepping.finish_step(traj.problem, traj.model, traj.tensors["masses"], t, x, v, x_m, x_next,
                                        c["rollout_velocity_projection"])
         if not (np.isfinite(x).all() and np.isfinite(v).all()):

@@ -182,13 +182,15 @@ def test_the_rollout_dataset_holds_the_network_s_own_states(dropped, tmp_path):
     weights = str(tmp_path / "w.h5")
     _impulse.write_random_weights(weights, "momentum-gnn", "solid", 8, 2, seed=2, scale=0.3)
     out = str(tmp_path / "own.h5")
-    assert rollout_dataset.main([dropped, "--weights", weights, "--out", out]) == 0
+    # Without the line search, which would cut these random weights' steps back to
+    # the momentum step, the reference's own first step here.
+    assert rollout_dataset.main([dropped, "--weights", weights, "--out", out, "--no-line-search"]) == 0
     original, own = _impulse.read_dataset(dropped)["trajectories"], _impulse.read_dataset(out)["trajectories"]
     problem = _impulse.StepProblem.all_from_dataset(dropped)[0]
     r, s = original[0], own[0]
     assert len(s["times"]) == len(r["times"]) and s["ground"] == r["ground"]
     assert np.array_equal(np.asarray(s["x"][0]), np.asarray(r["x"][0]))
-    t, x, v = TorchStepper(load_weights(weights), problem).step(r["times"][0], np.asarray(r["x"][0]),
+    t, x, v = TorchStepper(load_weights(weights), problem, line_search=False).step(r["times"][0], np.asarray(r["x"][0]),
                                                                  np.asarray(r["v"][0]))
     assert np.abs(np.asarray(s["x"][1]) - x).max() < 1e-12, "frame 1 is the network's step"
     assert np.abs(np.asarray(s["x"][1]) - np.asarray(r["x"][1])).max() > 1e-6, "not the reference's"
