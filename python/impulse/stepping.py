@@ -45,9 +45,7 @@ class TorchStepper:
 
     def searched(self, t, x_m, x_next):
         """The prediction moved by the steppers' line search (with line_search; torch)."""
-        if not self.line_search:
-            return x_next
-        return torch.as_tensor(line_search.searched(self.problem, x_m, x_next.numpy())[0])
+        return line_searched(self.problem, x_m, x_next) if self.line_search else x_next
 
     @torch.no_grad()
     def step(self, t, x, v):
@@ -66,6 +64,13 @@ class TorchStepper:
                 x_next = self.searched(t, x_m, self.predict(t, x, v, x_m))
         return finish_step(self.problem, self.model, self.tensors["masses"], t, x, v, x_m, x_next, self.vp,
                            self.contact_after_network)
+
+
+def line_searched(problem, x_m, x_next):
+    """A network's prediction x_next (torch) moved by the steppers' line search
+    along its step from x_m (numpy), as neural/neural_stepper.cpp does; a
+    non-finite prediction comes back as it is."""
+    return torch.as_tensor(line_search.searched(problem, x_m, x_next.numpy())[0])
 
 
 def contact_spread(problem, rings):

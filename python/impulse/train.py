@@ -206,8 +206,7 @@ def own_rollout(net, c, traj, frame, steps):
     for _ in range(steps):
         x_m = traj.problem.momentum_step(t, x, v)
         x_next = predict(net, traj, t, x, v, x_m).cpu()
-        if np.isfinite(x_next.numpy()).all():  # the steppers' line search, as TorchStepper
-            x_next = torch.as_tensor(line_search_module.searched(traj.problem, x_m, x_next.numpy())[0])
+        x_next = stepping.line_searched(traj.problem, x_m, x_next)
         t, x, v = stepping.finish_step(traj.problem, traj.model, traj.tensors["masses"], t, x, v, x_m, x_next,
                                        c["rollout_velocity_projection"])
         if not (np.isfinite(x).all() and np.isfinite(v).all()):

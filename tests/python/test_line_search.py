@@ -2,10 +2,6 @@
 (impulse.line_search, the C++ NetworkLineSearch) and the loss through it
 ("loss_line_search"): where it lands, that it is never worse than the
 prediction or the momentum step, and that the loss's gradient is the envelope's."""
-import json
-import os
-import subprocess
-
 import numpy as np
 import pytest
 import torch
@@ -14,21 +10,16 @@ import _impulse
 from impulse import line_search
 from impulse.loss import optimality_gap, searched_step_potential
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-IMPULSE = os.path.join(ROOT, "build", "bin", "impulse")
-
 
 @pytest.fixture(scope="module")
-def step(tmp_path_factory):
+def step(make_dataset):
     """(problem, t, x, v, x_m, x_IE, t_end) of a deformed cuboid's step."""
-    d = tmp_path_factory.mktemp("data")
-    cfg = {"kind": "solid", "trajectories": 1, "seed": 5, "dt": 0.02, "steps": 4, "record_every": 1,
-           "size_x": [0.1, 0.2], "size_y": [0.1, 0.2], "size_z": [0.1, 0.2],
-           "resolution": [0.06, 0.08], "ie_tolerance": 1e-8, "max_speed": 0.5, "max_spin": 2.0}
-    (d / "tiny.json").write_text(json.dumps(cfg))
-    subprocess.run([IMPULSE, "dataset", str(d / "tiny.json"), "--out", str(d / "tiny.h5"), "--quiet"], check=True)
-    p = _impulse.StepProblem.from_dataset(str(d / "tiny.h5"), 0)
-    r = _impulse.read_dataset(str(d / "tiny.h5"))["trajectories"][0]
+    path = make_dataset("tiny", {"kind": "solid", "trajectories": 1, "seed": 5, "dt": 0.02, "steps": 4,
+                                 "record_every": 1, "size_x": [0.1, 0.2], "size_y": [0.1, 0.2],
+                                 "size_z": [0.1, 0.2], "resolution": [0.06, 0.08], "ie_tolerance": 1e-8,
+                                 "max_speed": 0.5, "max_spin": 2.0})
+    p = _impulse.StepProblem.from_dataset(path, 0)
+    r = _impulse.read_dataset(path)["trajectories"][0]
     t, v = r["times"][1], np.asarray(r["v"][1])
     x = np.asarray(r["x"][1]) + 2e-3 * np.random.default_rng(0).normal(size=v.shape)  # deformed: work to do
     x_m = p.momentum_step(t, x, v)
