@@ -96,6 +96,9 @@ def complete_config(user, path, overrides=None):
         c["output"] = os.path.join("runs", os.path.splitext(os.path.basename(path))[0])
     if c["loss"] not in ("potential", "log_gap"):
         raise SystemExit(f"{path}: loss: expected 'potential' or 'log_gap', got {c['loss']!r}")
+    w = c["loss_line_search"]  # true, false, or the weight of the searched point's loss (the rest: the prediction's)
+    if not isinstance(w, bool) and not (isinstance(w, (int, float)) and 0.0 <= w <= 1.0):
+        raise SystemExit(f"{path}: loss_line_search: expected true, false or a weight in [0, 1], got {w!r}")
     if c["loss_line_search"] and c["loss_after_contact"]:
         raise SystemExit(f"{path}: loss_line_search: not with loss_after_contact (the steppers search before "
                          "their second contact solve)")
@@ -290,17 +293,20 @@ def prediction_loss(c, s, x_pred):
     if v_loss is not None:
         v = v_loss
     phi_m = problem.potential(t, x, v, s.x_m)
-    if c["loss_line_search"]:  # the stepper's output: the line search along the network's step
-        phi = searched_step_potential(x_pred, problem, t, x, v, s.x_m, traj.problem)
-    else:
-        phi = step_potential(x_pred, problem, t, x, v)
+    searched_weight = float(c["loss_line_search"])  # true = 1: all of the loss at the searched point
+    phis = []  # (weight, Phi) of the points the loss is taken at
+    if searched_weight > 0.0:  # the stepper's output: the line search along the network's step
+        phis.append((searched_weight, searched_step_potential(x_pred, problem, t, x, v, s.x_m, traj.problem)))
+    if searched_weight < 1.0:  # the network's own prediction
+        phis.append((1.0 - searched_weight, step_potential(x_pred, problem, t, x, v)))
     if c["loss"] == "potential":
-        return (phi - phi_m) / loss_scale(c, traj)
+        return sum(w * (phi - phi_m) for w, phi in phis) / loss_scale(c, traj)
     phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, c["validation_tolerance"])[1])
     span = phi_m - phi_ie
-    if not span > 1e-13 * abs(phi_m) + 1e-300:
-        return (phi - phi_m) / loss_scale(c, traj)  # the momentum step is already optimal here
-    return torch.log(torch.clamp(optimality_gap(phi, phi_ie, phi_m), min=0.0) + c["log_gap_epsilon"])
+    if not span > 1e-13 * abs(phi_m) + 1e-300:  # the momentum step is already optimal here
+        return sum(w * (phi - phi_m) for w, phi in phis) / loss_scale(c, traj)
+    return sum(w * torch.log(torch.clamp(optimality_gap(phi, phi_ie, phi_m), min=0.0) + c["log_gap_epsilon"])
+               for w, phi in phis)
 
 
 def loss_scale(c, traj):
@@ -620,7 +626,7 @@ def train(c, resume=False, device="cpu", log=print):
         if rank == 0 and ((it + 1) % c["validate_every"] == 0 or done):
             per_dataset = {}
             gap = validate(evaluated, val_set, c["validation_samples"], tolerance=c["validation_tolerance"], c=c,
-                           per_dataset=per_dataset, line_search=c["loss_line_search"])
+                           per_dataset=per_dataset, line_search=bool(c["loss_line_search"]))
             row["gap_median"], row["gap_p90"] = gap[0], gap[1]
             export(evaluated, c, ranges, c["output"], it + 1, gap)
             if gap[0] < best_median:  # NaN (no states) never is

@@ -76,7 +76,8 @@ def config(dataset, out, **kw):
     return str(path)
 
 
-@pytest.mark.parametrize("loss_kind,line_search", [("potential", False), ("log_gap", False), ("log_gap", True)])
+@pytest.mark.parametrize("loss_kind,line_search", [("potential", False), ("log_gap", False), ("log_gap", True),
+                                                        ("log_gap", 0.5)])
 def test_a_few_iterations_lower_the_loss(dataset, tmp_path, loss_kind, line_search):
     c = train.load_config(config(dataset, tmp_path / "run", iterations=30, batch_size=4, loss=loss_kind,
                                  loss_line_search=line_search), {})
@@ -162,6 +163,22 @@ def test_an_unknown_loss_is_an_error_naming_the_config(dataset, tmp_path):
     path = config(dataset, tmp_path / "run", loss="l2")
     with pytest.raises(SystemExit, match="loss: expected 'potential' or 'log_gap'"):
         train.load_config(path, {})
+
+
+def test_a_line_search_weight_mixes_the_searched_and_the_predicted_losses(dataset, tmp_path):
+    """loss_line_search = w: w L(searched point) + (1 - w) L(prediction); an
+    overshooting prediction (twice the IE step) is searched to a lower loss."""
+    traj = data.load_trajectories(dataset)[0]
+    configs = {w: train.load_config(config(dataset, tmp_path / f"w{i}", loss="log_gap", loss_line_search=w), {})
+               for i, w in enumerate((False, True, 0.25))}
+    s = train.prepare_sample(train.make_net(configs[False]), configs[False], traj, 2, 11)
+    x_ie = traj.problem.solve(s.t, s.x, s.v, 1e-9)[1]
+    x_pred = torch.as_tensor(s.x_m + 2.0 * (np.asarray(x_ie) - s.x_m))
+    plain, searched, mixed = (float(train.prediction_loss(configs[w], s, x_pred)) for w in (False, True, 0.25))
+    assert searched < plain - 1.0, (plain, searched)
+    assert mixed == pytest.approx(0.25 * searched + 0.75 * plain, rel=1e-9)
+    with pytest.raises(SystemExit, match=r"loss_line_search: expected true, false or a weight in \[0, 1\]"):
+        train.load_config(config(dataset, tmp_path / "bad", loss_line_search=1.5), {})
 
 
 def test_training_run_writes_checkpoint_log_plot_and_weights_and_resumes(dataset, tmp_path):
