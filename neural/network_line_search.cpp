@@ -14,7 +14,7 @@ NetworkLineSearch::NetworkLineSearch(const Model& model, double slope_tolerance,
   for (const EnergyPtr& e : model.internal_energies()) {
     energies_.push_back(e.get());
     values_.emplace_back(e->stencil_count());
-    gradients_.emplace_back(size_t(e->stencil_count()) * 3 * e->stencil_size());
+    slopes_.emplace_back(e->stencil_count());
   }
 }
 
@@ -23,15 +23,10 @@ NetworkLineSearch::Point NetworkLineSearch::evaluate(double alpha) {
   ++evaluations_;
   double phi = 0.5 * alpha * alpha * inertia_curvature_, slope = alpha * inertia_curvature_;
   for (size_t t = 0; t < energies_.size(); ++t) {
-    const Energy& e = *energies_[t];
-    e.evaluate_values(trial_, values_[t].data());
-    e.evaluate_derivatives(trial_, false, gradients_[t].data(), nullptr);
-    const int dofs = 3 * e.stencil_size();
-    const double* g = gradients_[t].data();
-    for (int st = 0; st < e.stencil_count(); ++st) {  // serial: the same sum for any thread count
+    energies_[t]->evaluate_values_and_slopes(trial_, d_, values_[t].data(), slopes_[t].data());
+    for (size_t st = 0; st < values_[t].size(); ++st) {  // serial: the same sum for any thread count
       phi += values_[t][st];
-      const int* v = e.stencil_vertices(st);
-      for (int a = 0; a < dofs; ++a) slope += g[size_t(st) * dofs + a] * d_(v[a / 3], a % 3);
+      slope += slopes_[t][st];
     }
   }
   return {alpha, phi, slope};

@@ -68,7 +68,7 @@ class NetworkLineSearch {
   std::vector<const Energy*> energies_;
   Eigen::VectorXd masses_;
   double dt_;
-  std::vector<std::vector<double>> values_, gradients_;  // per energy, per stencil
+  std::vector<std::vector<double>> values_, slopes_;  // per energy, per stencil
   Positions x_m_, d_, trial_;
   double inertia_curvature_ = 0;  // ||d||_M^2 / dt^2
   int evaluations_ = 0;

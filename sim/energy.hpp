@@ -34,6 +34,11 @@ class Energy {
   virtual void evaluate_derivatives(const Positions& x, bool project_spd, double* gradients,
                                     double* hessians) const = 0;
 
+  /// Per-stencil values and slopes grad E_s(x) . d (d one row per vertex, as
+  /// x), in one pass: what a line search along d needs (neural/network_line_search).
+  virtual void evaluate_values_and_slopes(const Positions& x, const Positions& d, double* values,
+                                          double* slopes) const = 0;
+
   /// Marks stencils that are inverted at x (only meaningful for volumetric
   /// elements; the default marks none).
   virtual void mark_inverted(const Positions& x, std::vector<char>* inverted) const {

@@ -29,6 +29,12 @@ class StencilEnergy : public Energy {
   virtual double local_value(int s, const LocalVector& xs) const = 0;
   /// Gradient of local_value (3N).
   virtual LocalVector local_gradient(int s, const LocalVector& xs) const = 0;
+  /// local_value and local_gradient together (*gradient: 3N); a derived class
+  /// overrides it where the two share work.
+  virtual double local_value_and_gradient(int s, const LocalVector& xs, LocalVector* gradient) const {
+    *gradient = local_gradient(s, xs);
+    return local_value(s, xs);
+  }
   /// Hessian of local_value (3N by 3N), projected to SPD when asked.
   virtual LocalMatrix local_hessian(int s, const LocalVector& xs, bool project_spd) const = 0;
 
@@ -42,6 +48,14 @@ class StencilEnergy : public Energy {
     tbb::parallel_for(0, stencil_count(), [&](int s) { values[s] = local_value(s, gather(x, s)); });
   }
 
+  void evaluate_values_and_slopes(const Positions& x, const Positions& d, double* values,
+                                  double* slopes) const override {
+    tbb::parallel_for(0, stencil_count(), [&](int s) {
+      LocalVector gradient;
+      values[s] = local_value_and_gradient(s, gather(x, s), &gradient);
+      slopes[s] = gradient.dot(gather(d, s));
+    });
+  }
   void evaluate_derivatives(const Positions& x, bool project_spd, double* gradients,
                             double* hessians) const override {
     tbb::parallel_for(0, stencil_count(), [&](int s) {

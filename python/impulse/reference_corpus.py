@@ -1,13 +1,17 @@
 """How many Newton iterations the reference needs from network states (issue 22).
 
     python3 -m impulse.reference_corpus --scene scenes/paper/cloth_torus.json \\
-        [--networks momentum-gnn,mgn] [--steps 30] [--every 3] [--tolerance 1e-6] [--cap 200]
+        [--networks momentum-gnn,mgn] [--steps 30] [--every 3] [--tolerance 1e-6] [--cap 200] \\
+        [--network-options '{"line_search": false}'] [--ie-options '{"projection": "shifted"}'] [--trace]
 
 Rolls each network (shipped weights for the scene's body kind) out for --steps
 steps, and from its state after every --every steps takes one `ie` step at
 --tolerance with an iteration cap of --cap, as compare's reference and gap
 solves do. Prints one line per state (iterations, stop reason, Shifted-mode
-iterations, rejected steps, seconds) and the totals. The small hard states
+iterations, rejected steps, seconds) and the totals; --trace adds one line per
+Newton iteration. --network-options are added to the networks' stepper options
+(`{"line_search": false}`: the pure networks' states, the harder ones), --ie-options
+to the reference's. The small hard states
 (noise, compressed and folded cloth, a flattened tet) are in CI:
 tests/sim/test_reference_start_corpus.cpp.
 """
@@ -28,9 +32,9 @@ def weights_for(network, scene):
     return os.path.normpath(os.path.join(ASSETS, f"{stem}_{body}.h5"))
 
 
-def network_states(scene, network, steps, every):
+def network_states(scene, network, steps, every, options=None):
     """[(label, t, x, v)] after every `every` steps of the network's rollout."""
-    stepper = _impulse.make_stepper(network, json.dumps({"weights": weights_for(network, scene)}))
+    stepper = _impulse.make_stepper(network, json.dumps({"weights": weights_for(network, scene), **(options or {})}))
     t, x, v = 0.0, scene.x0, scene.v0
     states = []
     for k in range(1, steps + 1):
@@ -40,13 +44,20 @@ def network_states(scene, network, steps, every):
     return states
 
 
-def reference_solve(scene, state, tolerance, cap):
+def reference_solve(scene, state, tolerance, cap, options=None):
     """One `ie` step from the state: (last_stats, seconds)."""
     _, t, x, v = state
-    ie = _impulse.make_stepper("ie", json.dumps({"tolerance": tolerance, "max_iterations": cap}))
+    ie = _impulse.make_stepper("ie", json.dumps({"tolerance": tolerance, "max_iterations": cap, **(options or {})}))
     t0 = time.time()
     ie.step(scene, t, x, v)
     return ie.last_stats, time.time() - t0
+
+
+def print_trace(trace):
+    for k, r in enumerate(trace):
+        kind = "exact" if r["exact"] else ("shifted" if r["shift"] >= 0 else "projected")
+        print(f"  {k + 1:3d} {kind:9s} shift {r['shift']:9.3g} |g| {r['gradient_inf']:9.3g} |dx| {r['step_inf']:9.3g} "
+              f"alpha {r['alpha']:6.3g} decrease {r['decrease']:10.3g} chords {r['chord_steps']}")
 
 
 def main(argv=None):
@@ -57,14 +68,19 @@ def main(argv=None):
     p.add_argument("--every", type=int, default=3)
     p.add_argument("--tolerance", type=float, default=1e-6)
     p.add_argument("--cap", type=int, default=200)
+    p.add_argument("--network-options", type=json.loads, default={}, help="JSON added to the networks' options")
+    p.add_argument("--ie-options", type=json.loads, default={}, help="JSON added to the reference's options")
+    p.add_argument("--trace", action="store_true", help="one line per Newton iteration")
     a = p.parse_args(argv)
     if a.steps < 1 or a.every < 1 or a.cap < 1:
         raise SystemExit("--steps, --every and --cap must be positive")
     scene = _impulse.load_scene(a.scene)
     total, unconverged = 0, 0
     for network in a.networks.split(","):
-        for state in network_states(scene, network, a.steps, a.every):
-            s, seconds = reference_solve(scene, state, a.tolerance, a.cap)
+        for state in network_states(scene, network, a.steps, a.every, a.network_options):
+            s, seconds = reference_solve(scene, state, a.tolerance, a.cap, a.ie_options)
+            if a.trace:
+                print_trace(s["newton_trace"])
             shifted = sum(1 for r in s["newton_trace"] if r["shift"] >= 0 and not r["exact"])
             rejected = sum(1 for r in s["newton_trace"] if r["alpha"] == 0)
             total += s["iterations"]

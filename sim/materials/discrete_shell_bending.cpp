@@ -54,6 +54,18 @@ DiscreteShellBendingEnergy::LocalVector DiscreteShellBendingEnergy::local_gradie
          dihedral_angle_gradient<double>(point(xs, 0), point(xs, 1), point(xs, 2), point(xs, 3));
 }
 
+double DiscreteShellBendingEnergy::local_value_and_gradient(int s, const LocalVector& xs,
+                                                            LocalVector* gradient) const {
+  if (degenerate(xs)) {
+    gradient->setZero();
+    return 0.0;
+  }
+  const double d = wrap_angle(hinge_angle(xs) - rest_angle_[s]);
+  *gradient = 2.0 * stiffness_[s] * d *
+              dihedral_angle_gradient<double>(point(xs, 0), point(xs, 1), point(xs, 2), point(xs, 3));
+  return stiffness_[s] * d * d;
+}
+
 DiscreteShellBendingEnergy::LocalMatrix DiscreteShellBendingEnergy::local_hessian(
     int s, const LocalVector& xs, bool project_spd) const {
   if (degenerate(xs)) return LocalMatrix::Zero();

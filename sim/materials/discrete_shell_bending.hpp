@@ -24,6 +24,8 @@ class DiscreteShellBendingEnergy final : public StencilEnergy<4> {
   std::string name() const override { return "discrete_shell_bending"; }
   double local_value(int s, const LocalVector& xs) const override;
   LocalVector local_gradient(int s, const LocalVector& xs) const override;
+  /// The angle computed once for both (the line search's pass).
+  double local_value_and_gradient(int s, const LocalVector& xs, LocalVector* gradient) const override;
   LocalMatrix local_hessian(int s, const LocalVector& xs, bool project_spd) const override;
 
   double rest_angle(int s) const { return rest_angle_[s]; }

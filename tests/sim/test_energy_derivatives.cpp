@@ -73,6 +73,28 @@ TEST_P(EnergyDerivatives, ProjectedHessianIsPositiveSemiDefinite) {
   }
 }
 
+TEST_P(EnergyDerivatives, ValuesAndSlopesInOnePassEqualTheValueAndTheGradientAlongTheDirection) {
+  const EnergyCase c = all_energy_cases()[GetParam()];
+  SCOPED_TRACE(c.name);
+  const Positions x = deformed_state(c.rest, 7, 1.3, 0.05);
+  Positions d = x;
+  flat(d) = random_vector(x.size(), 91);
+  const int n = c.energy->stencil_count();
+  std::vector<double> values(n), slopes(n), separate_values(n);
+  c.energy->evaluate_values_and_slopes(x, d, values.data(), slopes.data());
+  c.energy->evaluate_values(x, separate_values.data());
+  double value = 0.0, slope = 0.0;
+  for (int s = 0; s < n; ++s) {
+    EXPECT_NEAR(values[s], separate_values[s], 1e-14 * std::abs(separate_values[s])) << "stencil " << s;
+    value += values[s];
+    slope += slopes[s];
+  }
+  const double expected_slope = c.energy->gradient(x).dot(flat(d));
+  ASSERT_NE(expected_slope, 0.0) << "the check would be vacuous";
+  EXPECT_NEAR(value, c.energy->value(x), 1e-12 * std::abs(c.energy->value(x)));
+  EXPECT_NEAR(slope, expected_slope, 1e-12 * std::abs(expected_slope));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllEnergies, EnergyDerivatives,
                          ::testing::Range(0, static_cast<int>(all_energy_cases().size())),
                          [](const ::testing::TestParamInfo<int>& info) {
