@@ -260,7 +260,10 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     }
     if (stats->residual < options_.adaptive_switch * first_residual) use_exact = true;
     const size_t k = stats->residual_history.size();
-    slow = !use_exact && k >= 2 && stats->residual_history[k - 1] > 0.5 * stats->residual_history[k - 2] ? slow + 1 : 0;
+    // Counted on the matrix this iteration used: once the step is small, every
+    // iteration tries the exact Hessian first, and one CHOLMOD rejects falls
+    // back to projection (use_exact then reads true again at the next).
+    slow = !trace.exact && k >= 2 && stats->residual_history[k - 1] > 0.5 * stats->residual_history[k - 2] ? slow + 1 : 0;
     if (!accepted || slow >= options_.stall_iterations) {  // stalled or blocked: follow the curvature
       minimize_shifted(potential, dt, stop, phi, it + 1, x, stats);
       return;

@@ -2,7 +2,8 @@
 
     python3 -m impulse.reference_corpus --scene scenes/paper/cloth_torus.json \\
         [--networks momentum-gnn,mgn] [--steps 30] [--every 3] [--tolerance 1e-6] [--cap 200] \\
-        [--network-options '{"line_search": false}'] [--ie-options '{"projection": "shifted"}'] [--trace]
+        [--network-options '{"line_search": false}'] [--ie-options '{"projection": "shifted"}'] [--trace] \\
+        [--save DIR]
 
 Rolls each network (shipped weights for the scene's body kind) out for --steps
 steps, and from its state after every --every steps takes one `ie` step at
@@ -11,7 +12,8 @@ solves do. Prints one line per state (iterations, stop reason, Shifted-mode
 iterations, rejected steps, seconds) and the totals; --trace adds one line per
 Newton iteration. --network-options are added to the networks' stepper options
 (`{"line_search": false}`: the pure networks' states, the harder ones), --ie-options
-to the reference's. The small hard states
+to the reference's. --save writes each state to DIR/<scene>_<label>.npz (t, x, v and the
+scene's path), the form of the fixtures in tests/data/reference_states/. The small hard states
 (noise, compressed and folded cloth, a flattened tet) are in CI:
 tests/sim/test_reference_start_corpus.cpp.
 """
@@ -21,9 +23,12 @@ import os
 import sys
 import time
 
+import numpy as np
+
 import _impulse
 
-ASSETS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets", "weights")
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+ASSETS = os.path.join(ROOT, "assets", "weights")
 
 
 def weights_for(network, scene):
@@ -53,6 +58,21 @@ def reference_solve(scene, state, tolerance, cap, options=None):
     return ie.last_stats, time.time() - t0
 
 
+def save_state(directory, scene_path, state):
+    label, t, x, v = state
+    os.makedirs(directory, exist_ok=True)
+    stem = os.path.splitext(os.path.basename(scene_path))[0]
+    path = os.path.join(directory, f"{stem}_{label}".replace(" ", "_").replace("-", "_") + ".npz")
+    np.savez_compressed(path, t=t, x=x, v=v, scene=os.path.relpath(os.path.abspath(scene_path), ROOT))
+    return path
+
+
+def load_state(path):
+    """(scene path, t, x, v) of a state saved by --save."""
+    f = np.load(path)
+    return os.path.join(ROOT, str(f["scene"])), float(f["t"]), f["x"], f["v"]
+
+
 def print_trace(trace):
     for k, r in enumerate(trace):
         kind = "exact" if r["exact"] else ("shifted" if r["shift"] >= 0 else "projected")
@@ -71,6 +91,7 @@ def main(argv=None):
     p.add_argument("--network-options", type=json.loads, default={}, help="JSON added to the networks' options")
     p.add_argument("--ie-options", type=json.loads, default={}, help="JSON added to the reference's options")
     p.add_argument("--trace", action="store_true", help="one line per Newton iteration")
+    p.add_argument("--save", metavar="DIR", help="write each state to DIR/<scene>_<label>.npz")
     a = p.parse_args(argv)
     if a.steps < 1 or a.every < 1 or a.cap < 1:
         raise SystemExit("--steps, --every and --cap must be positive")
@@ -78,6 +99,8 @@ def main(argv=None):
     total, unconverged = 0, 0
     for network in a.networks.split(","):
         for state in network_states(scene, network, a.steps, a.every, a.network_options):
+            if a.save:
+                save_state(a.save, a.scene, state)
             s, seconds = reference_solve(scene, state, a.tolerance, a.cap, a.ie_options)
             if a.trace:
                 print_trace(s["newton_trace"])
