@@ -299,12 +299,13 @@ def prediction_loss(c, s, x_pred):
         phis.append((searched_weight, searched_step_potential(x_pred, problem, t, x, v, s.x_m, traj.problem)))
     if searched_weight < 1.0:  # the network's own prediction
         phis.append((1.0 - searched_weight, step_potential(x_pred, problem, t, x, v)))
+    potential_loss = lambda: sum(w * (phi - phi_m) for w, phi in phis) / loss_scale(c, traj)
     if c["loss"] == "potential":
-        return sum(w * (phi - phi_m) for w, phi in phis) / loss_scale(c, traj)
+        return potential_loss()
     phi_ie = problem.potential(t, x, v, problem.solve(t, x, v, c["validation_tolerance"])[1])
     span = phi_m - phi_ie
     if not span > 1e-13 * abs(phi_m) + 1e-300:  # the momentum step is already optimal here
-        return sum(w * (phi - phi_m) for w, phi in phis) / loss_scale(c, traj)
+        return potential_loss()
     return sum(w * torch.log(torch.clamp(optimality_gap(phi, phi_ie, phi_m), min=0.0) + c["log_gap_epsilon"])
                for w, phi in phis)
 

@@ -48,10 +48,9 @@ double DiscreteShellBendingEnergy::local_value(int s, const LocalVector& xs) con
 
 DiscreteShellBendingEnergy::LocalVector DiscreteShellBendingEnergy::local_gradient(
     int s, const LocalVector& xs) const {
-  if (degenerate(xs)) return LocalVector::Zero();
-  const double d = wrap_angle(hinge_angle(xs) - rest_angle_[s]);
-  return 2.0 * stiffness_[s] * d *
-         dihedral_angle_gradient<double>(point(xs, 0), point(xs, 1), point(xs, 2), point(xs, 3));
+  LocalVector gradient;
+  local_value_and_gradient(s, xs, &gradient);
+  return gradient;
 }
 
 double DiscreteShellBendingEnergy::local_value_and_gradient(int s, const LocalVector& xs,
