@@ -29,7 +29,7 @@ import torch
 import torch.distributed as dist
 
 import _impulse
-from . import batch, data, split_dataset, stepping, threads
+from . import batch, data, depth_growth, split_dataset, stepping, threads
 from . import line_search as line_search_module
 from .loss import contact_after_network, optimality_gap, searched_step_potential, step_potential
 from .model import MeshGraphNet, MomentumGNN
@@ -142,16 +142,26 @@ def initialize_from(net, path, train_set):
     """init_from: the file's parameters. A network that reads inputs the file's
     does not (the volume ratio, appended as the last edge feature and the last
     per-layer geometry input) gets zero weights on them, so it starts as the
-    file's network, and their normalization statistics from the training data."""
+    file's network, and their normalization statistics from the training data.
+    A network with more layers than the file's gets the file's layers first and
+    identity layers after them (depth_growth), again starting as the file's
+    network."""
     from .weights import load_weights
     old = load_weights(path).state_dict()
     state = net.state_dict()
-    if set(old) != set(state):
+    file_layers, own_layers = depth_growth.layer_count(old), depth_growth.layer_count(state)
+    if file_layers > own_layers:
+        raise SystemExit(f"init_from {path}: it has {file_layers} layers, this network {own_layers}")
+    grown = {n for n in state if depth_growth.is_added_layer_key(n, file_layers)}
+    if set(old) != set(state) - grown:
         raise SystemExit(f"init_from {path}: its parameters are not this network's "
-                         f"(missing {sorted(set(state) - set(old))[:3]}, extra {sorted(set(old) - set(state))[:3]})")
+                         f"(missing {sorted(set(state) - grown - set(old))[:3]}, "
+                         f"extra {sorted(set(old) - set(state))[:3]})")
     stats = None
     with torch.no_grad():
         for name, target in state.items():
+            if name in grown:
+                continue
             value = old[name]
             if value.shape == target.shape:
                 target.copy_(value)
@@ -168,6 +178,7 @@ def initialize_from(net, path, train_set):
                 raise SystemExit(f"init_from {path}: {name} has shape {tuple(value.shape)}, "
                                  f"this network's is {tuple(target.shape)}")
     net.load_state_dict(state)
+    depth_growth.make_identity_layers(net, file_layers)
 
 
 def dataset_groups(c, trajectories):

@@ -346,6 +346,41 @@ def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, 
         train.load_config(config(dataset, tmp_path / "bad", model="mgn", volume_ratio=True), {})
 
 
+@pytest.mark.parametrize("model", ["momentum-gnn", "mgn"])
+def test_init_from_fewer_layers_starts_identical(dataset, tmp_path, model):
+    """Depth growth (impulse.depth_growth): a 2-layer file into a 4-layer network
+    predicts the same step, and the added layers get a gradient."""
+    from impulse.weights import save_weights
+    trajectories = data.load_trajectories(dataset)
+    small = trained_tiny_net(train.load_config(config(dataset, tmp_path / "small", model=model), {}), trajectories) \
+        if model == "momentum-gnn" else train.make_net(train.load_config(config(dataset, tmp_path / "small", model=model), {}))
+    small.ranges = data.trained_ranges(trajectories)
+    if model == "mgn":
+        for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"),
+                               data.feature_statistics(small, trajectories)):
+            getattr(small, name).copy_(value)
+    save_weights(str(tmp_path / "small.h5"), small)
+    c = train.load_config(config(dataset, tmp_path / "run", model=model, layers=4, init_from=str(tmp_path / "small.h5")), {})
+    net = train.make_net(c)
+    train.initialize_from(net, c["init_from"], trajectories)
+    traj, f = trajectories[1], 2
+    x_m = traj.problem.momentum_step(traj.times[f], traj.x[f], traj.v[f])
+    a = train.predict(small, traj, traj.times[f], traj.x[f], traj.v[f], x_m)
+    b = train.predict(net, traj, traj.times[f], traj.x[f], traj.v[f], x_m)
+    assert float((a - torch.as_tensor(x_m)).abs().max()) > 1e-6
+    assert float((a - b).abs().max()) < 1e-12
+    loss = train.sample_loss(net, c, traj, f, 3)
+    loss.backward()
+    for layer in net.layers[2:]:  # what each added layer learns first (impulse.depth_growth)
+        first = layer.stretch.output.weight if model == "momentum-gnn" else layer.node.norm.weight
+        assert float(first.grad.abs().max()) > 0
+    deeper = str(tmp_path / "deeper.h5")
+    save_weights(deeper, net)
+    c2 = train.load_config(config(dataset, tmp_path / "back", model=model, layers=2, init_from=deeper), {})
+    with pytest.raises(SystemExit, match="4 layers, this network 2"):
+        train.initialize_from(train.make_net(c2), c2["init_from"], trajectories)
+
+
 @pytest.fixture(scope="module")
 def grounded(make_dataset):
     return make_dataset("grounded", {
