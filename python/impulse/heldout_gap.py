@@ -2,7 +2,7 @@
 
     python3 -m impulse.heldout_gap --config python/configs/momentum_gnn_solid_multiscale.json \
         --weights assets/weights/momentum_gnn_solid.h5 runs/momentum_gnn_solid_multiscale/weights.h5 \
-        [--samples 64] [--seed 1] [--line-search] [--states held_out|training] [--json out.json]
+        [--samples 64] [--seed 1] [--line-search] [--states held_out|training] [--bootstrap 2000] [--json out.json]
 
 The states are the trainer's (impulse.train.split_held_out of the config's
 datasets, then impulse.train.validation_gaps: frames without noise, the IE
@@ -15,23 +15,29 @@ line search along the network's step returns (their default; impulse.line_search
 With --states training, the same measurement on states of the training
 trajectories instead: against the held-out numbers it says whether a network
 is short of data (training gap far below held-out) or of capacity or
-optimization (the two about equal).
+optimization (the two about equal). With --bootstrap N, each median comes
+with its 90 % interval from N resamples of whole trajectories: the gap is
+nearly constant along a trajectory, so the number of trajectories, not of
+states, sets how well a median is known.
 """
 import argparse
 import json
 import sys
 
 from . import data, train
+from .bootstrap import median_interval
 from .weights import load_weights
 
 
 STATES = ("held_out", "training")
 
 
-def heldout_gaps(c, weights_paths, samples, seed, line_search=False, states="held_out"):
-    """{weights path: {"all": (median, p90, n), dataset path: (median, p90, n), ...}}
-    on states of the held-out trajectories (or, with states="training", of the
-    training ones)."""
+def heldout_gaps(c, weights_paths, samples, seed, line_search=False, states="held_out", bootstrap=0):
+    """{weights path: {"all": summary, dataset path: summary, ...}} on states of
+    the held-out trajectories (or, with states="training", of the training
+    ones); a summary is (median, p90, n), with bootstrap > 0 followed by the
+    90 % interval of the median over trajectories (impulse.bootstrap) and the
+    number of trajectories the states came from."""
     if states not in STATES:
         raise ValueError(f"states must be one of {STATES}, not {states!r}")
     trajectories = [t for path in c["datasets"] for t in data.load_trajectories(path)]
@@ -42,11 +48,28 @@ def heldout_gaps(c, weights_paths, samples, seed, line_search=False, states="hel
     for w in weights_paths:
         net = load_weights(w)
         net.eval()
-        per = {}
-        overall = train.validate(net, chosen, samples, seed, c["validation_tolerance"], c, per_dataset=per,
-                                 line_search=line_search)
-        out[w] = {"all": overall, **per}
+        gaps = train.validation_gaps(net, chosen, samples, seed, c["validation_tolerance"], c, line_search,
+                                     with_trajectory=True)
+        parts = {"all": gaps, **{d: [g for g in gaps if g[0] == d] for d in dict.fromkeys(g[0] for g in gaps)}}
+        out[w] = {name: summary(part, bootstrap) for name, part in parts.items()}
     return out
+
+
+def summary(gaps, bootstrap):
+    """(median, p90, n[, low, high, trajectories]) of [(path, gap, index)]."""
+    values = [g for _, g, _ in gaps]
+    base = train.gap_summary(values)
+    if not bootstrap:
+        return base
+    groups = [(path, index) for path, _, index in gaps]
+    return base + median_interval(values, groups, resamples=bootstrap) + (len(set(groups)),)
+
+
+def describe(s):
+    text = f"{s[0]:.4g} / {s[1]:.4g} (median / p90, {s[2]} states"
+    if len(s) > 3:
+        text += f"; median's 90 % interval {s[3]:.3g}-{s[4]:.3g} over {s[5]} trajectories"
+    return text + ")"
 
 
 def main(argv=None):
@@ -59,15 +82,17 @@ def main(argv=None):
                    help="the gap after the steppers' line search along the network's step")
     p.add_argument("--states", choices=STATES, default="held_out",
                    help="states of the held-out trajectories (default) or of the training ones")
+    p.add_argument("--bootstrap", type=int, default=0, metavar="N",
+                   help="also the 90 %% interval of each median from N resamples of whole trajectories")
     p.add_argument("--json")
     a = p.parse_args(argv)
     c = train.load_config(a.config, {})
-    results = heldout_gaps(c, a.weights, a.samples, a.seed, a.line_search, a.states)
+    results = heldout_gaps(c, a.weights, a.samples, a.seed, a.line_search, a.states, a.bootstrap)
     for w, r in results.items():
-        print(f"{w}: all {r['all'][0]:.4g} / {r['all'][1]:.4g} (median / p90, {r['all'][2]} states)")
-        for d, (median, p90, n) in r.items():
+        print(f"{w}: all {describe(r['all'])}")
+        for d, part in r.items():
             if d != "all":
-                print(f"    {d}: {median:.4g} / {p90:.4g} ({n} states)")
+                print(f"    {d}: {describe(part)}")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(results, f, indent=1)

@@ -398,10 +398,12 @@ def learning_rate(c, iteration, seconds=None):
 
 
 @torch.no_grad()
-def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, line_search=False):
+def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, line_search=False,
+                    with_trajectory=False):
     """[(dataset path, optimality gap)] on held-out frames (no noise) against IE steps re-solved at `tolerance`;
     with line_search, the gap of the point the steppers' line search along the
-    network's step returns (impulse.line_search).
+    network's step returns (impulse.line_search); with_trajectory: triples
+    (dataset path, gap, trajectory index in its dataset).
 
     The dataset's next frame is an IE step at the dataset's (looser) tolerance;
     on nearly rigid states Phi(x_m) - Phi(x_IE) is so small that the error of
@@ -423,7 +425,8 @@ def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, 
         if line_search:  # what the stepper returns (before its second contact solve)
             x_net = line_search_module.searched(traj.problem, x_m, x_net)[0]
         phi = problem.potential(t, x, v_problem, x_net)
-        gaps.append((traj.path, optimality_gap(phi, phi_ie, phi_m)))
+        gap = optimality_gap(phi, phi_ie, phi_m)
+        gaps.append((traj.path, gap, traj.index) if with_trajectory else (traj.path, gap))
     return gaps
 
 

@@ -315,7 +315,11 @@ def test_validation_reports_each_datasets_gaps_from_the_same_samples(dataset, tm
     overall = train.validate(net, trajectories, 12, c=c, per_dataset=per_dataset)
     assert set(per_dataset) == {dataset, second}
     assert sum(n for _, _, n in per_dataset.values()) == overall[2] > 0
-    pooled = [g for _, g in train.validation_gaps(net, trajectories, 12, c=c)]
+    pairs = train.validation_gaps(net, trajectories, 12, c=c)
+    pooled = [g for _, g in pairs]
+    triples = train.validation_gaps(net, trajectories, 12, c=c, with_trajectory=True)
+    assert [(p, g) for p, g, _ in triples] == pairs
+    assert {i for _, _, i in triples} <= {t.index for t in trajectories} and len({i for _, _, i in triples}) > 1
     assert overall[0] == pytest.approx(float(np.median(pooled)))
     assert train.validate(net, trajectories, 12, c=c)[:2] == overall[:2]  # the same samples without the breakdown
 
