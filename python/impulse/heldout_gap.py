@@ -2,7 +2,7 @@
 
     python3 -m impulse.heldout_gap --config python/configs/momentum_gnn_solid_multiscale.json \
         --weights assets/weights/momentum_gnn_solid.h5 runs/momentum_gnn_solid_multiscale/weights.h5 \
-        [--samples 64] [--seed 1] [--line-search] [--states held_out|training] [--bootstrap 2000] [--json out.json]
+        [--samples 64] [--seed 1] [--line-search] [--states held_out|training] [--bootstrap 2000] [--per-trajectory] [--json out.json]
 
 The states are the trainer's (impulse.train.split_held_out of the config's
 datasets, then impulse.train.validation_gaps: frames without noise, the IE
@@ -18,11 +18,15 @@ is short of data (training gap far below held-out) or of capacity or
 optimization (the two about equal). With --bootstrap N, each median comes
 with its 90 % interval from N resamples of whole trajectories: the gap is
 nearly constant along a trajectory, so the number of trajectories, not of
-states, sets how well a median is known.
+states, sets how well a median is known (--per-trajectory prints each
+trajectory's median).
 """
 import argparse
 import json
+import os
 import sys
+
+import numpy as np
 
 from . import data, train
 from .bootstrap import median_interval
@@ -52,7 +56,15 @@ def heldout_gaps(c, weights_paths, samples, seed, line_search=False, states="hel
                                      with_trajectory=True)
         parts = {"all": gaps, **{d: [g for g in gaps if g[0] == d] for d in dict.fromkeys(g[0] for g in gaps)}}
         out[w] = {name: summary(part, bootstrap) for name, part in parts.items()}
+        out[w]["trajectories"] = per_trajectory(gaps)
     return out
+
+
+def per_trajectory(gaps):
+    """[(dataset path, trajectory index, median gap, states)] in dataset order."""
+    keys = sorted(dict.fromkeys((p, i) for p, _, i in gaps), key=lambda k: (k[0], k[1]))
+    return [(p, i, float(np.median([g for q, g, j in gaps if (q, j) == (p, i)])),
+             sum(1 for q, _, j in gaps if (q, j) == (p, i))) for p, i in keys]
 
 
 def summary(gaps, bootstrap):
@@ -84,6 +96,7 @@ def main(argv=None):
                    help="states of the held-out trajectories (default) or of the training ones")
     p.add_argument("--bootstrap", type=int, default=0, metavar="N",
                    help="also the 90 %% interval of each median from N resamples of whole trajectories")
+    p.add_argument("--per-trajectory", action="store_true", help="also each trajectory's median gap")
     p.add_argument("--json")
     a = p.parse_args(argv)
     c = train.load_config(a.config, {})
@@ -91,8 +104,11 @@ def main(argv=None):
     for w, r in results.items():
         print(f"{w}: all {describe(r['all'])}")
         for d, part in r.items():
-            if d != "all":
+            if d not in ("all", "trajectories"):
                 print(f"    {d}: {describe(part)}")
+        if a.per_trajectory:
+            for path, index, median, n in r["trajectories"]:
+                print(f"    {os.path.basename(path)} #{index}: median {median:.4g} ({n} states)")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(results, f, indent=1)

@@ -548,3 +548,27 @@ def test_best_weights_hold_the_lowest_validation_median_so_far(dataset, tmp_path
     assert best["validation_gap_median"] == min(medians)
     assert best["iterations"] == 1 + medians.index(min(medians))
     assert torch.load(str(tmp_path / "run" / "checkpoint.pt"))["best_median"] == min(medians)
+
+
+def test_heldout_gap_reports_intervals_and_trajectories_of_either_split(dataset, tmp_path, capsys):
+    from impulse import heldout_gap
+    from impulse.weights import save_weights
+    trajectories = data.load_trajectories(dataset)
+    cfg = config(dataset, tmp_path / "run", validation_fraction=0.34)
+    net = trained_tiny_net(train.load_config(cfg, {}), trajectories)
+    net.ranges = data.trained_ranges(trajectories)
+    save_weights(str(tmp_path / "w.h5"), net)
+    c = train.load_config(cfg, {})
+    held = heldout_gap.heldout_gaps(c, [str(tmp_path / "w.h5")], 6, 1, bootstrap=50)[str(tmp_path / "w.h5")]
+    trained = heldout_gap.heldout_gaps(c, [str(tmp_path / "w.h5")], 6, 1, states="training",
+                                       bootstrap=50)[str(tmp_path / "w.h5")]
+    assert {i for _, i, _, _ in held["trajectories"]} == {2}  # the last of three is held out
+    assert {i for _, i, _, _ in trained["trajectories"]} == {0, 1}
+    median, _, n, low, high, groups = trained["all"]
+    assert n == sum(k for *_, k in trained["trajectories"]) > 0 and groups == 2 and low <= median <= high
+    assert heldout_gap.main(["--config", cfg, "--weights", str(tmp_path / "w.h5"), "--samples", "6",
+                             "--bootstrap", "20", "--per-trajectory"]) == 0
+    out = capsys.readouterr().out
+    assert "90 % interval" in out and "tiny.h5 #2: median" in out
+    with pytest.raises(ValueError, match="states must be one of"):
+        heldout_gap.heldout_gaps(c, [str(tmp_path / "w.h5")], 6, 1, states="validation")
