@@ -572,3 +572,25 @@ def test_heldout_gap_reports_intervals_and_trajectories_of_either_split(dataset,
     assert "90 % interval" in out and "tiny.h5 #2: median" in out
     with pytest.raises(ValueError, match="states must be one of"):
         heldout_gap.heldout_gaps(c, [str(tmp_path / "w.h5")], 6, 1, states="validation")
+
+
+def test_step_anatomy_describes_a_state_and_names_a_missing_one(dataset, tmp_path, capsys):
+    from impulse import step_anatomy
+    from impulse.weights import save_weights
+    trajectories = data.load_trajectories(dataset)
+    cfg = config(dataset, tmp_path / "run")
+    c = train.load_config(cfg, {})
+    net = trained_tiny_net(c, trajectories)
+    r = step_anatomy.anatomy(c, net, trajectories[0], 1)
+    assert r["improvement"] > 0 and r["ie_displacement"] > 0 and r["network_displacement"] > 0
+    assert -1.0 <= r["cosine"] <= 1.0 and 0.0 <= r["alpha"] <= 1.0
+    assert r["gap_searched"] <= 1.0 + 1e-9  # the search never ends above the momentum step
+    net.ranges = data.trained_ranges(trajectories)
+    save_weights(str(tmp_path / "w.h5"), net)
+    args = ["--config", cfg, "--weights", str(tmp_path / "w.h5"), "--dataset", dataset, "--trajectory", "0"]
+    assert step_anatomy.main(args + ["--frames", "1"]) == 0
+    assert "cosine" in capsys.readouterr().out
+    with pytest.raises(SystemExit, match="no step from frame 5"):
+        step_anatomy.main(args + ["--frames", "5"])
+    with pytest.raises(SystemExit, match="no trajectory 7"):
+        step_anatomy.main(args[:-1] + ["7", "--frames", "1"])
