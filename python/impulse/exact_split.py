@@ -26,7 +26,13 @@ stepper's rollout, e.g. implicit Euler's ball at rest.
 
 What the passes and the spread (`--contact-spread-rings`) do for a body resting
 on few vertices, and the bound one per-vertex pass puts on its support, is in
-docs/neural.md, "Spread contact impulses"."""
+docs/neural.md, "Spread contact impulses".
+
+With `--gaps`, each step also gets the optimality gap of the scheme's result
+against the coupled implicit-Euler step from the same state, as `impulse
+compare` measures it (the scene's full potential, contact included; eval/
+comparison.cpp): the part of a neural stepper's gap on a contact scene that
+is the splitting's, which no network can remove."""
 import argparse
 import json
 import os
@@ -91,6 +97,22 @@ class ExactSplitStepper:
         return t + self.dt, separated, (separated - x) / self.dt
 
 
+def step_gap(problem, t, x, v, y, tolerance=1e-8):
+    """(Phi(y) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)) on the full step problem from
+    (t, x, v), as impulse compare's gap; NaN where the momentum step is already
+    optimal (no span) or the implicit-Euler solve does not converge."""
+    phi = problem.potential(t, x, v, y)
+    phi_m = problem.potential(t, x, v, problem.momentum_step(t, x, v))
+    try:
+        x_ie = problem.solve(t, x, v, tolerance)[1]
+    except RuntimeError:
+        return float("nan")
+    phi_ie = problem.potential(t, x, v, x_ie)
+    if not phi_m - phi_ie > 1e-14 * max(1.0, abs(phi_m)):
+        return float("nan")
+    return (phi - phi_ie) / (phi_m - phi_ie)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python3 -m impulse.exact_split", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", help="a scene with solid bodies and colliders")
@@ -100,6 +122,8 @@ def main(argv=None):
     p.add_argument("--steps", type=int, default=60)
     p.add_argument("--from-trajectory", metavar="TRAJECTORY", help="start from a frame of this trajectory.h5 of the scene")
     p.add_argument("--frame", type=int, default=0, help="with --from-trajectory: the frame to start from")
+    p.add_argument("--gaps", action="store_true",
+                   help="also each step's optimality gap against the coupled implicit-Euler step (one solve a step)")
     a = p.parse_args(argv)
     if a.contact_iterations < 1:
         p.error("--contact-iterations must be at least 1")
@@ -116,13 +140,23 @@ def main(argv=None):
     rest = np.asarray(model["rest_positions"])
     rest_volumes = volume_ratios(rest, tets, np.ones(len(tets)))
     m = np.asarray(model["masses"])
-    print("step  com_vy (m/s)  com_y (m)  inverted  min J  passes  target min J")
+    print("step  com_vy (m/s)  com_y (m)  inverted  min J  passes  target min J" + ("      gap" if a.gaps else ""))
+    gaps = []
     for n in range(a.steps):
+        t0, x0, v0 = t, x, v
         t, x, v = stepper.step(t, x, v)
         j = volume_ratios(x, tets, rest_volumes)
         j_target = volume_ratios(stepper.last_target, tets, rest_volumes).min()
+        gap = ""
+        if a.gaps:
+            gaps.append(step_gap(stepper.problem, t0, x0, v0, x))
+            gap = f"  {gaps[-1]:7.4f}"
         print(f"{n:4d}  {(m * v[:, 1]).sum() / m.sum():12.3f}  {(m * x[:, 1]).sum() / m.sum():9.4f}"
-              f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}  {stepper.last_passes:6d}  {j_target:12.3f}", flush=True)
+              f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}  {stepper.last_passes:6d}  {j_target:12.3f}{gap}", flush=True)
+    measured = [g for g in gaps if np.isfinite(g)]
+    if a.gaps:
+        print(f"gap median {np.median(measured) if measured else float('nan'):.4g} over {len(measured)} "
+              f"of {len(gaps)} steps (the rest had no span or no converged reference)")
     return 0
 
 
