@@ -134,6 +134,26 @@ def test_exact_split_starts_from_a_frame_of_a_trajectory(tmp_path, capsys):
     assert "rest.h5: --frame 2 is outside its 2 frames" in capsys.readouterr().err
 
 
+def test_the_gap_against_the_coupled_step_is_zero_for_it_one_for_the_momentum_step_and_positive_for_the_split(
+        tmp_path, capsys):
+    """exact_split.step_gap measures as impulse compare does; on a ball resting on
+    the table, the splitting with the exact network leaves a gap of its own."""
+    path, scene, t, x, v = ball_at_rest(tmp_path)
+    stepper = exact_split.ExactSplitStepper(path, contact_iterations=8, contact_spread_rings=2)
+    p = stepper.problem
+    x_ie = p.solve(t, x, v, 1e-10)[1]
+    assert abs(exact_split.step_gap(p, t, x, v, x_ie)) < 1e-6
+    assert exact_split.step_gap(p, t, x, v, p.momentum_step(t, x, v)) == pytest.approx(1.0)
+    split_gap = exact_split.step_gap(p, t, x, v, stepper.step(t, x, v)[1])
+    assert split_gap > 0.1  # 1.40 here: at rest, the split step is no better than the momentum step
+    trajectory = str(tmp_path / "rest.h5")
+    _impulse.write_trajectory(trajectory, scene, [0.0, t], [np.asarray(scene.x0), x], [np.asarray(scene.v0), v])
+    assert exact_split.main([path, "--from-trajectory", trajectory, "--frame", "1", "--steps", "2",
+                             "--contact-iterations", "8", "--contact-spread-rings", "2", "--gaps"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].endswith("gap") and out[-1].startswith("gap median ") and "over 2 of 2 steps" in out[-1]
+
+
 def contact_frame(trajectories):
     """A (trajectory, frame) whose momentum step the ground changes."""
     for traj in trajectories:
