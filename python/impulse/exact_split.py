@@ -100,7 +100,9 @@ class ExactSplitStepper:
 def step_gap(problem, t, x, v, y, tolerance=1e-8):
     """(Phi(y) - Phi(x_IE)) / (Phi(x_m) - Phi(x_IE)) on the full step problem from
     (t, x, v), as impulse compare's gap; NaN where the momentum step is already
-    optimal (no span) or the implicit-Euler solve does not converge."""
+    optimal (no span) or the implicit-Euler solve raises. Unlike compare, a
+    solve that stops at Newton's iteration cap is used as it is: the binding's
+    StepProblem.solve does not report convergence."""
     phi = problem.potential(t, x, v, y)
     phi_m = problem.potential(t, x, v, problem.momentum_step(t, x, v))
     try:
@@ -156,7 +158,7 @@ def main(argv=None):
     measured = [g for g in gaps if np.isfinite(g)]
     if a.gaps:
         print(f"gap median {np.median(measured) if measured else float('nan'):.4g} over {len(measured)} "
-              f"of {len(gaps)} steps (the rest had no span or no converged reference)")
+              f"of {len(gaps)} steps (the rest had no span or a failed solve)")
     return 0
 
 
