@@ -155,8 +155,8 @@ def main(argv=None):
             gap = f"  {gaps[-1]:7.4f}"
         print(f"{n:4d}  {(m * v[:, 1]).sum() / m.sum():12.3f}  {(m * x[:, 1]).sum() / m.sum():9.4f}"
               f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}  {stepper.last_passes:6d}  {j_target:12.3f}{gap}", flush=True)
-    measured = [g for g in gaps if np.isfinite(g)]
     if a.gaps:
+        measured = [g for g in gaps if np.isfinite(g)]
         print(f"gap median {np.median(measured) if measured else float('nan'):.4g} over {len(measured)} "
               f"of {len(gaps)} steps (the rest had no span or a failed solve)")
     return 0

@@ -62,9 +62,10 @@ def heldout_gaps(c, weights_paths, samples, seed, line_search=False, states="hel
 
 def per_trajectory(gaps):
     """[(dataset path, trajectory index, median gap, states)] in dataset order."""
-    keys = sorted(dict.fromkeys((p, i) for p, _, i in gaps), key=lambda k: (k[0], k[1]))
-    return [(p, i, float(np.median([g for q, g, j in gaps if (q, j) == (p, i)])),
-             sum(1 for q, _, j in gaps if (q, j) == (p, i))) for p, i in keys]
+    by_trajectory = {}
+    for path, gap, index in gaps:
+        by_trajectory.setdefault((path, index), []).append(gap)
+    return [(path, index, float(np.median(g)), len(g)) for (path, index), g in sorted(by_trajectory.items())]
 
 
 def summary(gaps, bootstrap):

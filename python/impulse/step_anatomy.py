@@ -21,30 +21,21 @@ import torch
 
 from . import data, train
 from . import line_search as line_search_module
-from .loss import optimality_gap
 from .weights import load_weights
 
 
 def anatomy(c, net, traj, frame):
     """dict of the quantities above for the state at `frame` of `traj`."""
-    t, x, v = traj.times[frame], traj.x[frame], traj.v[frame]
-    x_m = traj.problem.momentum_step(t, x, v)
-    problem, v_loss = train.loss_problem(c, traj, x, x_m)
-    v_problem = v if v_loss is None else v_loss
-    phi_m = problem.potential(t, x, v_problem, x_m)
-    x_ie = problem.solve(t, x, v_problem, c["validation_tolerance"])[1]
-    phi_ie = problem.potential(t, x, v_problem, x_ie)
+    r = train.FrameReference(c, traj, frame, c["validation_tolerance"])
     with torch.no_grad():
-        x_net = train.predict(net, traj, t, x, v, x_m).cpu().numpy()
-    x_searched, alpha = line_search_module.searched(traj.problem, x_m, x_net)
-    d_ie, d_net = (x_ie - x_m).ravel(), (x_net - x_m).ravel()
+        x_net = train.predict(net, traj, r.t, r.x, r.v, r.x_m).cpu().numpy()
+    x_searched, alpha = line_search_module.searched(traj.problem, r.x_m, x_net)
+    d_ie, d_net = (r.x_ie - r.x_m).ravel(), (x_net - r.x_m).ravel()
     norms = np.linalg.norm(d_ie) * np.linalg.norm(d_net)
-    return {"improvement": phi_m - phi_ie,
+    return {"improvement": r.phi_m - r.phi_ie,
             "ie_displacement": float(np.abs(d_ie).max()), "network_displacement": float(np.abs(d_net).max()),
             "cosine": float(d_ie @ d_net / norms) if norms > 0 else float("nan"),
-            "alpha": float(alpha),
-            "gap_network": optimality_gap(problem.potential(t, x, v_problem, x_net), phi_ie, phi_m),
-            "gap_searched": optimality_gap(problem.potential(t, x, v_problem, x_searched), phi_ie, phi_m)}
+            "alpha": float(alpha), "gap_network": r.gap(x_net), "gap_searched": r.gap(x_searched)}
 
 
 def main(argv=None):

@@ -397,6 +397,28 @@ def learning_rate(c, iteration, seconds=None):
     return ramp * (lr1 + 0.5 * (lr0 - lr1) * (1.0 + math.cos(math.pi * s)))
 
 
+class FrameReference:
+    """A dataset frame's step problem for the gap and its implicit-Euler optimum:
+    t, x, v (the frame), x_m (the momentum step), x_ie (re-solved at `tolerance`),
+    phi_m and phi_ie; potential(y) is the potential the gap is taken on (the
+    loss's problem, loss_problem, or the trajectory's own without a config)."""
+
+    def __init__(self, c, traj, frame, tolerance):
+        self.t, self.x, self.v = traj.times[frame], traj.x[frame], traj.v[frame]
+        self.x_m = traj.problem.momentum_step(self.t, self.x, self.v)
+        self.problem, v_loss = loss_problem(c, traj, self.x, self.x_m) if c else (traj.problem, None)
+        self.v_problem = self.v if v_loss is None else v_loss
+        self.phi_m = self.potential(self.x_m)
+        self.x_ie = self.problem.solve(self.t, self.x, self.v_problem, tolerance)[1]
+        self.phi_ie = self.potential(self.x_ie)
+
+    def potential(self, y):
+        return self.problem.potential(self.t, self.x, self.v_problem, y)
+
+    def gap(self, y):
+        return optimality_gap(self.potential(y), self.phi_ie, self.phi_m)
+
+
 @torch.no_grad()
 def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, line_search=False,
                     with_trajectory=False):
@@ -412,20 +434,13 @@ def validation_gaps(net, trajectories, samples, seed=1, tolerance=1e-9, c=None, 
     gaps = []
     for _ in range(samples):
         traj = trajectories[int(rng.integers(len(trajectories)))]
-        f = int(rng.integers(traj.frames() - 1))
-        t, x, v = traj.times[f], traj.x[f], traj.v[f]
-        x_m = traj.problem.momentum_step(t, x, v)
-        problem, v_loss = loss_problem(c, traj, x, x_m) if c else (traj.problem, None)
-        v_problem = v if v_loss is None else v_loss
-        phi_m = problem.potential(t, x, v_problem, x_m)
-        phi_ie = problem.potential(t, x, v_problem, problem.solve(t, x, v_problem, tolerance)[1])
-        if not phi_m - phi_ie > 1e-12 * abs(phi_m) + 1e-15:
+        r = FrameReference(c, traj, int(rng.integers(traj.frames() - 1)), tolerance)
+        if not r.phi_m - r.phi_ie > 1e-12 * abs(r.phi_m) + 1e-15:
             continue  # the momentum step is already optimal here
-        x_net = predict(net, traj, t, x, v, x_m).cpu().numpy()
+        x_net = predict(net, traj, r.t, r.x, r.v, r.x_m).cpu().numpy()
         if line_search:  # what the stepper returns (before its second contact solve)
-            x_net = line_search_module.searched(traj.problem, x_m, x_net)[0]
-        phi = problem.potential(t, x, v_problem, x_net)
-        gap = optimality_gap(phi, phi_ie, phi_m)
+            x_net = line_search_module.searched(traj.problem, r.x_m, x_net)[0]
+        gap = r.gap(x_net)
         gaps.append((traj.path, gap, traj.index) if with_trajectory else (traj.path, gap))
     return gaps
 

@@ -256,9 +256,10 @@ def trained_tiny_net(c, trajectories):
     net = train.make_net(c)
     for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"), data.feature_statistics(net, trajectories)):
         getattr(net, name).copy_(value)
-    with torch.no_grad():  # large enough outputs that a step differs visibly from the momentum step
-        for layer in net.layers:
-            layer.stretch.output.weight.mul_(100.0)
+    if net.kind == "momentum-gnn":
+        with torch.no_grad():  # large enough outputs that a step differs visibly from the momentum step
+            for layer in net.layers:
+                layer.stretch.output.weight.mul_(100.0)
     return net
 
 
@@ -356,13 +357,8 @@ def test_init_from_fewer_layers_starts_identical(dataset, tmp_path, model):
     predicts the same step, and the added layers get a gradient."""
     from impulse.weights import save_weights
     trajectories = data.load_trajectories(dataset)
-    small = trained_tiny_net(train.load_config(config(dataset, tmp_path / "small", model=model), {}), trajectories) \
-        if model == "momentum-gnn" else train.make_net(train.load_config(config(dataset, tmp_path / "small", model=model), {}))
+    small = trained_tiny_net(train.load_config(config(dataset, tmp_path / "small", model=model), {}), trajectories)
     small.ranges = data.trained_ranges(trajectories)
-    if model == "mgn":
-        for name, value in zip(("node_mean", "node_std", "edge_mean", "edge_std"),
-                               data.feature_statistics(small, trajectories)):
-            getattr(small, name).copy_(value)
     save_weights(str(tmp_path / "small.h5"), small)
     c = train.load_config(config(dataset, tmp_path / "run", model=model, layers=4, init_from=str(tmp_path / "small.h5")), {})
     net = train.make_net(c)
