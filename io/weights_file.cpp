@@ -120,6 +120,7 @@ void write_weights(const std::filesystem::path& path, const NetworkWeights& w) {
     h5::write_string_attribute(file, "ranges", ranges_json(w.ranges).dump());
     h5::write_string_attribute(file, "recipe", w.recipe.dump());
     h5::write_string_attribute(file, "provenance", w.provenance.dump());
+    if (w.rest_anchored) h5::write_int_attribute(file, "rest_anchored", 1);
     {
       Handle norm = make_group(file, "normalization");
       write_floats(norm, "node_mean", w.node_mean.data(), {hsize_t(w.node_mean.size())});
@@ -186,6 +187,7 @@ NetworkWeights read_weights_in_process(const std::filesystem::path& path, std::o
     }
     w.recipe = nlohmann::json::parse(json_attribute(file, "recipe"));
     w.provenance = nlohmann::json::parse(json_attribute(file, "provenance"));
+    w.rest_anchored = h5::has_attribute(file, "rest_anchored") && h5::read_int_attribute(file, "rest_anchored") != 0;
     w.node_mean = read_vector(file, "normalization/node_mean");
     w.node_std = read_vector(file, "normalization/node_std");
     w.edge_mean = read_vector(file, "normalization/edge_mean");

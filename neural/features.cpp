@@ -85,14 +85,17 @@ void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<d
   });
 }
 
-MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
-                                   const Positions& x_start, const Positions& x_m) {
+namespace {
+
+/// The edge features from their raw deformation columns (per undirected edge;
+/// dihedral and ratio read only where the network has those columns).
+MatrixF momentum_gnn_edge_features_from(const MeshGraph& g, const NetworkWeights& w,
+                                        const std::vector<double>& strain_m,
+                                        const std::vector<double>& strain_n,
+                                        const std::vector<double>& dihedral,
+                                        const std::vector<double>& ratio) {
   const bool shell = w.body == NetworkBody::Shell;
   const int vr = w.volume_ratio_column();
-  std::vector<double> strain_m, strain_n, dihedral, ratio;
-  edge_geometry(g, x_m, &strain_m, shell ? &dihedral : nullptr);
-  edge_geometry(g, x_start, &strain_n, nullptr);
-  if (vr >= 0) edge_min_volume_ratio(g, x_m, &ratio);
   const int E = int(g.edges.size());
   MatrixF f(2 * E, int(w.edge_features.size()));
   for_each_index(E, [&](size_t e) {
@@ -111,6 +114,23 @@ MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
   });
   normalize_columns(w.edge_mean, w.edge_std, &f);
   return f;
+}
+
+}  // namespace
+
+MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
+                                   const Positions& x_start, const Positions& x_m) {
+  const bool shell = w.body == NetworkBody::Shell;
+  std::vector<double> strain_m, strain_n, dihedral, ratio;
+  edge_geometry(g, x_m, &strain_m, shell ? &dihedral : nullptr);
+  edge_geometry(g, x_start, &strain_n, nullptr);
+  if (w.reads_volume_ratio()) edge_min_volume_ratio(g, x_m, &ratio);
+  return momentum_gnn_edge_features_from(g, w, strain_m, strain_n, dihedral, ratio);
+}
+
+MatrixF momentum_gnn_rest_edge_features(const MeshGraph& g, const NetworkWeights& w) {
+  const std::vector<double> zero(g.edges.size(), 0.0), one(g.edges.size(), 1.0);
+  return momentum_gnn_edge_features_from(g, w, zero, zero, zero, one);
 }
 
 MatrixF mgn_node_features(const Model& model, const NetworkWeights& w,

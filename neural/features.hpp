@@ -42,6 +42,10 @@ MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
 /// Directed edge features (2E rows; both directions of an edge are equal).
 MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
                                    const Positions& x_start, const Positions& x_m);
+/// The same features of the undeformed state: strains 0, dihedral deviation 0,
+/// volume ratio 1 (rest lengths, rest angles and is-hinge as they are): the
+/// input of the rest-anchoring pass (NetworkWeights::rest_anchored).
+MatrixF momentum_gnn_rest_edge_features(const MeshGraph& g, const NetworkWeights& w);
 /// Strain and dihedral deviation of every undirected edge at x (dihedral 0 for
 /// edges without a hinge), the raw values of eq. 20.
 void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,

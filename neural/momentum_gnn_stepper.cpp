@@ -20,6 +20,8 @@ void MomentumGnnStepper::bind(const Model& model) {
   const Eigen::VectorXd& m = model.masses();
   edge_mass_.resize(g.edges.size());
   for (size_t e = 0; e < g.edges.size(); ++e) edge_mass_[e] = 0.5 * (m[g.edges[e][0]] + m[g.edges[e][1]]);
+  rest_stretch_.clear();  // a new model: the rest anchors are computed again
+  rest_bend_.clear();
   hinge_mass_.resize(g.hinges.size());
   for (size_t h = 0; h < g.hinges.size(); ++h) {
     double s = 0;
@@ -33,7 +35,6 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   const NetworkWeights& w = weights();
   const MeshGraph& g = graph();
   NeuralPhaseTimes* t = times();
-  network_->reset_flops();
   network_->set_times(t);
   MatrixF node_features, edge_features;
   {
@@ -41,6 +42,8 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
     node_features = momentum_gnn_node_features(model, w, pinned);
     edge_features = momentum_gnn_edge_features(g, w, start.x, *x);
   }
+  if (w.rest_anchored) update_rest_anchors(model, pinned, node_features);
+  network_->reset_flops();
   network_->encode(node_features, edge_features);
   double decoder_flops = 0;
   for (int l = 0; l < w.layer_count(); ++l) {
@@ -48,54 +51,91 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
     layer_geometry(*x);
     network_->process(l, geometry_);
     network_->pooled_edges(&pooled_);
-    decoder_flops += decode_and_move(model, w.layers[l], pinned, x);
+    decoder_flops += decode(l, w.layers[l], w.rest_anchored, t);
+    move(model, pinned, x);
   }
   flops_ = network_->flops() + decoder_flops;
 }
 
-void MomentumGnnStepper::layer_geometry(const Positions& x) {
-  // Eq. 20: strain (and dihedral deviation, or volume ratio) at x^(l-1),
-  // normalized like the momentum-step columns of the edge features.
-  PhaseClock clock(&times()->features_ms);
+void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vector<char>& pinned,
+                                             const MatrixF& node_features) {
   const NetworkWeights& w = weights();
+  if (!rest_stretch_.empty() && rest_pinned_ == pinned && rest_dt_ == model.dt()) return;
+  PhaseClock clock(&times()->features_ms);  // once per model and pin set: counted as input preparation
   const MeshGraph& g = graph();
+  const size_t E = g.edges.size();
+  network_->set_times(nullptr);
+  network_->encode(node_features, momentum_gnn_rest_edge_features(g, w));
+  fill_geometry(std::vector<double>(E, 0.0), std::vector<double>(E, 0.0), std::vector<double>(E, 1.0));
+  rest_stretch_.assign(w.layer_count(), MatrixF());
+  rest_bend_.assign(w.layer_count(), MatrixF());
+  for (int l = 0; l < w.layer_count(); ++l) {
+    network_->process(l, geometry_);
+    network_->pooled_edges(&pooled_);
+    decode(l, w.layers[l], false, nullptr);
+    rest_stretch_[l] = w_stretch_;
+    rest_bend_[l] = w_bend_;
+  }
+  rest_pinned_ = pinned;
+  rest_dt_ = model.dt();
+  network_->set_times(times());
+}
+
+void MomentumGnnStepper::layer_geometry(const Positions& x) {
+  // Eq. 20: strain (and dihedral deviation, or volume ratio) at x^(l-1).
+  PhaseClock clock(&times()->features_ms);
+  const MeshGraph& g = graph();
+  edge_geometry(g, x, &strain_, nullptr);
+  if (weights().body == NetworkBody::Shell) hinge_geometry(g, x, &dihedral_, &hinge_gradient_);  // the gradient for move
+  if (weights().reads_volume_ratio()) edge_min_volume_ratio(g, x, &volume_ratio_);
+  fill_geometry(strain_, dihedral_, volume_ratio_);
+}
+
+void MomentumGnnStepper::fill_geometry(const std::vector<double>& strain, const std::vector<double>& dihedral,
+                                       const std::vector<double>& ratio) {
+  // Normalized like the momentum-step columns of the edge features.
+  const NetworkWeights& w = weights();
   const bool shell = w.body == NetworkBody::Shell;
-  const int E = int(g.edges.size());
+  const int E = int(graph().edges.size());
   const int vr = w.volume_ratio_column();
   auto normalized = [&w](double value, int column) {
     return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
   };
-  edge_geometry(g, x, &strain_, nullptr);
-  if (shell) hinge_geometry(g, x, &dihedral_, &hinge_gradient_);  // the gradient for decode_and_move
-  if (vr >= 0) edge_min_volume_ratio(g, x, &volume_ratio_);
   geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
   for_each_index(E, [&](size_t e) {
     for (size_t d = 2 * e; d < 2 * e + 2; ++d) {
-      geometry_(d, 0) = normalized(strain_[e], 1);
-      if (shell) geometry_(d, 1) = normalized(dihedral_[e], 3);
-      if (vr >= 0) geometry_(d, 1) = normalized(volume_ratio_[e], vr);
+      geometry_(d, 0) = normalized(strain[e], 1);
+      if (shell) geometry_(d, 1) = normalized(dihedral[e], 3);
+      if (vr >= 0) geometry_(d, 1) = normalized(ratio[e], vr);
     }
   });
 }
 
-double MomentumGnnStepper::decode_and_move(const Model& model, const NetworkLayer& L,
-                                           const std::vector<char>& pinned, Positions* x) {
+double MomentumGnnStepper::decode(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t) {
   const MeshGraph& g = graph();
   const bool shell = weights().body == NetworkBody::Shell;
   const int E = int(g.edges.size()), H = int(g.hinges.size());
-  NeuralPhaseTimes* t = times();
   L.stretch.apply(pooled_, &w_stretch_, &workspace_, t);
+  if (anchored) w_stretch_ -= rest_stretch_[l];
   double flops = L.stretch.flops(E);
   if (shell && H > 0) {
     {
-      PhaseClock clock(&t->gather_scatter_ms);
+      PhaseClock clock(t ? &t->gather_scatter_ms : nullptr);
       hinge_pooled_.resize(H, weights().latent);
       for (int h = 0; h < H; ++h) hinge_pooled_.row(h) = pooled_.row(g.hinge_edge[h]);
     }
     L.bend.apply(hinge_pooled_, &w_bend_, &workspace_, t);
+    if (anchored) w_bend_ -= rest_bend_[l];
     flops += L.bend.flops(H);
   }
-  PhaseClock clock(&t->impulse_ms);
+  return flops;
+}
+
+void MomentumGnnStepper::move(const Model& model, const std::vector<char>& pinned, Positions* x) {
+  const MeshGraph& g = graph();
+  const bool shell = weights().body == NetworkBody::Shell;
+  const int E = int(g.edges.size()), H = int(g.hinges.size());
+  PhaseClock clock(&times()->impulse_ms);
   const double dt = model.dt();
   // Impulses in double: w grad l (eqs. 13-16) and w_b grad theta (eq. 18),
   // grad theta at x from layer_geometry.
@@ -117,7 +157,6 @@ double MomentumGnnStepper::decode_and_move(const Model& model, const NetworkLaye
   for_each_index(g.nodes, [&](size_t i) {
     if (!pinned[i]) x->row(i) += (dt / model.masses()[i]) * impulse_.row(i);
   });
-  return flops;
 }
 
 }  // namespace impulse

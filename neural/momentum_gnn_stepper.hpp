@@ -11,6 +11,13 @@
 // mbar the mean mass of the stencil's vertices, lrest the rest length of the
 // (hinge) edge: w_hat is the resulting displacement in units of the rest length.
 // Impulse assembly and positions are double precision; the MLPs are float32.
+//
+// Rest anchoring (NetworkWeights::rest_anchored, docs/neural.md): w_hat is
+// replaced by w_hat(x) - w_hat(rest), the network's own output on the
+// undeformed state subtracted layer by layer, so that an undeformed x_m gets
+// exactly zero impulse (implicit Euler's answer: grad E(x_m) = 0 there). The
+// rest outputs depend on topology, rest shape, materials, pins and dt only:
+// computed once, again when the pin set or dt changes.
 #include <memory>
 
 #include "neural/graph_network.hpp"
@@ -32,9 +39,19 @@ class MomentumGnnStepper final : public NeuralStepper {
  private:
   /// geometry_: eq. 20's per-layer edge inputs at x.
   void layer_geometry(const Positions& x);
-  /// Layer L's decoders on pooled_, their impulses, and the move of the free
-  /// vertices of *x (eq. 19). Returns the decoders' floating-point operations.
-  double decode_and_move(const Model& model, const NetworkLayer& L, const std::vector<char>& pinned, Positions* x);
+  /// geometry_ from raw per-edge strain, dihedral deviation and volume ratio.
+  void fill_geometry(const std::vector<double>& strain, const std::vector<double>& dihedral,
+                     const std::vector<double>& ratio);
+  /// Layer L's decoders on pooled_ into w_stretch_ (E x 1) and w_bend_ (H x 1),
+  /// less layer l's rest outputs when anchored; times added to *t unless null.
+  /// Returns their floating-point operations.
+  double decode(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
+  /// The impulses of w_stretch_, w_bend_ and the move of the free vertices of *x (eq. 19).
+  void move(const Model& model, const std::vector<char>& pinned, Positions* x);
+  /// rest_stretch_, rest_bend_: the decoders' outputs, layer by layer, on the
+  /// undeformed state with these node features, unless already computed for
+  /// this pin set and dt.
+  void update_rest_anchors(const Model& model, const std::vector<char>& pinned, const MatrixF& node_features);
 
   std::unique_ptr<GraphNetwork> network_;
   std::unique_ptr<ImpulseAssembly> assembly_;
@@ -43,6 +60,9 @@ class MomentumGnnStepper final : public NeuralStepper {
   MlpWorkspace workspace_;
   std::vector<HingeGradient> hinge_gradient_;  // d theta / dx at x^(l-1), per hinge
   std::vector<double> hinge_weight_;           // w_h of eq. 18, per hinge
+  std::vector<MatrixF> rest_stretch_, rest_bend_;  // per layer: E x 1, H x 1 (rest anchoring)
+  std::vector<char> rest_pinned_;                  // the pin set and dt they were computed for
+  double rest_dt_ = 0;
   Positions edge_impulse_, impulse_;
 };
 

@@ -91,6 +91,9 @@ int layer_geometry_inputs(NetworkKind k, NetworkBody b, bool volume_ratio) {
 void validate_layout(const NetworkWeights& w) {
   const bool vr = w.reads_volume_ratio();
   check_volume_ratio_allowed(w.kind, w.body, vr);
+  if (w.rest_anchored && w.kind != NetworkKind::MomentumGnn)
+    throw std::invalid_argument("rest_anchored: only momentum-gnn networks have per-edge weights to anchor, not " +
+                                to_string(w.kind));
   const auto nf = expected_node_features(w.kind, w.body), ef = expected_edge_features(w.kind, w.body, vr);
   auto list = [](const std::vector<std::string>& v) {
     std::string s;

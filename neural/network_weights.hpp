@@ -44,6 +44,10 @@ struct NetworkWeights {
   Mlp node_encoder, edge_encoder;
   std::vector<NetworkLayer> layers;
   Mlp decoder;  ///< MeshGraphNets: per-vertex acceleration decoder
+  /// MomentumGNN: every layer's stretch and bend weights are taken relative to
+  /// the network's weights on the undeformed state (docs/neural.md, "Rest
+  /// anchoring"); file attribute "rest_anchored" (absent = false).
+  bool rest_anchored = false;
   /// Ranges of scene quantities seen in training: keys "edge_length" (m),
   /// "youngs_modulus" (Pa), "poisson_ratio", "density" (kg/m^3), "thickness"
   /// (m, shells), "dt" (s).

@@ -190,8 +190,27 @@ def per_vertex_column(dt):
 
 
 class MomentumGNN(GraphNet):
-    def __init__(self, body, latent=128, layers=10, volume_ratio=False):
+    """MomentumGNN (paper sec. 4): per layer, a stretch (and, for shells, a
+    bend) impulse weight per edge from the latents, applied as impulses along
+    the edges (and along the dihedral gradients).
+
+    `rest_anchored` (docs/neural.md, "Rest anchoring"): every layer's weights
+    are taken relative to the same network's weights on the undeformed state,
+
+        w_l(x) - w_l(rest),
+
+    where "rest" is the sample's own graph with every deformation input at its
+    rest value (strains 0, dihedral deviation 0, volume ratio 1; rest lengths,
+    rest angles, pins and materials as they are). An undeformed x_m and x_start
+    then get exactly zero impulse, which is implicit Euler's answer there
+    (grad E(x_m) = 0, so x_IE = x_m), instead of the network's bias at zero
+    strain; near it the output shrinks with the deformation. The rest weights
+    depend only on topology, rest shape, pins, materials and dt: the C++
+    stepper computes them once per model."""
+
+    def __init__(self, body, latent=128, layers=10, volume_ratio=False, rest_anchored=False):
         super().__init__("momentum-gnn", body, latent, layers, volume_ratio)
+        self.rest_anchored = rest_anchored
 
     def edge_features_raw(self, graph, x_start, x_m):
         shell = self.body == SHELL
@@ -207,17 +226,26 @@ class MomentumGNN(GraphNet):
         return f.repeat_interleave(2, dim=0)  # both directions of an edge are equal
 
     def _hinge_columns(self, graph, x):
-        E = graph["edges"].shape[0]
-        dev = torch.zeros(E, dtype=torch.float64, device=x.device)
-        rest = torch.zeros_like(dev)
-        is_hinge = torch.zeros_like(dev)
+        """(E,) each: the dihedral deviation at x, the rest angle and is_hinge
+        (0 on boundary edges)."""
+        rest, is_hinge = self._hinge_rest_columns(graph)
+        dev = torch.zeros_like(rest)
         if graph["hinges"].shape[0]:
             theta = geometry.dihedral_angle(x, graph["hinges"], graph["rest_angle"])
-            he = graph["hinge_edge"]
-            dev = dev.index_put((he,), geometry.wrap_angle(theta - graph["rest_angle"]))
-            rest = rest.index_put((he,), graph["rest_angle"])
-            is_hinge = is_hinge.index_put((he,), torch.ones_like(theta))
+            dev = dev.index_put((graph["hinge_edge"],), geometry.wrap_angle(theta - graph["rest_angle"]))
         return dev, rest, is_hinge
+
+    @staticmethod
+    def _hinge_rest_columns(graph):
+        """(E,) each: the rest angle and is_hinge, which depend on the graph only."""
+        E = graph["edges"].shape[0]
+        rest = torch.zeros(E, dtype=torch.float64, device=graph["rest_length"].device)
+        is_hinge = torch.zeros_like(rest)
+        if graph["hinges"].shape[0]:
+            he = graph["hinge_edge"]
+            rest = rest.index_put((he,), graph["rest_angle"])
+            is_hinge = is_hinge.index_put((he,), torch.ones_like(graph["rest_angle"]))
+        return rest, is_hinge
 
     def node_features_raw(self, model_tensors, pinned):
         """(V, 1 + c) float64: pinned, then the material columns."""
@@ -234,6 +262,7 @@ class MomentumGNN(GraphNet):
         masses = model_tensors["masses"]
         node = self._normalize(self.node_features_raw(model_tensors, pinned).float(), self.node_mean, self.node_std)
         edge = self._normalize(self.edge_features_raw(graph, x_start, x_m).float(), self.edge_mean, self.edge_std)
+        rest_stretch, rest_bend = self.rest_weights(graph, node) if self.rest_anchored else (None, None)
         R, S = self.node_encoder(node), self.edge_encoder(edge)
         edges, E = graph["edges"], graph["edges"].shape[0]
         shell = self.body == SHELL
@@ -244,25 +273,28 @@ class MomentumGNN(GraphNet):
         hinge_dt = per_element(dt, hinges[:, 0]) if hinges.shape[0] else None
         free = (~pinned).to(torch.float64)[:, None]
         x = x_m
-        def normalized(values, column):  # as the momentum-step column of the edge features
-            std = self.edge_std[column] if self.edge_std[column] > 0 else torch.ones_like(self.edge_std[column])
-            return (values.float() - self.edge_mean[column]) / std
         for l, layer in enumerate(self.layers):
             d = geometry.edge_vectors(x, edges)
             length = geometry.row_norm(d)
-            g = [normalized(length / graph["rest_length"] - 1.0, 1)]  # the strain at x^(l-1)
+            g = [self._normalized_column(length / graph["rest_length"] - 1.0, 1)]  # the strain at x^(l-1)
             if shell:
-                g.append(normalized(self._hinge_columns(graph, x)[0], 3))
+                g.append(self._normalized_column(self._hinge_columns(graph, x)[0], 3))
             if self.volume_ratio:
-                g.append(normalized(geometry.edge_min_volume_ratio(x, graph), len(self.edge_features) - 1))
+                g.append(self._normalized_column(geometry.edge_min_volume_ratio(x, graph), len(self.edge_features) - 1))
             geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
             R, S = self.process(graph, R, S, l, geom)
             pooled = torch.maximum(S[0::2], S[1::2])
-            w = layer.stretch(pooled)[:, 0].double() * edge_mass * graph["rest_length"] / edge_dt
+            w_net = layer.stretch(pooled)[:, 0]
+            if rest_stretch is not None:
+                w_net = w_net - rest_stretch[l]
+            w = w_net.double() * edge_mass * graph["rest_length"] / edge_dt
             p = (w / length)[:, None] * d
             impulse = torch.zeros_like(x).index_add(0, edges[:, 0], p).index_add(0, edges[:, 1], -p)
             if shell and hinges.shape[0]:
-                wb = layer.bend(pooled[graph["hinge_edge"]])[:, 0].double()
+                wb = layer.bend(pooled[graph["hinge_edge"]])[:, 0]
+                if rest_bend is not None:
+                    wb = wb - rest_bend[l]
+                wb = wb.double()
                 l0 = graph["rest_length"][graph["hinge_edge"]]
                 wb = wb * hinge_mass * l0 * l0 / hinge_dt
                 grad = geometry.dihedral_angle_gradient(x, hinges)  # (H, 4, 3)
@@ -270,6 +302,50 @@ class MomentumGNN(GraphNet):
                 impulse = impulse.index_add(0, hinges.reshape(-1), contrib)
             x = x + free * (per_vertex_column(dt) / masses[:, None]) * impulse
         return x
+
+
+    def _normalized_column(self, values, column):
+        """Raw values of edge feature `column` normalized as that feature (float32)."""
+        std = self.edge_std[column] if self.edge_std[column] > 0 else torch.ones_like(self.edge_std[column])
+        return (values.float() - self.edge_mean[column]) / std
+
+    def rest_edge_features_raw(self, graph):
+        """(2E, e) float64: the edge features of the undeformed state: log10
+        rest length, strains 0, [dihedral deviation 0, rest angle, is_hinge],
+        [volume ratio 1] (the columns of edge_features_raw)."""
+        E = graph["edges"].shape[0]
+        zero = torch.zeros(E, dtype=torch.float64, device=graph["rest_length"].device)
+        cols = [torch.log10(graph["rest_length"]), zero, zero]
+        if self.body == SHELL:
+            rest, is_hinge = self._hinge_rest_columns(graph)
+            cols += [zero, rest, is_hinge]
+        if self.volume_ratio:
+            cols.append(torch.ones_like(zero))
+        return torch.stack(cols, dim=1).repeat_interleave(2, dim=0)
+
+    def rest_weights(self, graph, node):
+        """Per layer, the stretch weights (E,) and bend weights (H,) or None
+        that the network gives the undeformed state (float32, before the
+        mass/length/dt scaling): the anchors of `rest_anchored`. node: the
+        normalized node features (V, n)."""
+        edge = self._normalize(self.rest_edge_features_raw(graph).float(), self.edge_mean, self.edge_std)
+        R, S = self.node_encoder(node), self.edge_encoder(edge)
+        E = graph["edges"].shape[0]
+        zero = torch.zeros(E, dtype=torch.float64, device=edge.device)
+        g = [self._normalized_column(zero, 1)]
+        if self.body == SHELL:
+            g.append(self._normalized_column(zero, 3))
+        if self.volume_ratio:
+            g.append(self._normalized_column(torch.ones_like(zero), len(self.edge_features) - 1))
+        geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
+        bend_rows = graph["hinges"].shape[0] > 0 and self.body == SHELL
+        stretch, bend = [], []
+        for l, layer in enumerate(self.layers):
+            R, S = self.process(graph, R, S, l, geom)
+            pooled = torch.maximum(S[0::2], S[1::2])
+            stretch.append(layer.stretch(pooled)[:, 0])
+            bend.append(layer.bend(pooled[graph["hinge_edge"]])[:, 0] if bend_rows else None)
+        return stretch, bend
 
 
 class MeshGraphNet(GraphNet):

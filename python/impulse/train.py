@@ -49,6 +49,7 @@ DEFAULTS = {
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
     "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
     "loss_without_contact": False, "weight_average_decay": None, "loss_line_search": False,
+    "rest_anchored": False,
 }
 
 
@@ -81,6 +82,8 @@ def complete_config(user, path, overrides=None):
         c["rollout_velocity_projection"] = c["model"] == "momentum-gnn"
     if c["volume_ratio"] and (c["model"] != "momentum-gnn" or c["body"] != "solid"):
         raise SystemExit(f"{path}: volume_ratio: only momentum-gnn solid networks read it, not {c['model']} {c['body']}")
+    if c["rest_anchored"] and c["model"] != "momentum-gnn":
+        raise SystemExit(f"{path}: rest_anchored: only momentum-gnn networks have per-edge weights to anchor, not {c['model']}")
     if c["validation_split"] not in ("tail", "per_dataset"):
         raise SystemExit(f"{path}: validation_split must be 'tail' or 'per_dataset', not {c['validation_split']!r}")
     if c["rotations"] is None:
@@ -117,7 +120,7 @@ def complete_config(user, path, overrides=None):
 def make_net(c):
     """A fresh network whose decoders start near zero output (x ~ x_m, gap ~ 1)."""
     if c["model"] == "momentum-gnn":
-        net = MomentumGNN(c["body"], c["latent"], c["layers"], c["volume_ratio"])
+        net = MomentumGNN(c["body"], c["latent"], c["layers"], c["volume_ratio"], c["rest_anchored"])
     else:
         net = MeshGraphNet(c["body"], c["latent"], c["layers"])
     with torch.no_grad():

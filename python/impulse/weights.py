@@ -49,7 +49,8 @@ def load_weights(path):
         kind, body = _attr(f, "model"), _attr(f, "body")
         latent, layers = int(f.attrs["latent"]), int(f.attrs["layers"])
         if kind == "momentum-gnn":
-            net = MomentumGNN(body, latent, layers, VOLUME_RATIO in json.loads(_attr(f, "edge_features")))
+            rest_anchored = bool(f.attrs.get("rest_anchored", 0))
+            net = MomentumGNN(body, latent, layers, VOLUME_RATIO in json.loads(_attr(f, "edge_features")), rest_anchored)
         else:
             net = MeshGraphNet(body, latent, layers)
         for name in ("node_mean", "node_std", "edge_mean", "edge_std"):
@@ -93,6 +94,8 @@ def _write_weights(path, net):
         f.attrs["body"] = net.body
         f.attrs["latent"] = np.int64(net.latent)
         f.attrs["layers"] = np.int64(len(net.layers))
+        if getattr(net, "rest_anchored", False):
+            f.attrs["rest_anchored"] = np.int64(1)  # docs/file-formats.md; absent = 0
         f.attrs["node_features"] = json.dumps(net.node_features)
         f.attrs["edge_features"] = json.dumps(net.edge_features)
         f.attrs["ranges"] = json.dumps({k: [None if not math.isfinite(v[0]) else v[0],
