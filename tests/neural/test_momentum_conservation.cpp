@@ -54,10 +54,12 @@ NeuralOptions network_only(bool projection) {
   return o;
 }
 
-std::unique_ptr<NeuralStepper> gnn(NetworkBody body, bool projection, double scale, bool volume_ratio = false) {
-  auto w = std::make_shared<const NetworkWeights>(
-      random_weights(NetworkKind::MomentumGnn, body, 16, 3, 7, scale, volume_ratio));
-  return std::make_unique<MomentumGnnStepper>(w, network_only(projection));
+std::unique_ptr<NeuralStepper> gnn(NetworkBody body, bool projection, double scale, bool volume_ratio = false,
+                                   bool rest_anchored = false) {
+  NetworkWeights w = random_weights(NetworkKind::MomentumGnn, body, 16, 3, 7, scale, volume_ratio);
+  w.rest_anchored = rest_anchored;
+  return std::make_unique<MomentumGnnStepper>(std::make_shared<const NetworkWeights>(std::move(w)),
+                                              network_only(projection));
 }
 
 struct Drift {
@@ -105,14 +107,17 @@ Drift run(const Model& m, Stepper* stepper, int steps) {
   return d;
 }
 
-// "solid", "shell", and "solid_volume_ratio" (a solid network that also reads
-// the volume-ratio input: still impulses along edges, so still conserving).
+// "solid", "shell", "solid_volume_ratio" (a solid network that also reads
+// the volume-ratio input: still impulses along edges, so still conserving), and
+// "solid_anchored", "shell_anchored" (rest anchoring: the same impulses with
+// other per-edge weights).
 class MomentumGnnConservation : public ::testing::TestWithParam<std::string> {
  protected:
-  NetworkBody body() const { return GetParam() == "shell" ? NetworkBody::Shell : NetworkBody::Solid; }
+  NetworkBody body() const { return GetParam().rfind("shell", 0) == 0 ? NetworkBody::Shell : NetworkBody::Solid; }
   Model model() const { return body() == NetworkBody::Solid ? free_cube() : free_sheet(); }
   std::unique_ptr<NeuralStepper> stepper(bool projection, double scale) const {
-    return gnn(body(), projection, scale, GetParam() == "solid_volume_ratio");
+    return gnn(body(), projection, scale, GetParam() == "solid_volume_ratio",
+               GetParam().find("_anchored") != std::string::npos);
   }
 };
 
@@ -166,7 +171,8 @@ TEST_P(MomentumGnnConservation, WithoutProjectionLinearMomentumHoldsAndAngularDr
 }
 
 INSTANTIATE_TEST_SUITE_P(Bodies, MomentumGnnConservation,
-                         ::testing::Values("solid", "shell", "solid_volume_ratio"),
+                         ::testing::Values("solid", "shell", "solid_volume_ratio", "solid_anchored",
+                                           "shell_anchored"),
                          [](const auto& info) { return info.param; });
 
 TEST(MeshGraphNetConservation, DriftsWithoutProjection) {

@@ -49,6 +49,25 @@ TEST(WeightsFile, RoundTripsExactly) {
     }
 }
 
+TEST(WeightsFile, RestAnchoringRoundTripsAndOnlyMomentumGnnMayHaveIt) {
+  const auto dir = fresh_directory();
+  NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Shell, 8, 2, 11, 0.5);
+  EXPECT_FALSE(w.rest_anchored);
+  write_weights(dir / "plain.h5", w);
+  EXPECT_FALSE(read_weights(dir / "plain.h5").rest_anchored);
+  w.rest_anchored = true;
+  write_weights(dir / "anchored.h5", w);
+  EXPECT_TRUE(read_weights(dir / "anchored.h5").rest_anchored);
+  NetworkWeights mgn = random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 8, 2, 11, 0.5);
+  mgn.rest_anchored = true;
+  try {
+    validate_layout(mgn);
+    ADD_FAILURE() << "an anchored mgn network was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rest_anchored"), std::string::npos) << e.what();
+  }
+}
+
 TEST(WeightsFile, MismatchesAreRejectedSayingWhatDiffers) {
   const auto dir = fresh_directory();
   write_weights(dir / "mgn.h5", random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 8, 2, 1, 1));
