@@ -59,7 +59,8 @@ int weights_command(const CLI::App& app, const WeightsArgs& a) {
     count(weights.decoder);
     std::printf("%s: %s network for %ss\n", a.file.c_str(), to_string(weights.kind).c_str(),
                 to_string(weights.body).c_str());
-    std::printf("latent %d, %d layers, %ld parameters\n", weights.latent, weights.layer_count(), params);
+    std::printf("latent %d, %d layers, %ld parameters%s\n", weights.latent, weights.layer_count(), params,
+                weights.rest_anchored ? ", rest-anchored (docs/neural.md)" : "");
     std::string nf, ef;
     for (const auto& f : weights.node_features) nf += (nf.empty() ? "" : ", ") + f;
     for (const auto& f : weights.edge_features) ef += (ef.empty() ? "" : ", ") + f;

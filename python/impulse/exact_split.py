@@ -117,7 +117,7 @@ def step_gap(problem, t, x, v, y, tolerance=1e-8):
 
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python3 -m impulse.exact_split", description=__doc__.split("\n\n")[0])
-    p.add_argument("scene", help="a scene with solid bodies and colliders")
+    p.add_argument("scene", help="a scene with colliders (solids and shells; the inversion columns are for solids)")
     p.add_argument("--contact-iterations", type=int, default=1)
     p.add_argument("--contact-spread-rings", type=int, default=0,
                    help="spread the contact displacements fed back over k-rings (the stepper option contact_spread_rings)")
@@ -138,23 +138,28 @@ def main(argv=None):
         print(f"error: {e}", file=sys.stderr)
         return 2
     model = stepper.scene.model
-    tets = scene_tets(stepper.scene)
+    has_tets = any(len(b["tets"]) for b in model["bodies"])  # shells only: no inversion columns
+    tets = scene_tets(stepper.scene) if has_tets else None
     rest = np.asarray(model["rest_positions"])
-    rest_volumes = volume_ratios(rest, tets, np.ones(len(tets)))
+    rest_volumes = volume_ratios(rest, tets, np.ones(len(tets))) if has_tets else None
     m = np.asarray(model["masses"])
     print("step  com_vy (m/s)  com_y (m)  inverted  min J  passes  target min J" + ("      gap" if a.gaps else ""))
     gaps = []
     for n in range(a.steps):
         t0, x0, v0 = t, x, v
         t, x, v = stepper.step(t, x, v)
-        j = volume_ratios(x, tets, rest_volumes)
-        j_target = volume_ratios(stepper.last_target, tets, rest_volumes).min()
+        if has_tets:
+            j = volume_ratios(x, tets, rest_volumes)
+            j_target = volume_ratios(stepper.last_target, tets, rest_volumes).min()
+            inversion = f"{int((j <= 0).sum()):8d}  {j.min():6.3f}"
+        else:
+            inversion, j_target = f"{'-':>8}  {'-':>6}", float("nan")
         gap = ""
         if a.gaps:
             gaps.append(step_gap(stepper.problem, t0, x0, v0, x))
             gap = f"  {gaps[-1]:7.4f}"
         print(f"{n:4d}  {(m * v[:, 1]).sum() / m.sum():12.3f}  {(m * x[:, 1]).sum() / m.sum():9.4f}"
-              f"  {int((j <= 0).sum()):8d}  {j.min():6.3f}  {stepper.last_passes:6d}  {j_target:12.3f}{gap}", flush=True)
+              f"  {inversion}  {stepper.last_passes:6d}  {j_target:12.3f}{gap}", flush=True)
     if a.gaps:
         measured = [g for g in gaps if np.isfinite(g)]
         print(f"gap median {np.median(measured) if measured else float('nan'):.4g} over {len(measured)} "
