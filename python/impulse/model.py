@@ -216,12 +216,26 @@ class MomentumGNN(GraphNet):
         shell = self.body == SHELL
         sm = geometry.strain(x_m, graph["edges"], graph["rest_length"])
         sn = geometry.strain(x_start, graph["edges"], graph["rest_length"])
-        cols = [torch.log10(graph["rest_length"]), sm, sn]
-        if shell:
-            dev, rest, is_hinge = self._hinge_columns(graph, x_m)
-            cols += [dev, rest, is_hinge]
+        dev = self._hinge_columns(graph, x_m)[0] if shell else None
+        ratio = geometry.edge_min_volume_ratio(x_m, graph) if self.volume_ratio else None
+        return self._edge_features_from(graph, sm, sn, dev, ratio)
+
+    def rest_edge_features_raw(self, graph):
+        """(2E, e) float64: the edge features of the undeformed state (strains 0,
+        dihedral deviation 0, volume ratio 1), the input of `rest_weights`."""
+        zero = torch.zeros(graph["edges"].shape[0], dtype=torch.float64, device=graph["rest_length"].device)
+        return self._edge_features_from(graph, zero, zero, zero, torch.ones_like(zero))
+
+    def _edge_features_from(self, graph, strain_m, strain_start, dihedral, ratio):
+        """(2E, e) float64 edge features from their raw deformation columns (E,)
+        each; dihedral and ratio are read only where the network has those
+        columns (as neural/features.cpp momentum_gnn_edge_features_from)."""
+        cols = [torch.log10(graph["rest_length"]), strain_m, strain_start]
+        if self.body == SHELL:
+            rest, is_hinge = self._hinge_rest_columns(graph)
+            cols += [dihedral, rest, is_hinge]
         if self.volume_ratio:
-            cols.append(geometry.edge_min_volume_ratio(x_m, graph))
+            cols.append(ratio)
         f = torch.stack(cols, dim=1)
         return f.repeat_interleave(2, dim=0)  # both directions of an edge are equal
 
@@ -276,12 +290,9 @@ class MomentumGNN(GraphNet):
         for l, layer in enumerate(self.layers):
             d = geometry.edge_vectors(x, edges)
             length = geometry.row_norm(d)
-            g = [self._normalized_column(length / graph["rest_length"] - 1.0, 1)]  # the strain at x^(l-1)
-            if shell:
-                g.append(self._normalized_column(self._hinge_columns(graph, x)[0], 3))
-            if self.volume_ratio:
-                g.append(self._normalized_column(geometry.edge_min_volume_ratio(x, graph), len(self.edge_features) - 1))
-            geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
+            geom = self._layer_geometry(length / graph["rest_length"] - 1.0,  # eq. 20 at x^(l-1)
+                                        self._hinge_columns(graph, x)[0] if shell else None,
+                                        geometry.edge_min_volume_ratio(x, graph) if self.volume_ratio else None)
             R, S = self.process(graph, R, S, l, geom)
             pooled = torch.maximum(S[0::2], S[1::2])
             w_net = layer.stretch(pooled)[:, 0]
@@ -303,25 +314,21 @@ class MomentumGNN(GraphNet):
             x = x + free * (per_vertex_column(dt) / masses[:, None]) * impulse
         return x
 
+    def _layer_geometry(self, strain, dihedral, ratio):
+        """(2E, g) float32: eq. 20's per-layer inputs from raw per-edge strain,
+        [dihedral deviation], [volume ratio], each normalized like its
+        momentum-step column (as the C++ fill_geometry)."""
+        g = [self._normalized_column(strain, 1)]
+        if self.body == SHELL:
+            g.append(self._normalized_column(dihedral, 3))
+        if self.volume_ratio:
+            g.append(self._normalized_column(ratio, len(self.edge_features) - 1))
+        return torch.stack(g, dim=1).repeat_interleave(2, dim=0)
 
     def _normalized_column(self, values, column):
         """Raw values of edge feature `column` normalized as that feature (float32)."""
         std = self.edge_std[column] if self.edge_std[column] > 0 else torch.ones_like(self.edge_std[column])
         return (values.float() - self.edge_mean[column]) / std
-
-    def rest_edge_features_raw(self, graph):
-        """(2E, e) float64: the edge features of the undeformed state: log10
-        rest length, strains 0, [dihedral deviation 0, rest angle, is_hinge],
-        [volume ratio 1] (the columns of edge_features_raw)."""
-        E = graph["edges"].shape[0]
-        zero = torch.zeros(E, dtype=torch.float64, device=graph["rest_length"].device)
-        cols = [torch.log10(graph["rest_length"]), zero, zero]
-        if self.body == SHELL:
-            rest, is_hinge = self._hinge_rest_columns(graph)
-            cols += [zero, rest, is_hinge]
-        if self.volume_ratio:
-            cols.append(torch.ones_like(zero))
-        return torch.stack(cols, dim=1).repeat_interleave(2, dim=0)
 
     def rest_weights(self, graph, node):
         """Per layer, the stretch weights (E,) and bend weights (H,) or None
@@ -330,14 +337,8 @@ class MomentumGNN(GraphNet):
         normalized node features (V, n)."""
         edge = self._normalize(self.rest_edge_features_raw(graph).float(), self.edge_mean, self.edge_std)
         R, S = self.node_encoder(node), self.edge_encoder(edge)
-        E = graph["edges"].shape[0]
-        zero = torch.zeros(E, dtype=torch.float64, device=edge.device)
-        g = [self._normalized_column(zero, 1)]
-        if self.body == SHELL:
-            g.append(self._normalized_column(zero, 3))
-        if self.volume_ratio:
-            g.append(self._normalized_column(torch.ones_like(zero), len(self.edge_features) - 1))
-        geom = torch.stack(g, dim=1).repeat_interleave(2, dim=0)
+        zero = torch.zeros(graph["edges"].shape[0], dtype=torch.float64, device=edge.device)
+        geom = self._layer_geometry(zero, zero, torch.ones_like(zero))
         bend_rows = graph["hinges"].shape[0] > 0 and self.body == SHELL
         stretch, bend = [], []
         for l, layer in enumerate(self.layers):
