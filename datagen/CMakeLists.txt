@@ -5,4 +5,4 @@ add_library(impulse_datagen
 )
 add_library(impulse::datagen ALIAS impulse_datagen)
 target_include_directories(impulse_datagen PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_datagen PUBLIC impulse::io impulse::mesh impulse::sim impulse::contact)
+target_link_libraries(impulse_datagen PUBLIC impulse::io impulse::scene_format impulse::mesh impulse::sim impulse::contact)

@@ -52,6 +52,8 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
   c.thickness = interval(o, "thickness", {1e-3, 1e-3}, 1e-7, 1.0);
   c.affine_amplitude = o.number_in("affine_amplitude", 0.2, 0.0, 0.9, false, false);
   c.bend_amplitude = o.number_in("bend_amplitude", 0.2, 0.0, 2.0, false, false);
+  c.twist_angle = o.number_in("twist_angle", 0.0, 0.0, 3.0, false, false);
+  c.bend_angle = o.number_in("bend_angle", 0.0, 0.0, 3.0, false, false);
   c.max_speed = o.number_in("max_speed", 1.0, 0.0, 1e3, false, false);
   c.max_spin = o.number_in("max_spin", 2.0, 0.0, 1e3, false, false);
   c.pin_placement = o.choice("pin_placement", "vertices", {"vertices", "edge"});
@@ -73,6 +75,8 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
     c.ground.thickness = g->positive("thickness", c.ground.thickness);
     g->finish();
   }
+  if (!solid && c.twist_angle > 0) o.fail("twist_angle", "applies to solid datasets");
+  if (!solid && c.bend_angle > 0) o.fail("bend_angle", "applies to solid datasets (sheets use bend_amplitude)");
   if (c.kind != "pinned_cloth" && c.pin_placement != "vertices")
     o.fail("pin_placement", "applies to pinned_cloth datasets");
   o.finish();

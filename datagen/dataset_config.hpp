@@ -42,6 +42,8 @@ struct DatasetConfig {
   // Initial state.
   double affine_amplitude = 0.0;    ///< solids: A = I + U(-a, a)^{3x3}
   double bend_amplitude = 0.0;      ///< cloth: Bezier bend height, as a fraction of the sheet size
+  double twist_angle = 0.0;         ///< solids: twist about the box's longest axis, U(-a, a) rad over its length
+  double bend_angle = 0.0;          ///< solids: bend along the longest axis towards another, U(-a, a) rad over its length
   double max_speed = 0.0;           ///< |v| ~ U(0, max) in a random direction (m/s)
   double max_spin = 0.0;            ///< |w| ~ U(0, max) about a random axis (rad/s)
   // Pinned cloth.

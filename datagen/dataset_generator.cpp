@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "contact/penalty_contact_system.hpp"
 #include "mesh/mesh_generation.hpp"
+#include "scene_format/initial_deformation.hpp"
 #include "sim/implicit_euler_stepper.hpp"
 #include "sim/model_builder.hpp"
 
@@ -52,6 +54,48 @@ void affine_deform(Random& r, double a, Positions* x, nlohmann::json* sample) {
   const Vec3 c = centre(*x);
   for (int i = 0; i < x->rows(); ++i) x->row(i) = (c + A * (x->row(i).transpose() - c)).transpose();
   (*sample)["affine"] = {A(0, 0), A(0, 1), A(0, 2), A(1, 0), A(1, 1), A(1, 2), A(2, 0), A(2, 1), A(2, 2)};
+}
+
+/// The box's longest axis (0, 1, 2 = x, y, z) and its extent along it (m).
+std::pair<int, double> longest_axis(const Positions& x) {
+  const Vec3 extent = (x.colwise().maxCoeff() - x.colwise().minCoeff()).transpose();
+  int axis = 0;
+  extent.maxCoeff(&axis);
+  return {axis, extent(axis)};
+}
+
+/// Twists a box about its longest axis by U(-a, a) rad over its length, as a
+/// scene's "twist" (the Armadillo's start: 1.5 rad over its 1 m height); no
+/// random draw when a = 0.
+void random_twist(Random& r, double a, Positions* x, nlohmann::json* sample) {
+  if (a <= 0) return;
+  const auto [axis, length] = longest_axis(*x);
+  DeformationSpec d;
+  d.kind = "twist";
+  d.axis = Vec3::Unit(axis);
+  d.rate = r.uniform(-a, a) / length;
+  apply_deformation(d, centre(*x), x);
+  (*sample)["twist"] = {{"axis", axis}, {"rate", d.rate}};
+}
+
+/// Bends a box along its longest axis towards one of the other two (uniform)
+/// by U(-a, a) rad over its length, as a scene's "bend", at most so much that
+/// the bent box keeps its inner side; no random draw when a = 0.
+void random_bend(Random& r, double a, Positions* x, nlohmann::json* sample) {
+  if (a <= 0) return;
+  const auto [along, length] = longest_axis(*x);
+  const int towards = (along + 1 + std::min(int(r.uniform() * 2), 1)) % 3;
+  const Vec3 c = centre(*x);
+  const double reach = (x->col(towards).array() - c(towards)).abs().maxCoeff();
+  DeformationSpec d;
+  d.kind = "bend";
+  d.direction = Vec3::Unit(along);
+  d.normal = Vec3::Unit(towards);
+  // |k| h < 1/2 keeps every point on the inner side of the bending axis
+  // (r = 1/k - h > 0) and the inner side compressed at most to half.
+  d.curvature = std::clamp(r.uniform(-a, a) / length, -0.5 / reach, 0.5 / reach);
+  apply_deformation(d, c, x);
+  (*sample)["bend"] = {{"direction", along}, {"normal", towards}, {"curvature", d.curvature}};
 }
 
 /// Bends a sheet (in the x-z plane) along a random cubic Bezier profile: the
@@ -193,7 +237,11 @@ DatasetTrajectory generate_trajectory(const DatasetConfig& c, int index,
     t.gravity = r.direction() * r.uniform(c.force_magnitude);
   } else {
     if (t.shell) bezier_bend(r, c.bend_amplitude, &x0, &t.sample);
-    else affine_deform(r, c.affine_amplitude, &x0, &t.sample);
+    else {
+      random_twist(r, c.twist_angle, &x0, &t.sample);
+      random_bend(r, c.bend_angle, &x0, &t.sample);
+      affine_deform(r, c.affine_amplitude, &x0, &t.sample);
+    }
     v_lin = r.direction() * r.uniform(0, c.max_speed);
     w = r.direction() * r.uniform(0, c.max_spin);
     t.gravity = c.gravity;

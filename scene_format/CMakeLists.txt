@@ -7,6 +7,7 @@ add_library(impulse_scene_format
   scene_parser.cpp
   stepper_options.cpp
   stepper_settings.cpp
+  initial_deformation.cpp
 )
 add_library(impulse::scene_format ALIAS impulse_scene_format)
 target_include_directories(impulse_scene_format PUBLIC ${PROJECT_SOURCE_DIR})

@@ -19,7 +19,4 @@ struct BuiltScene {
 BuiltScene build_scene(const SceneSpec& spec);
 BuiltScene load_scene(const std::filesystem::path& file);
 
-/// Applies an initial deformation to the points of one body, about centre c.
-void apply_deformation(const DeformationSpec& d, const Vec3& c, Positions* x);
-
 }  // namespace impulse

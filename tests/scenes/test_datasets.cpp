@@ -228,6 +228,60 @@ TEST(Datasets, ResumeAfterAKillLosesAndDuplicatesNothing) {
   expect_same(read_dataset(dir / "reference.h5"), read_dataset(out));
 }
 
+/// Positions of rest points under the least-squares affine map x ~ A X + b, and
+/// how far the actual points are from it (RMS, m).
+double affine_fit_residual(const Positions& rest, const Positions& x) {
+  Eigen::MatrixXd X(rest.rows(), 4);
+  X << rest, Eigen::VectorXd::Ones(rest.rows());
+  // Normal equations with a fixed-size 4x4 solve: a dynamic-size Eigen
+  // decomposition instantiated here would interpose the same-named one that
+  // libgmsh exports (built with other Eigen flags) and crash Gmsh's mesher.
+  const Eigen::Matrix4d XtX = X.transpose() * X;
+  const Eigen::Matrix<double, 4, 3> coefficients = XtX.ldlt().solve(X.transpose() * x);
+  return std::sqrt((X * coefficients - x).squaredNorm() / double(x.rows()));
+}
+
+double smallest_tet_volume(const Positions& x, const TetList& tets) {
+  double lo = 1e300;
+  for (int e = 0; e < tets.rows(); ++e) {
+    const Vec3 a = x.row(tets(e, 0)), b = x.row(tets(e, 1)), c = x.row(tets(e, 2)), d = x.row(tets(e, 3));
+    lo = std::min(lo, (b - a).cross(c - a).dot(d - a) / 6.0);
+  }
+  return lo;
+}
+
+TEST(Datasets, TwistedAndBentSolidsStartNonAffinelyDeformedAndUninverted) {
+  auto json = tiny("solid", 1, 2);
+  json["size_z"] = {0.3, 0.4};  // the longest axis: z
+  json["max_speed"] = 0.0;
+  json["max_spin"] = 0.0;
+  json["affine_amplitude"] = 0.0;
+  json["twist_angle"] = 1.5;
+  json["bend_angle"] = 1.2;
+  for (int index = 0; index < 4; ++index) {
+    const DatasetTrajectory t = generate_trajectory(parse_dataset_config(json, "twist.json"), index);
+    ASSERT_TRUE(t.sample.contains("twist") && t.sample.contains("bend")) << t.sample.dump();
+    EXPECT_EQ(t.sample["twist"]["axis"], 2) << "about the longest axis";
+    EXPECT_EQ(t.sample["bend"]["direction"], 2);
+    const double length = t.rest.col(2).maxCoeff() - t.rest.col(2).minCoeff();
+    EXPECT_LE(std::abs(t.sample["twist"]["rate"].get<double>()) * length, 1.5 + 1e-12);
+    EXPECT_GT(affine_fit_residual(t.rest, t.x.front()), 1e-3 * length)
+        << "trajectory " << index << ": a twist and a bend are not affine";
+    EXPECT_GT(smallest_tet_volume(t.x.front(), t.tets), 0.0) << "trajectory " << index << " starts inverted";
+  }
+  // Off (the default), they draw nothing: every existing dataset keeps its trajectories.
+  auto off = tiny("solid", 1, 2);
+  off["affine_amplitude"] = 0.3;
+  auto explicit_off = off;
+  explicit_off["twist_angle"] = 0.0;
+  explicit_off["bend_angle"] = 0.0;
+  const DatasetTrajectory a = generate_trajectory(parse_dataset_config(off, "a.json"), 1);
+  const DatasetTrajectory b = generate_trajectory(parse_dataset_config(explicit_off, "b.json"), 1);
+  EXPECT_EQ(a.x.front(), b.x.front());
+  EXPECT_EQ(a.v.front(), b.v.front());
+  EXPECT_FALSE(a.sample.contains("twist"));
+}
+
 TEST(Datasets, BadConfigsAreClearErrors) {
   auto expect_error = [](nlohmann::json c, const std::string& fragment) {
     try {
@@ -268,6 +322,9 @@ TEST(Datasets, BadConfigsAreClearErrors) {
   c = tiny("pinned_cloth", 2, 2);
   c["pin_edge_fraction"] = 0.5;
   expect_error(c, "pin_edge_fraction: applies to \"pin_placement\": \"edge\"");
+  c = tiny("cloth", 2, 2);
+  c["twist_angle"] = 1.0;
+  expect_error(c, "twist_angle: applies to solid datasets");
   c = tiny("cloth", 2, 2);
   c["pin_placement"] = "edge";
   expect_error(c, "pin_placement: applies to pinned_cloth datasets");
