@@ -276,7 +276,7 @@ class MomentumGNN(GraphNet):
         masses = model_tensors["masses"]
         node = self._normalize(self.node_features_raw(model_tensors, pinned).float(), self.node_mean, self.node_std)
         edge = self._normalize(self.edge_features_raw(graph, x_start, x_m).float(), self.edge_mean, self.edge_std)
-        rest_stretch, rest_bend = self.rest_weights(graph, node) if self.rest_anchored else (None, None)
+        rest_stretch, rest_bend = self.cached_rest_weights(graph, node) if self.rest_anchored else (None, None)
         R, S = self.node_encoder(node), self.edge_encoder(edge)
         edges, E = graph["edges"], graph["edges"].shape[0]
         shell = self.body == SHELL
@@ -329,6 +329,21 @@ class MomentumGNN(GraphNet):
         """Raw values of edge feature `column` normalized as that feature (float32)."""
         std = self.edge_std[column] if self.edge_std[column] > 0 else torch.ones_like(self.edge_std[column])
         return (values.float() - self.edge_mean[column]) / std
+
+    def cached_rest_weights(self, graph, node):
+        """rest_weights, computed once per graph, node features and parameter
+        values while no gradient is recorded (a rollout, as the C++ stepper's
+        cache per model, pin set and dt); recomputed on every call in training,
+        where the parameters change and the anchors need their gradient."""
+        if torch.is_grad_enabled():
+            return self.rest_weights(graph, node)
+        version = tuple((id(p), p._version) for p in self.parameters())
+        cached = getattr(self, "_rest_cache", None)
+        if cached is not None and cached[0] is graph and cached[1] == version and torch.equal(cached[2], node):
+            return cached[3]
+        weights = self.rest_weights(graph, node)
+        self._rest_cache = (graph, version, node, weights)
+        return weights
 
     def rest_weights(self, graph, node):
         """Per layer, the stretch weights (E,) and bend weights (H,) or None

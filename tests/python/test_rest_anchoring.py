@@ -128,3 +128,29 @@ def test_an_undeformed_state_gets_no_correction_in_torch_too(tmp_path):
     x = TorchStepper(load_weights(anchored), problem, velocity_projection=False, line_search=False).step(
         0.0, s.x0, s.v0)[1]
     assert np.abs(np.asarray(x) - x_m).max() <= 1e-12
+
+
+def test_torch_computes_the_anchors_once_per_rollout_and_again_after_a_parameter_change(tmp_path, monkeypatch):
+    """TorchStepper (no gradient) reuses the rest pass across steps, as the C++
+    stepper does; a changed parameter or node feature gives fresh anchors."""
+    _, anchored = anchored_random_weights(tmp_path, "solid")
+    s = scene(tmp_path, "solid")
+    problem = impulse.StepProblem.from_scene(s)
+    net = load_weights(anchored)
+    calls = []
+    rest_weights = net.rest_weights
+    monkeypatch.setattr(net, "rest_weights", lambda *a: calls.append(1) or rest_weights(*a))
+    stepper = TorchStepper(net, problem, velocity_projection=False, line_search=False)
+    t, x, v = 0.0, s.x0, s.v0
+    for _ in range(3):
+        t, x, v = stepper.step(t, x, v)
+    assert len(calls) == 1
+    cached = np.asarray(stepper.step(t, x, v)[1])
+    import torch
+    with torch.no_grad():
+        net.layers[0].edge.hidden.weight.mul_(1.5)  # (a stretch bias would cancel in the anchoring)
+    changed = np.asarray(stepper.step(t, x, v)[1])
+    assert len(calls) == 2, "a parameter changed in place: the anchors are recomputed"
+    fresh = np.asarray(TorchStepper(net, problem, velocity_projection=False, line_search=False).step(t, x, v)[1])
+    assert np.abs(changed - cached).max() > 0
+    assert np.abs(changed - fresh).max() <= 1e-12
