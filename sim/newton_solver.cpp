@@ -13,6 +13,10 @@ using Clock = std::chrono::steady_clock;
 constexpr int kRejectedStepHalvings = 1;
 /// Chord steps tried after each Shifted-mode step (NewtonSolver::chord_steps).
 constexpr int kChordSteps = 8;
+/// The Shifted mode's shift (in units of M/dt^2) past which a solve is stalled,
+/// as the factorization's own limit on the shift that makes H positive definite.
+constexpr double kStalledShift = 1e8;
+
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -109,7 +113,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
       ++trace.factorizations;
       if (cholmod_.factorize(hessian_)) break;
       shift_ = std::max(4.0 * shift_, 1e-2);
-      if (shift_ > 1e8) throw SimulationError("Newton: no shift makes the Hessian positive definite");
+      if (shift_ > kStalledShift) throw SimulationError("Newton: no shift makes the Hessian positive definite");
     }
     stats->factorization_ms += ms_since(t0);
     t0 = Clock::now();
@@ -171,6 +175,14 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     if (trace.shift <= 1e-2 && (stats->residual < stop || unresolvable)) {
       stats->converged = true;
       stats->stop_reason = stats->residual < stop ? StopReason::Tolerance : StopReason::Rounding;
+      return;
+    }
+    if (shift_ > kStalledShift) {
+      // The next step at lambda M/dt^2 would be at most 1/lambda of the
+      // inertia-scaled gradient step: no step from here makes measurable
+      // progress (a tangled start, where every longer step inverts more tets),
+      // so say so now rather than after the cap's remaining iterations.
+      stats->stop_reason = StopReason::Stalled;
       return;
     }
   }

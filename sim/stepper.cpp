@@ -24,6 +24,7 @@ const char* stop_reason_name(StopReason r) {
     case StopReason::Cap: return "cap";
     case StopReason::Fixed: return "fixed";
     case StopReason::TimeLimit: return "time_limit";
+    case StopReason::Stalled: return "stalled";
     case StopReason::None: break;
   }
   return "";

@@ -36,8 +36,10 @@ enum class StopReason {
   Cap,         ///< the iteration cap (not converged)
   Fixed,       ///< a fixed iteration count (ie-qn's `iterations`) was run
   TimeLimit,   ///< NewtonOptions::time_limit_seconds ran out (not converged)
+  Stalled,     ///< the Shifted mode's shift passed kStalledShift: its steps are too short to make
+               ///< progress from here (not converged; docs/physics.md, "From the Armadillo's network states")
 };
-/// "tolerance", "rounding", "line_search", "cap", "fixed", "time_limit" or "" (None).
+/// "tolerance", "rounding", "line_search", "cap", "fixed", "time_limit", "stalled" or "" (None).
 const char* stop_reason_name(StopReason r);
 
 /// Where a network step's time goes (ms; the neural steppers fill it, zero

@@ -151,3 +151,47 @@ INSTANTIATE_TEST_SUITE_P(HardStarts, ReferenceStartCorpus, ::testing::ValuesIn(c
 
 }  // namespace
 }  // namespace impulse::testing
+
+namespace impulse::testing {
+namespace {
+
+/// The cube with `count` of its interior vertices thrown 1.2 edges in random
+/// directions: dozens of tets inverted, some deeply (J down to -10), the kind
+/// of state a network's step on a graded mesh leaves (docs/physics.md, "From
+/// the Armadillo's network states").
+State tangled_cube(const Model& model, int count, unsigned seed) {
+  State s = model.rest_state();
+  std::vector<int> interior;
+  for (int i = 0; i < s.x.rows(); ++i)
+    if ((s.x.row(i).array() > 1e-9).all() && (s.x.row(i).array() < 0.2 - 1e-9).all()) interior.push_back(i);
+  const Eigen::VectorXd kick = random_vector(3 * count, seed, 2.5 * kCubeEdge);
+  for (int k = 0; k < count; ++k)
+    s.x.row(interior[(7 * k + seed) % interior.size()]) += kick.segment<3>(3 * k).transpose();
+  return s;
+}
+
+TEST(ReferenceStalls, ATangledCubeConvergesOrStopsAsStalledLongBeforeTheCap) {
+  const Model model = solid_cube();
+  NewtonOptions options;
+  options.tolerance = 1e-6;
+  options.max_iterations = 200;
+  int stalled = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    ImplicitEulerStepper ie(options);
+    State next;
+    ie.step(model, tangled_cube(model, 12, seed), &next);
+    const StepStats& stats = ie.last_stats();
+    std::printf("[ tangled  ] seed %2u: %3d iterations, %s\n", seed, stats.iterations, stop_reason_name(stats.stop_reason));
+    ASSERT_TRUE(next.x.allFinite());
+    EXPECT_NE(stats.stop_reason, StopReason::Cap) << "seed " << seed << ": ran to the cap";
+    if (stats.stop_reason == StopReason::Stalled) {
+      ++stalled;
+      EXPECT_FALSE(stats.converged);
+      EXPECT_LT(stats.iterations, 60) << "seed " << seed;
+    }
+  }
+  EXPECT_GT(stalled, 0) << "no tangled start stalled: the test no longer reaches the stall stop";
+}
+
+}  // namespace
+}  // namespace impulse::testing
