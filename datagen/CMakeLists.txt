@@ -2,6 +2,7 @@
 add_library(impulse_datagen
   dataset_config.cpp
   dataset_generator.cpp
+  rest_mesh_jitter.cpp
 )
 add_library(impulse::datagen ALIAS impulse_datagen)
 target_include_directories(impulse_datagen PUBLIC ${PROJECT_SOURCE_DIR})

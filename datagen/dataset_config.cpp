@@ -46,6 +46,8 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
   c.size_z = interval(o, "size_z", {0.2, 0.5}, 1e-4, 1e3);
   c.resolution = interval(o, "resolution", {0.05, 0.1}, 1e-4, 1e3);
   c.hole_probability = o.number_in("hole_probability", 0.0, 0.0, 1.0, false, false);
+  c.rest_jitter = o.number_in("rest_jitter", 0.0, 0.0, 1.0, false, false);
+  c.rest_jitter_min_quality = o.number_in("rest_jitter_min_quality", 0.03, 0.0, 1.0, true, true);
   c.youngs_modulus = interval(o, "youngs_modulus", solid ? Interval{1e4, 1e6} : Interval{1e5, 1e6}, 1e-9, 1e13);
   c.poisson_ratio = interval(o, "poisson_ratio", {0.2, 0.45}, -0.99, 0.499);
   c.density = interval(o, "density", solid ? Interval{500, 1500} : Interval{100, 400}, 1e-6, 1e6);
@@ -76,6 +78,7 @@ DatasetConfig parse_dataset_config(const nlohmann::json& json, const std::filesy
     g->finish();
   }
   if (!solid && c.twist_angle > 0) o.fail("twist_angle", "applies to solid datasets");
+  if (!solid && c.rest_jitter > 0) o.fail("rest_jitter", "applies to solid datasets (tet meshes)");
   if (!solid && c.bend_angle > 0) o.fail("bend_angle", "applies to solid datasets (sheets use bend_amplitude)");
   if (c.kind != "pinned_cloth" && c.pin_placement != "vertices")
     o.fail("pin_placement", "applies to pinned_cloth datasets");

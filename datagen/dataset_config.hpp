@@ -37,6 +37,8 @@ struct DatasetConfig {
   Interval size_x, size_y, size_z;  ///< cuboid edges (m); sheets use x and z
   Interval resolution;              ///< target edge length (m)
   double hole_probability = 0.0;    ///< cloth: chance of five star holes
+  double rest_jitter = 0.0;         ///< solids: rest vertices moved by up to this fraction of their mean edge (rest_mesh_jitter.hpp)
+  double rest_jitter_min_quality = 0.03;  ///< ... keeping every tet's mean-ratio quality at least this
   // Material (E log-uniform).
   Interval youngs_modulus, poisson_ratio, density, thickness;
   // Initial state.

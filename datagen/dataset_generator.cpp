@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "contact/penalty_contact_system.hpp"
+#include "datagen/rest_mesh_jitter.hpp"
 #include "mesh/mesh_generation.hpp"
 #include "scene_format/initial_deformation.hpp"
 #include "sim/implicit_euler_stepper.hpp"
@@ -227,6 +228,9 @@ DatasetTrajectory generate_trajectory(const DatasetConfig& c, int index,
     const TetMesh m = generate_tet_primitive(p);
     t.rest = m.vertices;
     t.tets = m.tets;
+    if (c.rest_jitter > 0)
+      t.sample["rest_jitter_moved"] = jitter_rest_mesh(c.rest_jitter, c.rest_jitter_min_quality, t.tets,
+                                                       [&r] { return r.uniform(); }, &t.rest);
   }
 
   Positions x0 = t.rest;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "datagen/dataset_generator.hpp"
+#include "datagen/rest_mesh_jitter.hpp"
 #include "io/dataset_file.hpp"
 #include "io/json_reader.hpp"
 #include "sim/implicit_euler_stepper.hpp"
@@ -275,11 +276,49 @@ TEST(Datasets, TwistedAndBentSolidsStartNonAffinelyDeformedAndUninverted) {
   auto explicit_off = off;
   explicit_off["twist_angle"] = 0.0;
   explicit_off["bend_angle"] = 0.0;
+  explicit_off["rest_jitter"] = 0.0;
   const DatasetTrajectory a = generate_trajectory(parse_dataset_config(off, "a.json"), 1);
   const DatasetTrajectory b = generate_trajectory(parse_dataset_config(explicit_off, "b.json"), 1);
   EXPECT_EQ(a.x.front(), b.x.front());
   EXPECT_EQ(a.v.front(), b.v.front());
   EXPECT_FALSE(a.sample.contains("twist"));
+}
+
+TEST(Datasets, MeanRatioQualityIsOneForTheRegularTetZeroWhenFlatAndNegativeWhenInverted) {
+  const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, 1, -1), d(-1, -1, 1);  // a regular tet; (a, c, b, d) is positively oriented
+  EXPECT_NEAR(tet_mean_ratio_quality(a, c, b, d), 1.0, 1e-12);
+  EXPECT_NEAR(tet_mean_ratio_quality(a, b, c, d), -1.0, 1e-12) << "two corners swapped: inverted";
+  EXPECT_NEAR(tet_mean_ratio_quality(a, b, c, (a + b + c) / 3.0), 0.0, 1e-12) << "d in abc's plane";
+  const double sliver = tet_mean_ratio_quality(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, 0.5, 0.05));
+  EXPECT_GT(sliver, 0.0);
+  EXPECT_LT(sliver, 0.2);
+}
+
+double worst_rest_quality(const DatasetTrajectory& t) {
+  double worst = 1.0;
+  for (int k = 0; k < t.tets.rows(); ++k) {
+    const auto p = [&](int i) { return Vec3(t.rest.row(t.tets(k, i)).transpose()); };
+    worst = std::min(worst, tet_mean_ratio_quality(p(0), p(1), p(2), p(3)));
+  }
+  return worst;
+}
+
+TEST(Datasets, JitteredRestMeshesHaveSliversAboveTheQualityFloorAndTheSameTets) {
+  auto plain = tiny("solid", 1, 2);
+  plain["resolution"] = {0.03, 0.04};
+  auto jittered = plain;
+  jittered["rest_jitter"] = 0.35;
+  jittered["rest_jitter_min_quality"] = 0.05;
+  for (int index = 0; index < 3; ++index) {
+    const DatasetTrajectory p = generate_trajectory(parse_dataset_config(plain, "plain.json"), index);
+    const DatasetTrajectory j = generate_trajectory(parse_dataset_config(jittered, "jittered.json"), index);
+    ASSERT_EQ(p.tets, j.tets) << "the jitter moves vertices, not the connectivity";
+    EXPECT_GT(j.sample["rest_jitter_moved"].get<int>(), j.rest.rows() / 2) << j.sample.dump();
+    EXPECT_GT(worst_rest_quality(p), 0.25) << "trajectory " << index << ": Gmsh's optimized box";
+    EXPECT_LT(worst_rest_quality(j), 0.2) << "trajectory " << index << ": the jitter made no sliver";
+    EXPECT_GE(worst_rest_quality(j), 0.05) << "trajectory " << index << ": below the floor";
+    EXPECT_GT(smallest_tet_volume(j.x.front(), j.tets), 0.0) << "trajectory " << index << " starts inverted";
+  }
 }
 
 TEST(Datasets, BadConfigsAreClearErrors) {
@@ -325,6 +364,12 @@ TEST(Datasets, BadConfigsAreClearErrors) {
   c = tiny("cloth", 2, 2);
   c["twist_angle"] = 1.0;
   expect_error(c, "twist_angle: applies to solid datasets");
+  c = tiny("cloth", 2, 2);
+  c["rest_jitter"] = 0.3;
+  expect_error(c, "rest_jitter: applies to solid datasets");
+  c = tiny("solid", 2, 2);
+  c["rest_jitter_min_quality"] = 0.0;
+  expect_error(c, "rest_jitter_min_quality");
   c = tiny("cloth", 2, 2);
   c["pin_placement"] = "edge";
   expect_error(c, "pin_placement: applies to pinned_cloth datasets");
