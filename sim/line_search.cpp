@@ -17,7 +17,7 @@ LineSearchResult backtracking_line_search(Potential* potential, const Positions&
     const double phi_trial = potential->value(*trial);
     if (!std::isfinite(phi_trial)) continue;
     if (phi_trial > phi + armijo * alpha * slope + noise) continue;
-    if (potential->newly_inverted(*trial, *inverted_before) > 0) continue;
+    if (potential->steps_into_inversion(*trial, *inverted_before)) continue;
     r.accepted = true;
     r.alpha = alpha;
     r.phi = phi_trial;

@@ -63,7 +63,7 @@ int NewtonSolver::chord_steps(Potential* potential, double* phi_trial) {
     cholmod_.solve(rhs_, &correction_);
     potential->apply_step(trial_, correction_, 1.0, &corrected_trial_);
     const double phi = potential->value(corrected_trial_);
-    if (!(phi < *phi_trial) || potential->newly_inverted(corrected_trial_, inverted_before_) > 0) break;
+    if (!(phi < *phi_trial) || potential->steps_into_inversion(corrected_trial_, inverted_before_)) break;
     trial_.swap(corrected_trial_);
     direction_ += correction_;
     *phi_trial = phi;
@@ -128,7 +128,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     potential->mark_inverted(*x, &inverted_before_);
     potential->apply_step(*x, direction_, 1.0, &trial_);
     double phi_trial = potential->value(trial_);
-    const bool valid = std::isfinite(phi_trial) && potential->newly_inverted(trial_, inverted_before_) == 0;
+    const bool valid = std::isfinite(phi_trial) && !potential->steps_into_inversion(trial_, inverted_before_);
     trace.step_inf = direction_.lpNorm<Eigen::Infinity>();  // the Newton step's, before any correction
     if (valid) trace.chord_steps = chord_steps(potential, &phi_trial);
     const double actual = phi - phi_trial;

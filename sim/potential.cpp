@@ -173,4 +173,12 @@ int Potential::newly_inverted(const Positions& x,
   return count;
 }
 
+bool Potential::steps_into_inversion(const Positions& x,
+                                     const std::vector<std::vector<char>>& reference) {
+  for (const auto& term : reference)
+    for (char inverted : term)
+      if (inverted) return false;  // a tangled start: no guard
+  return newly_inverted(x, reference) > 0;
+}
+
 }  // namespace impulse

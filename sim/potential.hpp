@@ -57,6 +57,13 @@ class Potential {
                   Positions* x) const;
   /// Number of stencils inverted at x that were not inverted in `reference`.
   int newly_inverted(const Positions& x, const std::vector<std::vector<char>>& reference);
+  /// The line searches' inversion guard (docs/physics.md, "The inversion
+  /// guard"): true when `reference` (the marks of the state a step starts
+  /// from) has no inverted stencil and x inverts one. From a state that is
+  /// already tangled every trial passes, since there a step that turns one tet
+  /// back pushes a neighbour through, and a guard on the others blocks every
+  /// step (the Armadillo's network states stalled on it).
+  bool steps_into_inversion(const Positions& x, const std::vector<std::vector<char>>& reference);
   /// Inverted-stencil marks of every term at x.
   void mark_inverted(const Positions& x, std::vector<std::vector<char>>* marks) const;
 

@@ -8,6 +8,7 @@
 // `python3 -m impulse.reference_corpus` (docs/physics.md), too slow for CI.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -15,6 +16,9 @@
 #include <string>
 
 #include "sim/implicit_euler_stepper.hpp"
+#include "sim/inertia_energy.hpp"
+#include "sim/newton_solver.hpp"
+#include "sim/potential.hpp"
 #include "sim/model_builder.hpp"
 #include "tests/support/test_meshes.hpp"
 
@@ -170,27 +174,89 @@ State tangled_cube(const Model& model, int count, unsigned seed) {
   return s;
 }
 
-TEST(ReferenceStalls, ATangledCubeConvergesOrStopsAsStalledLongBeforeTheCap) {
+int inverted_tets(const Model& model, const Positions& x) {
+  std::vector<char> marks;
+  model.internal_energies()[0]->mark_inverted(x, &marks);
+  return int(std::count(marks.begin(), marks.end(), 1));
+}
+
+// Before the inversion guard was limited to untangled starts
+// (Potential::steps_into_inversion), 11 of these 12 stalled after 12-27
+// iterations (and ran to the 200 cap before the stall stop).
+TEST(ReferenceStalls, ATangledCubeConvergesWithinTheGoalAndEndsUninverted) {
   const Model model = solid_cube();
   NewtonOptions options;
   options.tolerance = 1e-6;
   options.max_iterations = 200;
-  int stalled = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     ImplicitEulerStepper ie(options);
+    const State start = tangled_cube(model, 12, seed);
+    ASSERT_GT(inverted_tets(model, start.x), 0) << "seed " << seed << ": the start is not tangled";
     State next;
-    ie.step(model, tangled_cube(model, 12, seed), &next);
+    ie.step(model, start, &next);
     const StepStats& stats = ie.last_stats();
-    std::printf("[ tangled  ] seed %2u: %3d iterations, %s\n", seed, stats.iterations, stop_reason_name(stats.stop_reason));
-    ASSERT_TRUE(next.x.allFinite());
-    EXPECT_NE(stats.stop_reason, StopReason::Cap) << "seed " << seed << ": ran to the cap";
-    if (stats.stop_reason == StopReason::Stalled) {
-      ++stalled;
-      EXPECT_FALSE(stats.converged);
-      EXPECT_LT(stats.iterations, 60) << "seed " << seed;
-    }
+    std::printf("[ tangled  ] seed %2u: %2d inverted, %3d iterations, %s\n", seed, inverted_tets(model, start.x),
+                stats.iterations, stop_reason_name(stats.stop_reason));
+    EXPECT_TRUE(stats.converged) << "seed " << seed << ": " << stop_reason_name(stats.stop_reason);
+    EXPECT_LE(stats.iterations, kIterationGoal) << "seed " << seed;
+    EXPECT_EQ(inverted_tets(model, next.x), 0) << "seed " << seed << ": ends tangled";
   }
-  EXPECT_GT(stalled, 0) << "no tangled start stalled: the test no longer reaches the stall stop";
+}
+
+/// A term with no energy whose one stencil counts as inverted once vertex 0
+/// leaves where it was marked: every step that moves vertex 0 trips the
+/// inversion guard, or, with `tangled`, vertex 0 counts as inverted from the
+/// start and the guard is off.
+class Tripwire : public Energy {
+ public:
+  Tripwire(const Vec3& anchor, bool tangled) : anchor_(anchor), tangled_(tangled) {}
+  std::string name() const override { return "tripwire"; }
+  int stencil_size() const override { return 1; }
+  int stencil_count() const override { return 1; }
+  const int* stencil_vertices(int) const override { return &vertex_; }
+  void evaluate_values(const Positions&, double* values) const override { values[0] = 0; }
+  void evaluate_derivatives(const Positions&, bool, double* g, double* h) const override {
+    std::fill(g, g + 3, 0.0);
+    if (h) std::fill(h, h + 9, 0.0);
+  }
+  void evaluate_values_and_slopes(const Positions&, const Positions&, double* v, double* s) const override {
+    v[0] = s[0] = 0;
+  }
+  void mark_inverted(const Positions& x, std::vector<char>* inverted) const override {
+    inverted->assign(1, tangled_ || x.row(0).transpose() != anchor_);
+  }
+
+ private:
+  int vertex_ = 0;
+  Vec3 anchor_;
+  bool tangled_;
+};
+
+StepStats minimize_with_tripwire(bool tangled) {
+  const int n = 4;
+  InertiaEnergy inertia(Eigen::VectorXd::Ones(n), kDt);
+  Positions x = Positions::Zero(n, 3);
+  inertia.set_target(Positions::Constant(n, 3, 0.01));  // the optimum: every vertex 1 cm away
+  Tripwire tripwire(Vec3::Zero(), tangled);
+  Potential potential({&inertia, &tripwire}, n);
+  NewtonOptions options;
+  options.tolerance = 1e-6;
+  options.max_iterations = 200;
+  NewtonSolver solver(options);
+  StepStats stats;
+  solver.minimize(&potential, kDt, 1.0, true, &x, &stats);
+  return stats;
+}
+
+TEST(ReferenceStalls, AGuardThatBlocksEveryStepStopsAsStalledLongBeforeTheCap) {
+  const StepStats blocked = minimize_with_tripwire(false);
+  EXPECT_EQ(blocked.stop_reason, StopReason::Stalled) << stop_reason_name(blocked.stop_reason);
+  EXPECT_FALSE(blocked.converged);
+  EXPECT_LT(blocked.iterations, 60);
+  // The same guard from a start it already counts as inverted lets Newton go.
+  const StepStats free = minimize_with_tripwire(true);
+  EXPECT_TRUE(free.converged) << stop_reason_name(free.stop_reason);
+  EXPECT_LE(free.iterations, 3);
 }
 
 }  // namespace
