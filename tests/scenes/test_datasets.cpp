@@ -330,49 +330,35 @@ TEST(Datasets, BadConfigsAreClearErrors) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  auto c = tiny("solid", 2, 2);
-  c["youngs_modulus"] = {1e6, 1e4};
-  expect_error(c, "bad.json: youngs_modulus: the range is inverted");
-  c = tiny("solid", 2, 2);
-  c["trajectories"] = 0;
-  expect_error(c, "trajectories: expected an integer in [1");
-  c = tiny("solid", 2, 2);
-  c["stiffness"] = 3;
-  expect_error(c, "stiffness: unknown key");
-  c = tiny("solid", 2, 2);
-  c["kind"] = "fluid";
-  expect_error(c, "kind: expected one of");
-  c = tiny("solid", 2, 2);
-  c["poisson_ratio"] = {0.3, 0.6};
-  expect_error(c, "poisson_ratio: must lie in");
-  c = tiny("cloth", 2, 2);
-  c["ground"] = nlohmann::json::object();
-  expect_error(c, "ground: only solid datasets can have a ground");
-  c = tiny("solid", 2, 2);
-  c["ground"] = {{"height", 1}};
-  expect_error(c, "ground.height: unknown key");
-  c = tiny("solid", 2, 2);
-  c["ground"] = {{"friction", {0.5, 0.1}}};
-  expect_error(c, "ground.friction: the range is inverted");
-  c = tiny("pinned_cloth", 2, 2);
+  struct BadKey {
+    std::string kind, key;
+    nlohmann::json value;
+    std::string fragment;
+  };
+  const std::vector<BadKey> cases = {
+      {"solid", "youngs_modulus", {1e6, 1e4}, "bad.json: youngs_modulus: the range is inverted"},
+      {"solid", "trajectories", 0, "trajectories: expected an integer in [1"},
+      {"solid", "stiffness", 3, "stiffness: unknown key"},
+      {"solid", "kind", "fluid", "kind: expected one of"},
+      {"solid", "poisson_ratio", {0.3, 0.6}, "poisson_ratio: must lie in"},
+      {"cloth", "ground", nlohmann::json::object(), "ground: only solid datasets can have a ground"},
+      {"solid", "ground", {{"height", 1}}, "ground.height: unknown key"},
+      {"solid", "ground", {{"friction", {0.5, 0.1}}}, "ground.friction: the range is inverted"},
+      {"pinned_cloth", "pin_edge_fraction", 0.5, "pin_edge_fraction: applies to \"pin_placement\": \"edge\""},
+      {"cloth", "twist_angle", 1.0, "twist_angle: applies to solid datasets"},
+      {"cloth", "rest_jitter", 0.3, "rest_jitter: applies to solid datasets"},
+      {"solid", "rest_jitter_min_quality", 0.0, "rest_jitter_min_quality"},
+      {"cloth", "pin_placement", "edge", "pin_placement: applies to pinned_cloth datasets"},
+  };
+  for (const BadKey& b : cases) {
+    auto c = tiny(b.kind, 2, 2);
+    c[b.key] = b.value;
+    expect_error(c, b.fragment);
+  }
+  auto c = tiny("pinned_cloth", 2, 2);
   c["pin_placement"] = "edge";
   c["pin_count"] = {1, 2};
   expect_error(c, "pin_count: applies to \"pin_placement\": \"vertices\"");
-  c = tiny("pinned_cloth", 2, 2);
-  c["pin_edge_fraction"] = 0.5;
-  expect_error(c, "pin_edge_fraction: applies to \"pin_placement\": \"edge\"");
-  c = tiny("cloth", 2, 2);
-  c["twist_angle"] = 1.0;
-  expect_error(c, "twist_angle: applies to solid datasets");
-  c = tiny("cloth", 2, 2);
-  c["rest_jitter"] = 0.3;
-  expect_error(c, "rest_jitter: applies to solid datasets");
-  c = tiny("solid", 2, 2);
-  c["rest_jitter_min_quality"] = 0.0;
-  expect_error(c, "rest_jitter_min_quality");
-  c = tiny("cloth", 2, 2);
-  c["pin_placement"] = "edge";
-  expect_error(c, "pin_placement: applies to pinned_cloth datasets");
   EXPECT_EQ(run("dataset /nonexistent.json --out /tmp/x.h5"), 2);
 }
 
