@@ -1,9 +1,9 @@
 #pragma once
 // Rest meshes of the quality users bring: a generated box mesh (Gmsh,
-// optimized) has no tet worse than a mean-ratio quality of about 0.3, while a
+// optimized) has no tet worse than a mean-ratio quality of about 0.17, while a
 // scanned and tetrahedralized model has slivers (the Armadillo, from IPC's
 // TetWild-style mesh: 1 % of its tets below 0.16, the worst 0.04), and those are
-// the tets a network inverts first (docs/datasets.md, "Jittered rest meshes").
+// the tets a network inverts first (docs/datasets.md, `rest_jitter`).
 // Moving the rest vertices at random, with a floor on quality, gives the data
 // such tets.
 #include <functional>

@@ -180,8 +180,9 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
     if (shift_ > kStalledShift) {
       // The next step at lambda M/dt^2 would be at most 1/lambda of the
       // inertia-scaled gradient step: no step from here makes measurable
-      // progress (a tangled start, where every longer step inverts more tets),
-      // so say so now rather than after the cap's remaining iterations.
+      // progress (every longer one rejected: uphill, non-finite, or inverting
+      // from an untangled state), so say so now rather than after the cap's
+      // remaining iterations.
       stats->stop_reason = StopReason::Stalled;
       return;
     }

@@ -159,10 +159,10 @@ INSTANTIATE_TEST_SUITE_P(HardStarts, ReferenceStartCorpus, ::testing::ValuesIn(c
 namespace impulse::testing {
 namespace {
 
-/// The cube with `count` of its interior vertices thrown 1.2 edges in random
-/// directions: dozens of tets inverted, some deeply (J down to -10), the kind
-/// of state a network's step on a graded mesh leaves (docs/physics.md, "From
-/// the Armadillo's network states").
+/// The cube with `count` of its interior vertices thrown by up to 2.5 edges
+/// along each axis (uniform): dozens of tets inverted, some deeply, the kind of state
+/// a network's step on an irregular mesh leaves (docs/physics.md, "From the
+/// Armadillo's network states").
 State tangled_cube(const Model& model, int count, unsigned seed) {
   State s = model.rest_state();
   std::vector<int> interior;
