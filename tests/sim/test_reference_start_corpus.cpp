@@ -4,8 +4,10 @@
 // `ie` at tolerance 1e-6 (compare's reference and gap tolerance) must converge
 // within 30 Newton iterations (one state is known to need more, and is held
 // to its measured count); a failure names the state and its count. The
-// network states of the paper scenes are measured by
-// `python3 -m impulse.reference_corpus` (docs/physics.md), too slow for CI.
+// shipped networks' states on the paper scenes are the other half of the
+// corpus: tests/python/test_reference_network_states.py (they need the
+// weights and the scenes' meshes; `python3 -m impulse.reference_corpus`
+// measures them, docs/physics.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,9 +29,10 @@ namespace {
 
 constexpr double kDt = 0.01;
 constexpr int kIterationGoal = 30;
-/// States still above the goal, with the count measured when this was written
-/// (docs/physics.md, "Hard start states"): a regression past it fails.
-const std::map<std::string, int> kKnownAboveGoal = {{"cloth_compressed_to_70pct", 40}};
+/// States still above the goal, with the count last measured (docs/physics.md,
+/// "Hard start states": 40 when written, 38 since the hinges' Gauss-Newton
+/// matrix): a regression past it fails.
+const std::map<std::string, int> kKnownAboveGoal = {{"cloth_compressed_to_70pct", 38}};
 const Vec3 kGravity(0.0, -9.81, 0.0);
 
 struct StartState {
