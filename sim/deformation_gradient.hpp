@@ -41,6 +41,39 @@ class DeformationGradientMap {
     return g;
   }
 
+  /// measure * J^T H J, the element Hessian from H = d2 psi / d vec(F)^2, by the
+  /// structure of J: J = B (x) I3 with B(k, m) = d F(:, k) / d x_m (K by N), so the
+  /// 3x3 block (a, b) of the result is measure * sum_{k,l} B(k, a) B(l, b) H_kl,
+  /// H_kl the 3x3 block of H at (3k, 3l). About a third of the dense product's
+  /// multiplications, and no general matrix-product kernel (Eigen runs the dense
+  /// 9x12 products through its packed GEMM path, 6 % of an Armadillo `ie` run).
+  Eigen::Matrix<double, kDofs, kDofs> pull_back_hessian(const Eigen::Matrix<double, 3 * K, 3 * K>& H,
+                                                        double measure) const {
+    Eigen::Matrix<double, K, N> B;
+    for (int k = 0; k < K; ++k) {
+      B(k, 0) = 0.0;
+      for (int m = 1; m < N; ++m) {
+        B(k, m) = Dm_inv_(m - 1, k);
+        B(k, 0) -= B(k, m);
+      }
+    }
+    Eigen::Matrix<double, 3 * K, kDofs> HB;  // H J: block (k, b) = sum_l H_kl B(l, b)
+    for (int k = 0; k < K; ++k)
+      for (int b = 0; b < N; ++b) {
+        Eigen::Matrix3d sum = B(0, b) * H.template block<3, 3>(3 * k, 0);
+        for (int l = 1; l < K; ++l) sum += B(l, b) * H.template block<3, 3>(3 * k, 3 * l);
+        HB.template block<3, 3>(3 * k, 3 * b) = sum;
+      }
+    Eigen::Matrix<double, kDofs, kDofs> out;  // J^T (H J): block (a, b) = sum_k B(k, a) HB_kb
+    for (int a = 0; a < N; ++a)
+      for (int b = 0; b < N; ++b) {
+        Eigen::Matrix3d sum = B(0, a) * HB.template block<3, 3>(0, 3 * b);
+        for (int k = 1; k < K; ++k) sum += B(k, a) * HB.template block<3, 3>(3 * k, 3 * b);
+        out.template block<3, 3>(3 * a, 3 * b) = measure * sum;
+      }
+    return out;
+  }
+
   Jacobian jacobian() const {
     Jacobian D = Jacobian::Zero();
     for (int j = 0; j < K; ++j) {

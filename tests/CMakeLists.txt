@@ -21,6 +21,7 @@ add_executable(test_sim
   sim/test_mesh_topology.cpp
   sim/test_spd_projection.cpp
   sim/test_neo_hookean_eigensystem.cpp
+  sim/test_deformation_gradient.cpp
   sim/test_quasi_newton.cpp
   sim/test_model_builder.cpp
   sim/test_pins.cpp

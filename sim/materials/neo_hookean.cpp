@@ -92,8 +92,7 @@ NeoHookeanEnergy::LocalMatrix NeoHookeanEnergy::local_hessian(int s, const Local
   // The clamp of negative eigenvalues from the energy's analytic eigensystem
   // (equal to project_to_psd<9> up to rounding, about 4x cheaper).
   if (project_spd) HF = project_neo_hookean_hessian(F, mu_, lambda_shifted_, HF);
-  const auto D = maps_[s].jacobian();
-  return rest_volume_[s] * D.transpose() * HF * D;
+  return maps_[s].pull_back_hessian(HF, rest_volume_[s]);  // rest_volume_[s] * J^T HF J
 }
 
 void NeoHookeanEnergy::mark_inverted(const Positions& x, std::vector<char>* inverted) const {

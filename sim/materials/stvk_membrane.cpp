@@ -78,8 +78,7 @@ StvkMembraneEnergy::LocalMatrix StvkMembraneEnergy::local_hessian(int s, const L
                                                                   bool project_spd) const {
   Eigen::Matrix<double, 6, 6> HF = psi_hessian(maps_[s].deformation_gradient(xs));
   if (project_spd) HF = project_to_psd<6>(HF);
-  const auto D = maps_[s].jacobian();
-  return rest_area_[s] * D.transpose() * HF * D;
+  return maps_[s].pull_back_hessian(HF, rest_area_[s]);  // rest_area_[s] * J^T HF J
 }
 
 }  // namespace impulse
