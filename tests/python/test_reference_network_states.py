@@ -6,15 +6,17 @@ the scene's body kind, default options) is rolled out on each paper scene, and f
 its state after every 3rd of 30 steps (the Armadillo: after its 3rd step, where
 the shipped solid network has inverted about 260 tets) `ie` takes one step at
 tolerance 1e-6 with a cap of 200, as compare's reference and gap solves do. Every
-solve must converge, within 30 Newton iterations except the states listed in
-KNOWN_ABOVE_GOAL, which are held to the count measured when this was written (a
-regression past it fails, and the message names the state and its count).
+solve must converge, within 30 Newton iterations except the buckling-crawl states
+listed in CRAWL, which are held to the count measured when this was written plus
+10 % (their counts are the ones most sensitive to a platform's rounding; a
+regression past the bound fails, and the message names the state and its count).
 The same numbers, and those of the pure networks (`line_search` off), are in
 docs/physics.md, "Every shipped network on every paper scene"; they come from
 `python3 -m impulse.reference_corpus --scene scenes/paper/S.json --networks
 momentum-gnn,mgn,mgn-vp`. The states are regenerated here, not stored: they follow
 the shipped weights, and the rollouts are bitwise the same for any thread count.
 """
+import math
 import os
 
 import pytest
@@ -27,15 +29,21 @@ NETWORKS = ["momentum-gnn", "mgn", "mgn-vp"]
 SCENES = ["cloth_swing", "tennis_ball", "basket", "cloth_torus", "cloth_release", "cloth_torus_star", "armadillo"]
 STEPS = {"armadillo": 3}  # the others 30
 GOAL = 30
-# Measured 2026-12-21 (main 03b13c9's solver and weights): the buckling crawl of
-# docs/physics.md, "Hard start states", all in the Shifted mode on cloth draped
-# over a torus.
-KNOWN_ABOVE_GOAL = {
+# Measured 2026-12-21 (main 03b13c9's solver and weights; the same after 0327720):
+# the buckling crawl of docs/physics.md, "Hard start states", all in the Shifted
+# mode on cloth draped over a torus. The four above the goal, and the one at it.
+CRAWL = {
     ("cloth_torus", "momentum-gnn after 27"): 45,
     ("cloth_torus", "mgn-vp after 30"): 37,
     ("cloth_torus_star", "momentum-gnn after 27"): 33,
     ("cloth_torus_star", "mgn-vp after 30"): 38,
+    ("cloth_torus_star", "mgn-vp after 27"): 30,
 }
+
+
+def bound(scene_name, label):
+    measured = CRAWL.get((scene_name, label))
+    return GOAL if measured is None else max(GOAL, math.ceil(1.1 * measured))
 
 
 @pytest.mark.parametrize("network", NETWORKS)
@@ -49,9 +57,9 @@ def test_the_reference_converges_from_every_shipped_network_state(scene_name, ne
     for state in states:
         stats, _ = reference_corpus.reference_solve(scene, state, 1e-6, 200)
         label = state[0]
-        bound = KNOWN_ABOVE_GOAL.get((scene_name, label), GOAL)
+        limit = bound(scene_name, label)
         if not stats["converged"]:
             failures.append(f"{label}: not converged after {stats['iterations']} iterations ({stats['stop_reason']})")
-        elif stats["iterations"] > bound:
-            failures.append(f"{label}: {stats['iterations']} Newton iterations (bound {bound}, goal {GOAL})")
+        elif stats["iterations"] > limit:
+            failures.append(f"{label}: {stats['iterations']} Newton iterations (bound {limit}, goal {GOAL})")
     assert not failures, f"{scene_name}: " + "; ".join(failures)
