@@ -16,7 +16,6 @@ docs/physics.md, "Every shipped network on every paper scene"; they come from
 momentum-gnn,mgn,mgn-vp`. The states are regenerated here, not stored: they follow
 the shipped weights, and the rollouts are bitwise the same for any thread count.
 """
-import math
 import os
 
 import pytest
@@ -43,7 +42,7 @@ CRAWL = {
 
 def bound(scene_name, label):
     measured = CRAWL.get((scene_name, label))
-    return GOAL if measured is None else max(GOAL, math.ceil(1.1 * measured))
+    return GOAL if measured is None else max(GOAL, measured + (measured + 9) // 10)  # + 10 %, rounded up
 
 
 @pytest.mark.parametrize("network", NETWORKS)
