@@ -20,14 +20,15 @@ import sys
 import h5py
 import numpy as np
 
+from .inversion import scene_tets, volume_ratios
+
 TET_EDGES = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
 PERCENTILES = [1, 10, 50, 90, 99]
 
 
 def tet_volumes(x, tets):
-    """Unsigned rest volumes (m^3), shape (T,)."""
-    a, b, c, d = (x[tets[:, i]] for i in range(4))
-    return np.abs(np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)) / 6.0
+    """Unsigned rest volumes (m^3), shape (T,): impulse.inversion's signed ones, unsigned."""
+    return np.abs(volume_ratios(x, tets, np.ones(len(tets))))
 
 
 def mean_ratio_quality(x, tets):
@@ -58,8 +59,10 @@ def meshes(path):
     else:
         import _impulse
         scene = _impulse.load_scene(path)
-        rest = np.asarray(scene.model["rest_positions"])
-        out = [(rest, np.asarray(b["tets"])) for b in scene.model["bodies"] if len(b["tets"])]
+        try:
+            out = [(np.asarray(scene.model["rest_positions"]), scene_tets(scene))]  # every solid's tets, global ids
+        except SystemExit as e:
+            raise SystemExit(f"{path}: {e}") from None
     out = [(x, t) for x, t in out if len(t)]
     if not out:
         raise SystemExit(f"{path}: no tetrahedra (no solid bodies)")
