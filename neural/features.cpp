@@ -88,14 +88,15 @@ void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<d
 namespace {
 
 /// The edge features from their raw deformation columns (per undirected edge;
-/// dihedral and ratio read only where the network has those columns).
+/// dihedral and ratio read only where the network has those columns; the
+/// volume factor, a rest-mesh constant, from the graph).
 MatrixF momentum_gnn_edge_features_from(const MeshGraph& g, const NetworkWeights& w,
                                         const std::vector<double>& strain_m,
                                         const std::vector<double>& strain_n,
                                         const std::vector<double>& dihedral,
                                         const std::vector<double>& ratio) {
   const bool shell = w.body == NetworkBody::Shell;
-  const int vr = w.volume_ratio_column();
+  const int vr = w.volume_ratio_column(), vf = w.volume_factor_column();
   const int E = int(g.edges.size());
   MatrixF f(2 * E, int(w.edge_features.size()));
   for_each_index(E, [&](size_t e) {
@@ -110,6 +111,7 @@ MatrixF momentum_gnn_edge_features_from(const MeshGraph& g, const NetworkWeights
         f(d, 5) = h >= 0 ? 1.0f : 0.0f;
       }
       if (vr >= 0) f(d, vr) = float(ratio[e]);
+      if (vf >= 0) f(d, vf) = float(std::log10(g.edge_volume_factor[e]));
     }
   });
   normalize_columns(w.edge_mean, w.edge_std, &f);

@@ -8,7 +8,9 @@
 //         strain at the start of the step (with the previous one it carries the
 //         rate of stretch), [shells: dihedral deviation theta(x_m) - theta_rest,
 //         rest dihedral, is-hinge flag], [solids, optional: the smallest volume
-//         ratio J(x_m) of the edge's tets, kVolumeRatioFeature]
+//         ratio J(x_m) of the edge's tets, kVolumeRatioFeature], [solids,
+//         optional: log10 of the edge volume factor r_e of the rest mesh,
+//         kEdgeVolumeFactorFeature; the same in the rest-anchoring pass]
 //   per-layer geometry (eq. 20): strain, [dihedral deviation], [volume ratio]
 //         at x^(l-1), normalized with the statistics of the momentum-step columns.
 // MeshGraphNets (world frame, not invariant; trained with random rotations):
@@ -43,7 +45,7 @@ MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
 MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
                                    const Positions& x_start, const Positions& x_m);
 /// The same features of the undeformed state: strains 0, dihedral deviation 0,
-/// volume ratio 1 (rest lengths, rest angles and is-hinge as they are): the
+/// volume ratio 1 (rest lengths, rest angles, is-hinge and volume factors as they are): the
 /// input of the rest-anchoring pass (NetworkWeights::rest_anchored).
 MatrixF momentum_gnn_rest_edge_features(const MeshGraph& g, const NetworkWeights& w);
 /// Strain and dihedral deviation of every undirected edge at x (dihedral 0 for

@@ -1,5 +1,7 @@
 #include "neural/mesh_graph.hpp"
 
+#include <cmath>
+
 #include "sim/dihedral_angle.hpp"
 #include "sim/grouped_lists.hpp"
 #include "sim/mesh_topology.hpp"
@@ -27,6 +29,22 @@ void add_edge_tets(const Model& model, const EdgeIndex& index, MeshGraph* g) {
       group_by_key<int>(int(g->edges.size()), 6 * int(g->tets.size()), edge_of, [](int i) { return i / 6; });
   g->edge_tet_offset = around.offset;
   g->edge_tet = around.items;
+}
+
+/// MeshGraph::edge_volume_factor from the edges' tets.
+void add_edge_volume_factors(MeshGraph* g) {
+  std::vector<double> lumped(size_t(g->nodes), 0.0);
+  for (size_t t = 0; t < g->tets.size(); ++t)
+    for (int v : g->tets[t]) lumped[size_t(v)] += std::abs(g->tet_rest_volume[t]) / 4.0;
+  g->edge_volume_factor.assign(g->edges.size(), 1.0);
+  for (size_t e = 0; e < g->edges.size(); ++e) {
+    if (g->edge_tet_offset[e] == g->edge_tet_offset[e + 1]) continue;
+    double around = 0.0;
+    for (int k = g->edge_tet_offset[e]; k < g->edge_tet_offset[e + 1]; ++k)
+      around += std::abs(g->tet_rest_volume[size_t(g->edge_tet[k])]);
+    const auto& [a, b] = g->edges[e];
+    g->edge_volume_factor[e] = around / (0.5 * (lumped[size_t(a)] + lumped[size_t(b)]));
+  }
 }
 
 }  // namespace
@@ -72,6 +90,7 @@ MeshGraph build_mesh_graph(const Model& model) {
     }
   for (int v = 0; v < g.nodes; ++v) g.mean_rest_length[v] /= std::max(count[v], 1);
   add_edge_tets(model, index, &g);
+  add_edge_volume_factors(&g);
   return g;
 }
 

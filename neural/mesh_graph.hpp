@@ -25,6 +25,12 @@ struct MeshGraph {
   std::vector<double> tet_rest_volume;     ///< signed rest volume of each tet (m^3)
   std::vector<int> edge_tet_offset;        ///< tets of edge e: edge_tet[edge_tet_offset[e] .. [e + 1])
   std::vector<int> edge_tet;
+  /// Per undirected edge, r_e = (sum of |V_rest| of its tets) / (the mean of
+  /// its two vertices' lumped rest volumes, sum over a vertex's tets of
+  /// |V_rest| / 4); 1 for edges without tets. An edge's stiffness-to-mass ratio
+  /// is about E / (rho l_e^2) times r_e: the input kEdgeVolumeFactorFeature
+  /// (neural/network_weights.hpp) and impulse.mesh_regularity.
+  std::vector<double> edge_volume_factor;
 
   int directed_edge_count() const { return 2 * int(edges.size()); }
   /// Receiver and sender of directed edge d: receiver(2e) = a, sender(2e) = b.

@@ -7,10 +7,20 @@
 namespace impulse {
 namespace {
 
-void check_volume_ratio_allowed(NetworkKind k, NetworkBody b, bool volume_ratio) {
-  if (volume_ratio && (k != NetworkKind::MomentumGnn || b != NetworkBody::Solid))
-    throw std::invalid_argument(std::string("only momentum-gnn solid networks can read ") + kVolumeRatioFeature +
+void check_solid_input_allowed(NetworkKind k, NetworkBody b, bool reads, const char* feature) {
+  if (reads && (k != NetworkKind::MomentumGnn || b != NetworkBody::Solid))
+    throw std::invalid_argument(std::string("only momentum-gnn solid networks can read ") + feature +
                                 ", this is a " + to_string(k) + " " + to_string(b) + " network");
+}
+
+void check_solid_inputs_allowed(NetworkKind k, NetworkBody b, bool volume_ratio, bool volume_factor) {
+  check_solid_input_allowed(k, b, volume_ratio, kVolumeRatioFeature);
+  check_solid_input_allowed(k, b, volume_factor, kEdgeVolumeFactorFeature);
+}
+
+int column_of(const std::vector<std::string>& features, const char* name) {
+  const auto it = std::find(features.begin(), features.end(), name);
+  return it == features.end() ? -1 : int(it - features.begin());
 }
 
 void check_linear(const Linear& l, int in, int out, const std::string& where) {
@@ -69,17 +79,17 @@ std::vector<std::string> expected_node_features(NetworkKind k, NetworkBody b) {
   return f;
 }
 
-int NetworkWeights::volume_ratio_column() const {
-  const auto it = std::find(edge_features.begin(), edge_features.end(), kVolumeRatioFeature);
-  return it == edge_features.end() ? -1 : int(it - edge_features.begin());
-}
+int NetworkWeights::volume_ratio_column() const { return column_of(edge_features, kVolumeRatioFeature); }
 
-std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio) {
+int NetworkWeights::volume_factor_column() const { return column_of(edge_features, kEdgeVolumeFactorFeature); }
+
+std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio, bool volume_factor) {
   if (k == NetworkKind::MeshGraphNet)
     return {"dx_x", "dx_y", "dx_z", "dx_norm", "rest_dx_x", "rest_dx_y", "rest_dx_z", "rest_dx_norm"};
   std::vector<std::string> f = {"log10_rest_length", "strain_momentum_step", "strain_start"};
   if (b == NetworkBody::Shell) f.insert(f.end(), {"dihedral_momentum_step", "rest_dihedral", "is_hinge"});
   if (volume_ratio) f.push_back(kVolumeRatioFeature);
+  if (volume_factor) f.push_back(kEdgeVolumeFactorFeature);
   return f;
 }
 
@@ -89,12 +99,12 @@ int layer_geometry_inputs(NetworkKind k, NetworkBody b, bool volume_ratio) {
 }
 
 void validate_layout(const NetworkWeights& w) {
-  const bool vr = w.reads_volume_ratio();
-  check_volume_ratio_allowed(w.kind, w.body, vr);
+  const bool vr = w.reads_volume_ratio(), vf = w.reads_volume_factor();
+  check_solid_inputs_allowed(w.kind, w.body, vr, vf);
   if (w.rest_anchored && w.kind != NetworkKind::MomentumGnn)
     throw std::invalid_argument("rest_anchored: only momentum-gnn networks have per-edge weights to anchor, not " +
                                 to_string(w.kind));
-  const auto nf = expected_node_features(w.kind, w.body), ef = expected_edge_features(w.kind, w.body, vr);
+  const auto nf = expected_node_features(w.kind, w.body), ef = expected_edge_features(w.kind, w.body, vr, vf);
   auto list = [](const std::vector<std::string>& v) {
     std::string s;
     for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
@@ -131,15 +141,15 @@ void validate_layout(const NetworkWeights& w) {
 }
 
 NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int layers, unsigned seed,
-                              double output_scale, bool volume_ratio) {
+                              double output_scale, bool volume_ratio, bool volume_factor) {
   std::mt19937 rng(seed);
   NetworkWeights w;
   w.kind = k;
   w.body = b;
   w.latent = latent;
   w.node_features = expected_node_features(k, b);
-  w.edge_features = expected_edge_features(k, b, volume_ratio);
-  check_volume_ratio_allowed(k, b, volume_ratio);
+  w.edge_features = expected_edge_features(k, b, volume_ratio, volume_factor);
+  check_solid_inputs_allowed(k, b, volume_ratio, volume_factor);
   const int n = int(w.node_features.size()), e = int(w.edge_features.size()), H = latent;
   w.node_mean = VectorF::Zero(n);
   w.node_std = VectorF::Ones(n);

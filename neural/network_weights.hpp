@@ -60,6 +60,10 @@ struct NetworkWeights {
   /// network does not read it (MomentumGNN solids, optional).
   int volume_ratio_column() const;
   bool reads_volume_ratio() const { return volume_ratio_column() >= 0; }
+  /// The column of kEdgeVolumeFactorFeature, -1 when the network does not read
+  /// it (MomentumGNN solids, optional).
+  int volume_factor_column() const;
+  bool reads_volume_factor() const { return volume_factor_column() >= 0; }
 };
 
 /// The optional orientation input of MomentumGNN solids: per edge, the smallest
@@ -70,9 +74,20 @@ struct NetworkWeights {
 /// (docs/neural.md).
 inline constexpr char kVolumeRatioFeature[] = "min_volume_ratio_momentum_step";
 
+/// The optional rest-mesh input of MomentumGNN solids: per edge, log10 r_e,
+/// the edge volume factor of MeshGraph::edge_volume_factor. An edge's
+/// stiffness-to-mass ratio is about E / (rho l_e^2) r_e; E, rho and l_e are
+/// inputs, r_e is what sets an irregular mesh (slivers, graded sizes) apart
+/// from a regular one (docs/training.md, "Rest meshes with slivers"). A
+/// constant of the rest mesh, rigid-motion invariant: an encoder input only,
+/// not a per-layer one. After kVolumeRatioFeature when both are read. An
+/// impulse extension, not in the paper (docs/neural.md).
+inline constexpr char kEdgeVolumeFactorFeature[] = "log10_edge_volume_factor";
+
 /// The feature names a network of this kind and body expects, in order.
 std::vector<std::string> expected_node_features(NetworkKind k, NetworkBody b);
-std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio = false);
+std::vector<std::string> expected_edge_features(NetworkKind k, NetworkBody b, bool volume_ratio = false,
+                                                bool volume_factor = false);
 /// Extra per-layer edge inputs (eq. 20) of MomentumGNN: recomputed strain (and
 /// dihedral deviation for shells, volume ratio for solids that read it).
 int layer_geometry_inputs(NetworkKind k, NetworkBody b, bool volume_ratio = false);
@@ -89,6 +104,6 @@ void validate_layout(const NetworkWeights& w);
 /// 1/sqrt(in))), LayerNorm gamma 1, beta 0; `output_scale` multiplies the last
 /// layer of every decoder (large values make large corrections, for tests).
 NetworkWeights random_weights(NetworkKind k, NetworkBody b, int latent, int layers, unsigned seed,
-                              double output_scale, bool volume_ratio = false);
+                              double output_scale, bool volume_ratio = false, bool volume_factor = false);
 
 }  // namespace impulse

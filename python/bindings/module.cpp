@@ -364,11 +364,12 @@ PYBIND11_MODULE(_impulse, m) {
   m.def(
       "write_random_weights",
       [](const std::string& path, const std::string& model, const std::string& body, int latent,
-         int layers, unsigned seed, double scale, bool volume_ratio) {
+         int layers, unsigned seed, double scale, bool volume_ratio, bool volume_factor) {
         write_weights(path, random_weights(model == "mgn" ? NetworkKind::MeshGraphNet : NetworkKind::MomentumGnn,
                                            body == "shell" ? NetworkBody::Shell : NetworkBody::Solid, latent,
-                                           layers, seed, scale, volume_ratio));
+                                           layers, seed, scale, volume_ratio, volume_factor));
       },
       py::arg("path"), py::arg("model"), py::arg("body"), py::arg("latent"), py::arg("layers"),
-      py::arg("seed") = 0, py::arg("scale") = 1.0, py::arg("volume_ratio") = false);
+      py::arg("seed") = 0, py::arg("scale") = 1.0, py::arg("volume_ratio") = false,
+      py::arg("volume_factor") = false);
 }

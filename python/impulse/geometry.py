@@ -46,6 +46,22 @@ def edge_min_volume_ratio(x, graph):
     return torch.where(torch.isinf(out), torch.ones_like(out), out)
 
 
+def edge_volume_factor(graph):
+    """Per undirected edge, r_e = (sum of |V_rest| of its tets) / (the mean of its
+    two vertices' lumped rest volumes, sum of |V_rest| / 4 over a vertex's
+    tets), 1 without tets: (E,), as neural/mesh_graph.cpp edge_volume_factor."""
+    volume = graph["tet_rest_volume"].abs()
+    ends, pairs = graph["edges"], graph["edge_tet"]
+    E, V = ends.shape[0], graph["mean_rest_length"].shape[0]
+    lumped = torch.zeros(V, dtype=volume.dtype, device=volume.device)
+    lumped = lumped.index_add(0, graph["tets"].reshape(-1), (volume / 4.0).repeat_interleave(4))
+    around = torch.zeros(E, dtype=volume.dtype, device=volume.device).index_add(0, pairs[:, 0], volume[pairs[:, 1]])
+    has_tets = torch.zeros(E, dtype=torch.bool, device=volume.device).index_fill(0, pairs[:, 0], True)
+    mean_lumped = 0.5 * (lumped[ends[:, 0]] + lumped[ends[:, 1]])
+    return torch.where(has_tets, around / torch.where(has_tets, mean_lumped, torch.ones_like(around)),
+                       torch.ones_like(around))
+
+
 def _hinge_parts(x, hinges):
     x0, x1, x2, x3 = (x[hinges[:, k]] for k in range(4))
     e = x1 - x0

@@ -29,9 +29,14 @@ def expected_node_features(kind, body):
 # per edge, the smallest volume ratio J = V(x) / V_rest of its tets, at x_m and,
 # per layer, at x^(l-1). Edge strains cannot tell a tet from its mirror image.
 VOLUME_RATIO = "min_volume_ratio_momentum_step"
+# The optional rest-mesh input of MomentumGNN solids (neural/network_weights.hpp
+# kEdgeVolumeFactorFeature): per edge, log10 r_e (geometry.edge_volume_factor),
+# which sets an edge's stiffness-to-mass ratio apart from E / (rho l_e^2). An
+# encoder input only; after VOLUME_RATIO when both are read.
+VOLUME_FACTOR = "log10_edge_volume_factor"
 
 
-def expected_edge_features(kind, body, volume_ratio=False):
+def expected_edge_features(kind, body, volume_ratio=False, volume_factor=False):
     if kind == "mgn":
         return ["dx_x", "dx_y", "dx_z", "dx_norm", "rest_dx_x", "rest_dx_y", "rest_dx_z", "rest_dx_norm"]
     f = ["log10_rest_length", "strain_momentum_step", "strain_start"]
@@ -39,6 +44,8 @@ def expected_edge_features(kind, body, volume_ratio=False):
         f += ["dihedral_momentum_step", "rest_dihedral", "is_hinge"]
     if volume_ratio:
         f.append(VOLUME_RATIO)
+    if volume_factor:
+        f.append(VOLUME_FACTOR)
     return f
 
 
@@ -74,14 +81,15 @@ class Layer(nn.Module):
 class GraphNet(nn.Module):
     """Common parameters and the encode-process of eqs. 1-3."""
 
-    def __init__(self, kind, body, latent=128, layers=10, volume_ratio=False):
+    def __init__(self, kind, body, latent=128, layers=10, volume_ratio=False, volume_factor=False):
         super().__init__()
-        if volume_ratio and (kind != "momentum-gnn" or body != SOLID):
-            raise ValueError(f"only momentum-gnn solid networks can read {VOLUME_RATIO}, not {kind} {body}")
+        for reads, name in ((volume_ratio, VOLUME_RATIO), (volume_factor, VOLUME_FACTOR)):
+            if reads and (kind != "momentum-gnn" or body != SOLID):
+                raise ValueError(f"only momentum-gnn solid networks can read {name}, not {kind} {body}")
         self.kind, self.body, self.latent = kind, body, latent
-        self.volume_ratio = volume_ratio
+        self.volume_ratio, self.volume_factor = volume_ratio, volume_factor
         self.node_features = expected_node_features(kind, body)
-        self.edge_features = expected_edge_features(kind, body, volume_ratio)
+        self.edge_features = expected_edge_features(kind, body, volume_ratio, volume_factor)
         n, e = len(self.node_features), len(self.edge_features)
         g = 0 if kind == "mgn" else (2 if body == SHELL else 1) + (1 if volume_ratio else 0)
         self.geometry_inputs = g
@@ -208,8 +216,8 @@ class MomentumGNN(GraphNet):
     depend only on topology, rest shape, pins, materials and dt: the C++
     stepper computes them once per model."""
 
-    def __init__(self, body, latent=128, layers=10, volume_ratio=False, rest_anchored=False):
-        super().__init__("momentum-gnn", body, latent, layers, volume_ratio)
+    def __init__(self, body, latent=128, layers=10, volume_ratio=False, rest_anchored=False, volume_factor=False):
+        super().__init__("momentum-gnn", body, latent, layers, volume_ratio, volume_factor)
         self.rest_anchored = rest_anchored
 
     def edge_features_raw(self, graph, x_start, x_m):
@@ -222,20 +230,24 @@ class MomentumGNN(GraphNet):
 
     def rest_edge_features_raw(self, graph):
         """(2E, e) float64: the edge features of the undeformed state (strains 0,
-        dihedral deviation 0, volume ratio 1), the input of `rest_weights`."""
+        dihedral deviation 0, volume ratio 1; the volume factor as it is), the
+        input of `rest_weights`."""
         zero = torch.zeros(graph["edges"].shape[0], dtype=torch.float64, device=graph["rest_length"].device)
         return self._edge_features_from(graph, zero, zero, zero, torch.ones_like(zero))
 
     def _edge_features_from(self, graph, strain_m, strain_start, dihedral, ratio):
         """(2E, e) float64 edge features from their raw deformation columns (E,)
         each; dihedral and ratio are read only where the network has those
-        columns (as neural/features.cpp momentum_gnn_edge_features_from)."""
+        columns; the volume factor, a rest-mesh constant, from the graph (as
+        neural/features.cpp momentum_gnn_edge_features_from)."""
         cols = [torch.log10(graph["rest_length"]), strain_m, strain_start]
         if self.body == SHELL:
             rest, is_hinge = self._hinge_rest_columns(graph)
             cols += [dihedral, rest, is_hinge]
         if self.volume_ratio:
             cols.append(ratio)
+        if self.volume_factor:
+            cols.append(torch.log10(geometry.edge_volume_factor(graph)))
         f = torch.stack(cols, dim=1)
         return f.repeat_interleave(2, dim=0)  # both directions of an edge are equal
 
@@ -322,7 +334,7 @@ class MomentumGNN(GraphNet):
         if self.body == SHELL:
             g.append(self._normalized_column(dihedral, 3))
         if self.volume_ratio:
-            g.append(self._normalized_column(ratio, len(self.edge_features) - 1))
+            g.append(self._normalized_column(ratio, self.edge_features.index(VOLUME_RATIO)))
         return torch.stack(g, dim=1).repeat_interleave(2, dim=0)
 
     def _normalized_column(self, values, column):

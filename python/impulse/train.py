@@ -47,7 +47,7 @@ DEFAULTS = {
     "loss": "potential", "loss_scale": "inertia", "log_gap_epsilon": 1e-3, "clean_fraction": 0.0, "learning_rate_final": None, "validation_tolerance": 1e-9,
     "dataset_weights": None, "progress_every": 50, "minutes": None,
     "rollout_steps": 0, "rollout_velocity_projection": None, "validation_split": "tail",
-    "volume_ratio": False, "warmup_iterations": 0, "loss_after_contact": False,
+    "volume_ratio": False, "volume_factor": False, "warmup_iterations": 0, "loss_after_contact": False,
     "loss_without_contact": False, "weight_average_decay": None, "loss_line_search": False,
     "rest_anchored": False,
 }
@@ -80,8 +80,9 @@ def complete_config(user, path, overrides=None):
         c["noise"]["local_fraction"] = 0.25 if shell else 0.5
     if c["rollout_velocity_projection"] is None:  # as the stepper the weights are for: momentum-gnn, mgn
         c["rollout_velocity_projection"] = c["model"] == "momentum-gnn"
-    if c["volume_ratio"] and (c["model"] != "momentum-gnn" or c["body"] != "solid"):
-        raise SystemExit(f"{path}: volume_ratio: only momentum-gnn solid networks read it, not {c['model']} {c['body']}")
+    for key in ("volume_ratio", "volume_factor"):
+        if c[key] and (c["model"] != "momentum-gnn" or c["body"] != "solid"):
+            raise SystemExit(f"{path}: {key}: only momentum-gnn solid networks read it, not {c['model']} {c['body']}")
     if c["rest_anchored"] and c["model"] != "momentum-gnn":
         raise SystemExit(f"{path}: rest_anchored: only momentum-gnn networks have per-edge weights to anchor, not {c['model']}")
     if c["validation_split"] not in ("tail", "per_dataset"):
@@ -120,7 +121,8 @@ def complete_config(user, path, overrides=None):
 def make_net(c):
     """A fresh network whose decoders start near zero output (x ~ x_m, gap ~ 1)."""
     if c["model"] == "momentum-gnn":
-        net = MomentumGNN(c["body"], c["latent"], c["layers"], c["volume_ratio"], c["rest_anchored"])
+        net = MomentumGNN(c["body"], c["latent"], c["layers"], c["volume_ratio"], c["rest_anchored"],
+                          c["volume_factor"])
     else:
         net = MeshGraphNet(c["body"], c["latent"], c["layers"])
     with torch.no_grad():

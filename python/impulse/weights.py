@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import torch
 
-from .model import VOLUME_RATIO, MeshGraphNet, MomentumGNN
+from .model import VOLUME_FACTOR, VOLUME_RATIO, MeshGraphNet, MomentumGNN
 
 from .output_files import replace_atomically
 
@@ -50,7 +50,9 @@ def load_weights(path):
         latent, layers = int(f.attrs["latent"]), int(f.attrs["layers"])
         if kind == "momentum-gnn":
             rest_anchored = bool(f.attrs.get("rest_anchored", 0))
-            net = MomentumGNN(body, latent, layers, VOLUME_RATIO in json.loads(_attr(f, "edge_features")), rest_anchored)
+            edge_features = json.loads(_attr(f, "edge_features"))
+            net = MomentumGNN(body, latent, layers, VOLUME_RATIO in edge_features, rest_anchored,
+                              VOLUME_FACTOR in edge_features)
         else:
             net = MeshGraphNet(body, latent, layers)
         for name in ("node_mean", "node_std", "edge_mean", "edge_std"):

@@ -1,5 +1,7 @@
 // Equivariance of MomentumGNN, the dihedral-angle gradient, the rank of the
 // stretch basis, and the velocity projection.
+#include <cmath>
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -14,10 +16,12 @@ namespace impulse::testing {
 namespace {
 
 TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
-  for (int variant = 0; variant < 3; ++variant) {
+  for (int variant = 0; variant < 4; ++variant) {
     const NetworkBody body = variant == 1 ? NetworkBody::Shell : NetworkBody::Solid;
-    const bool volume_ratio = variant == 2;  // J is invariant too
-    SCOPED_TRACE(to_string(body) + (volume_ratio ? " with the volume ratio" : ""));
+    const bool volume_ratio = variant == 2;   // J is invariant too
+    const bool volume_factor = variant == 3;  // a rest-mesh constant
+    SCOPED_TRACE(to_string(body) + (volume_ratio ? " with the volume ratio" : "") +
+                 (volume_factor ? " with the volume factor" : ""));
     Model m;
     if (body == NetworkBody::Solid) {
       m = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
@@ -29,7 +33,7 @@ TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
       m = b.build();
     }
     auto w = std::make_shared<const NetworkWeights>(
-        random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3, volume_ratio));
+        random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3, volume_ratio, volume_factor));
     NeuralOptions network_only;  // the network's equivariance, without the line search after it
     network_only.line_search = false;
     MomentumGnnStepper a(w, network_only), b(w, network_only);
@@ -101,6 +105,39 @@ TEST(VolumeRatio, SeesTheInversionThatEdgeStrainsCannot) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("only momentum-gnn solid networks"), std::string::npos) << e.what();
   }
+}
+
+TEST(EdgeVolumeFactor, IsTheTetsAroundAnEdgeOverItsVerticesLumpedVolume) {
+  // Two tets on the face (0, 1, 2): apex 3 above (V1 = 1/6), apex 4 below
+  // (V2 = 2/6). r_e = sum of V around e / mean of the ends' sum of V / 4.
+  Positions X(5, 3);
+  X << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -2;
+  TetList tets(2, 4);
+  tets << 0, 1, 2, 3, 0, 2, 1, 4;
+  ModelBuilder b;
+  b.add_solid("two", X, tets, {1e5, 0.3, 1000.0});
+  b.set_time_step(0.01);
+  const MeshGraph g = build_mesh_graph(b.build());
+  ASSERT_EQ(g.edge_volume_factor.size(), g.edges.size());
+  auto factor = [&](int a, int c) {
+    for (size_t e = 0; e < g.edges.size(); ++e)
+      if (g.edges[e] == std::array<int, 2>{a, c}) return g.edge_volume_factor[e];
+    ADD_FAILURE() << "no edge " << a << "-" << c;
+    return 0.0;
+  };
+  EXPECT_NEAR(factor(0, 1), 4.0, 1e-12);        // (V1 + V2) / ((V1 + V2) / 4)
+  EXPECT_NEAR(factor(0, 3), 2.0, 1e-12);        // V1 / (((V1 + V2) / 4 + V1 / 4) / 2)
+  EXPECT_NEAR(factor(0, 4), 16.0 / 5.0, 1e-12);  // V2 / (((V1 + V2) / 4 + V2 / 4) / 2)
+  // A network that reads it: its log10 is the feature column, the same in both directions.
+  const NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 1, 1.0, false, true);
+  ASSERT_EQ(w.volume_factor_column(), 3);
+  const MatrixF f = momentum_gnn_rest_edge_features(g, w);
+  for (size_t e = 0; e < g.edges.size(); ++e)
+    for (int d : {0, 1}) EXPECT_FLOAT_EQ(f(2 * e + d, 3), float(std::log10(g.edge_volume_factor[e])));
+  EXPECT_THROW(random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 8, 2, 1, 1.0, false, true),
+               std::invalid_argument);
+  EXPECT_THROW(random_weights(NetworkKind::MomentumGnn, NetworkBody::Shell, 8, 2, 1, 1.0, false, true),
+               std::invalid_argument);
 }
 
 TEST(DihedralAngle, GradientMatchesFiniteDifferencesAndIsMomentumFree) {

@@ -11,7 +11,8 @@ import torch
 
 import impulse
 from impulse import geometry
-from impulse.model import VOLUME_RATIO, prepare_graph
+from impulse.model import VOLUME_FACTOR, VOLUME_RATIO, prepare_graph
+from impulse.mesh_regularity import edge_volume_factors
 from impulse.stepping import TorchStepper
 from impulse.weights import load_weights, save_weights
 import _impulse
@@ -110,24 +111,63 @@ def test_export_and_reload_round_trip(tmp_path):
     assert again.recipe["steps"] == 3
 
 
-@pytest.mark.parametrize("projection", [True, False])
-def test_torch_matches_cpp_with_the_volume_ratio_input(tmp_path, projection):
-    weights = str(tmp_path / "w.h5")
-    _impulse.write_random_weights(weights, "momentum-gnn", "solid", 16, 3, seed=4, scale=0.3, volume_ratio=True)
-    net = load_weights(weights)
-    assert net.volume_ratio and net.edge_features[-1] == VOLUME_RATIO
-    scene = impulse.load_scene(scene_file(tmp_path, "solid"))
+def one_step(scene, weights, projection):
+    """The C++ and the PyTorch step from the scene's start, and their x_m."""
     cpp = impulse.make_stepper("momentum-gnn", json.dumps({"weights": weights, "velocity_projection": projection,
                                                            "line_search": False}))
     problem = impulse.StepProblem.from_scene(scene)
     t, x, v = 0.0, scene.x0, scene.v0
-    t1, x1, v1 = cpp.step(scene, t, x, v)
-    t2, x2, v2 = TorchStepper(net, problem, velocity_projection=projection, line_search=False).step(t, x, v)
-    x_m = problem.momentum_step(t, x, v)
+    cpp_step = cpp.step(scene, t, x, v)[1:]
+    torch_step = TorchStepper(load_weights(weights), problem, velocity_projection=projection,
+                              line_search=False).step(t, x, v)[1:]
+    return cpp_step, torch_step, problem.momentum_step(t, x, v)
+
+
+@pytest.mark.parametrize("volume_ratio,volume_factor", [(True, False), (False, True), (True, True)])
+@pytest.mark.parametrize("projection", [True, False])
+def test_torch_matches_cpp_with_the_optional_solid_inputs(tmp_path, projection, volume_ratio, volume_factor):
+    weights = str(tmp_path / "w.h5")
+    _impulse.write_random_weights(weights, "momentum-gnn", "solid", 16, 3, seed=4, scale=0.3,
+                                  volume_ratio=volume_ratio, volume_factor=volume_factor)
+    net = load_weights(weights)
+    assert (net.volume_ratio, net.volume_factor) == (volume_ratio, volume_factor)
+    expected = [VOLUME_RATIO] * volume_ratio + [VOLUME_FACTOR] * volume_factor
+    assert net.edge_features[3:] == expected
+    scene = impulse.load_scene(scene_file(tmp_path, "solid"))
+    (x1, v1), (x2, v2), x_m = one_step(scene, weights, projection)
     correction = np.abs(x1 - x_m).max()
     assert correction > 1e-4
     assert np.abs(x1 - x2).max() <= 1e-5 * correction
-    assert np.abs(v1 - v2).max() <= 1e-5 * np.abs(v1 - (x_m - x) / 0.01).max()
+    assert np.abs(v1 - v2).max() <= 1e-5 * np.abs(v1 - (x_m - scene.x0) / 0.01).max()
+
+
+def test_the_volume_factor_input_changes_the_step(tmp_path):
+    """With the factor's encoder column zeroed the C++ step differs: the stepper
+    reads the column (Gmsh's box has r_e between 10^-0.3 and 10^0.15)."""
+    weights, zeroed = str(tmp_path / "w.h5"), str(tmp_path / "zeroed.h5")
+    _impulse.write_random_weights(weights, "momentum-gnn", "solid", 16, 3, seed=4, scale=0.3, volume_factor=True)
+    net = load_weights(weights)
+    with torch.no_grad():
+        net.edge_encoder.hidden.weight[:, net.edge_features.index(VOLUME_FACTOR)] = 0.0
+    save_weights(zeroed, net)
+    scene = impulse.load_scene(scene_file(tmp_path, "solid"))
+    (x1, _), _, x_m = one_step(scene, weights, False)
+    (x0, _), _, _ = one_step(scene, zeroed, False)
+    assert np.abs(x1 - x0).max() > 1e-3 * np.abs(x1 - x_m).max()
+
+
+def test_the_volume_factor_is_the_mesh_regularity_one(tmp_path):
+    """geometry.edge_volume_factor (torch, the graph's edges) against the numpy
+    impulse.mesh_regularity.edge_volume_factors (the tets' edges), edge for edge."""
+    scene = impulse.load_scene(scene_file(tmp_path, "solid"))
+    graph = prepare_graph(impulse.StepProblem.from_scene(scene).graph)
+    rest = np.asarray(scene.model["rest_positions"])
+    tets = graph["tets"].numpy()
+    reference = edge_volume_factors(rest, tets)  # sorted by (a, b), as the graph's edges
+    factor = geometry.edge_volume_factor(graph).numpy()
+    assert factor.shape == reference.shape
+    assert np.allclose(factor, reference, rtol=1e-12)
+    assert np.ptp(np.log10(factor)) > 0.2, "a Gmsh box's factors spread"
 
 
 def test_the_volume_ratio_tells_an_inverted_tet_from_an_upright_one(tmp_path):

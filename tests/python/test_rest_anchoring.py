@@ -17,10 +17,11 @@ from impulse.weights import load_weights, save_weights
 import _impulse
 
 
-def anchored_random_weights(tmp_path, body, volume_ratio=False):
+def anchored_random_weights(tmp_path, body, volume_ratio=False, volume_factor=False):
     """(unanchored path, anchored path) of the same random weights."""
     plain = str(tmp_path / f"{body}_plain.h5")
-    _impulse.write_random_weights(plain, "momentum-gnn", body, 16, 3, seed=4, scale=0.3, volume_ratio=volume_ratio)
+    _impulse.write_random_weights(plain, "momentum-gnn", body, 16, 3, seed=4, scale=0.3, volume_ratio=volume_ratio,
+                                  volume_factor=volume_factor)
     net = load_weights(plain)
     net.rest_anchored = True
     anchored = str(tmp_path / f"{body}_anchored.h5")
@@ -51,9 +52,10 @@ def cpp_stepper(weights, **options):
                                                             "velocity_projection": False, **options}))
 
 
-@pytest.mark.parametrize("body,volume_ratio", [("solid", False), ("solid", True), ("shell", False)])
-def test_torch_matches_cpp_on_anchored_weights(tmp_path, body, volume_ratio):
-    plain, anchored = anchored_random_weights(tmp_path, body, volume_ratio)
+@pytest.mark.parametrize("body,volume_ratio,volume_factor", [("solid", False, False), ("solid", True, False),
+                                                             ("solid", False, True), ("shell", False, False)])
+def test_torch_matches_cpp_on_anchored_weights(tmp_path, body, volume_ratio, volume_factor):
+    plain, anchored = anchored_random_weights(tmp_path, body, volume_ratio, volume_factor)
     s = scene(tmp_path, body)
     problem = impulse.StepProblem.from_scene(s)
     x_m = problem.momentum_step(0.0, s.x0, s.v0)
@@ -69,11 +71,12 @@ def test_torch_matches_cpp_on_anchored_weights(tmp_path, body, volume_ratio):
     assert np.abs(x1 - x2).max() <= 1e-5 * np.abs(x_plain - x_m).max()
 
 
-@pytest.mark.parametrize("body", ["solid", "shell"])
-def test_an_undeformed_momentum_step_gets_no_correction(tmp_path, body):
+@pytest.mark.parametrize("body,volume_factor", [("solid", False), ("solid", True), ("shell", False)])
+def test_an_undeformed_momentum_step_gets_no_correction(tmp_path, body, volume_factor):
     """A rotated rest shape translating without gravity: x_start and x_m are
-    undeformed, so grad E(x_m) = 0 and implicit Euler returns x_m itself."""
-    plain, anchored = anchored_random_weights(tmp_path, body)
+    undeformed, so grad E(x_m) = 0 and implicit Euler returns x_m itself (the
+    volume factor, a rest-mesh input, is part of the anchor)."""
+    plain, anchored = anchored_random_weights(tmp_path, body, volume_factor=volume_factor)
     s = scene(tmp_path, body, twist=0, gravity=(0, 0, 0), angular=(0, 0, 0))
     x_m = impulse.StepProblem.from_scene(s).momentum_step(0.0, s.x0, s.v0)
     assert np.abs(cpp_stepper(plain).step(s, 0.0, s.x0, s.v0)[1] - x_m).max() > 1e-4, \

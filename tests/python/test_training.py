@@ -325,18 +325,20 @@ def test_validation_reports_each_datasets_gaps_from_the_same_samples(dataset, tm
     assert train.validate(net, trajectories, 12, c=c)[:2] == overall[:2]  # the same samples without the breakdown
 
 
-def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, tmp_path):
+@pytest.mark.parametrize("key,feature,mean", [("volume_ratio", "min_volume_ratio_momentum_step", 1.0),
+                                              ("volume_factor", "log10_edge_volume_factor", -0.05)])
+def test_init_from_a_network_without_an_optional_input_starts_identical(dataset, tmp_path, key, feature, mean):
     from impulse.weights import save_weights
     trajectories = data.load_trajectories(dataset)
     plain_c = train.load_config(config(dataset, tmp_path / "plain"), {})
     plain = trained_tiny_net(plain_c, trajectories)
     plain.ranges = data.trained_ranges(trajectories)
     save_weights(str(tmp_path / "plain.h5"), plain)
-    c = train.load_config(config(dataset, tmp_path / "run", volume_ratio=True, init_from=str(tmp_path / "plain.h5")), {})
+    c = train.load_config(config(dataset, tmp_path / "run", **{key: True}, init_from=str(tmp_path / "plain.h5")), {})
     net = train.make_net(c)
     train.initialize_from(net, c["init_from"], trajectories)
-    assert net.edge_features[-1] == "min_volume_ratio_momentum_step"
-    assert float(net.edge_std[-1]) > 0 and float(net.edge_mean[-1]) == pytest.approx(1.0, abs=0.2)
+    assert net.edge_features[-1] == feature
+    assert float(net.edge_std[-1]) > 0 and float(net.edge_mean[-1]) == pytest.approx(mean, abs=0.2)
     traj, f = trajectories[1], 2
     x_m = traj.problem.momentum_step(traj.times[f], traj.x[f], traj.v[f])
     a = train.predict(plain, traj, traj.times[f], traj.x[f], traj.v[f], x_m)
@@ -347,8 +349,8 @@ def test_init_from_a_network_without_the_volume_ratio_starts_identical(dataset, 
     loss = train.sample_loss(net, c, traj, f, 3)
     loss.backward()
     assert float(net.edge_encoder.hidden.weight.grad[:, -1].abs().max()) > 0
-    with pytest.raises(SystemExit, match="volume_ratio"):
-        train.load_config(config(dataset, tmp_path / "bad", model="mgn", volume_ratio=True), {})
+    with pytest.raises(SystemExit, match=key):
+        train.load_config(config(dataset, tmp_path / "bad", model="mgn", **{key: True}), {})
 
 
 @pytest.mark.parametrize("model", ["momentum-gnn", "mgn"])
