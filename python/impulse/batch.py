@@ -18,7 +18,7 @@ offsets every index by the counts of the samples before it:
 | edge_tet | (P, 2) | (edge, tet) pairs | (E, T) before |
 
 Per-element values (rest_length, rest_angle, mean_rest_length,
-tet_rest_volume) are concatenated. The model tensors' time step becomes a
+tet_rest_volume, edge_volume_factor) are concatenated. The model tensors' time step becomes a
 per-vertex tensor `dt` (V,), since samples of different datasets may step with
 different dt; the networks read it per edge and per hinge at the element's
 first vertex (model.per_element).
@@ -26,7 +26,7 @@ first vertex (model.per_element).
 import torch
 
 VERTEX_INDICES = ("edges", "receiver", "sender", "hinges", "tets")
-CONCATENATED = ("rest_length", "rest_angle", "mean_rest_length", "tet_rest_volume")
+CONCATENATED = ("rest_length", "rest_angle", "mean_rest_length", "tet_rest_volume", "edge_volume_factor")
 
 
 def join_graphs(graphs):

@@ -153,7 +153,7 @@ def prepare_graph(graph, device="cpu"):
     receiver = torch.stack([edges[:, 0], edges[:, 1]], dim=1).reshape(-1)
     sender = torch.stack([edges[:, 1], edges[:, 0]], dim=1).reshape(-1)
     hinges = torch.as_tensor(graph["hinges"], dtype=torch.long, device=device).reshape(-1, 4)
-    return {
+    prepared = {
         "edges": edges,
         "receiver": receiver,
         "sender": sender,
@@ -167,6 +167,9 @@ def prepare_graph(graph, device="cpu"):
         "tet_rest_volume": torch.as_tensor(graph["tet_rest_volume"], dtype=torch.float64, device=device).reshape(-1),
         "edge_tet": torch.as_tensor(graph["edge_tet"], dtype=torch.long, device=device).reshape(-1, 2),
     }
+    # A rest-mesh constant (the optional VOLUME_FACTOR input): once per graph, not per forward pass.
+    prepared["edge_volume_factor"] = geometry.edge_volume_factor(prepared)
+    return prepared
 
 
 def material_columns(model, body, device="cpu"):
@@ -238,7 +241,7 @@ class MomentumGNN(GraphNet):
     def _edge_features_from(self, graph, strain_m, strain_start, dihedral, ratio):
         """(2E, e) float64 edge features from their raw deformation columns (E,)
         each; dihedral and ratio are read only where the network has those
-        columns; the volume factor, a rest-mesh constant, from the graph (as
+        columns; the volume factor, a rest-mesh constant, from the prepared graph (as
         neural/features.cpp momentum_gnn_edge_features_from)."""
         cols = [torch.log10(graph["rest_length"]), strain_m, strain_start]
         if self.body == SHELL:
@@ -247,7 +250,7 @@ class MomentumGNN(GraphNet):
         if self.volume_ratio:
             cols.append(ratio)
         if self.volume_factor:
-            cols.append(torch.log10(geometry.edge_volume_factor(graph)))
+            cols.append(torch.log10(graph["edge_volume_factor"]))
         f = torch.stack(cols, dim=1)
         return f.repeat_interleave(2, dim=0)  # both directions of an edge are equal
 

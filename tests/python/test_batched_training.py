@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from impulse import batch, data, train
+from impulse import batch, data, geometry, train
 
 SOLID = {"kind": "solid", "trajectories": 2, "seed": 5, "steps": 4, "record_every": 1,
          "size_x": [0.1, 0.2], "size_y": [0.1, 0.2], "size_z": [0.1, 0.2],
@@ -88,6 +88,9 @@ def test_joined_tets_keep_their_edge_pairs(datasets):
     assert T > 0 and P > 0
     assert torch.equal(joined["edge_tet"][P:], b.graph["edge_tet"] + torch.tensor([E, T]))
     assert torch.equal(joined["tets"][T:], b.graph["tets"] + a.x[0].shape[0])
+    # The volume factors, prepared once per graph, are each sample's, as recomputing them on the joined graph gives.
+    assert torch.equal(joined["edge_volume_factor"][E:], b.graph["edge_volume_factor"])
+    assert torch.allclose(joined["edge_volume_factor"], geometry.edge_volume_factor(joined), rtol=1e-14)
 
 
 def test_the_profile_times_both_trainers_phase_by_phase(datasets, tmp_path, capsys):
