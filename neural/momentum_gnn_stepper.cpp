@@ -1,9 +1,21 @@
 #include "neural/momentum_gnn_stepper.hpp"
 
+#include <cstring>
+
 #include "neural/features.hpp"
 #include "sim/phase_clock.hpp"
 
 namespace impulse {
+namespace {
+
+/// Same shape and the same bits in every entry (so -0 differs from +0 and NaN
+/// from nothing equal: equal inputs give the kernels' bitwise-equal outputs).
+bool bitwise_equal(const MatrixF& a, const MatrixF& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(float) * size_t(a.size())) == 0;
+}
+
+}  // namespace
 
 MomentumGnnStepper::MomentumGnnStepper(std::shared_ptr<const NetworkWeights> weights,
                                        NeuralOptions options)
@@ -43,12 +55,19 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
     edge_features = momentum_gnn_edge_features(g, w, start.x, *x);
   }
   if (w.rest_anchored) update_rest_anchors(model, pinned, node_features);
+  layer_geometry(*x);  // the first layer's inputs, at x_m
+  if (w.rest_anchored && options().skip_at_rest && bitwise_equal(edge_features, rest_edge_features_) &&
+      bitwise_equal(geometry_, rest_geometry_)) {
+    flops_ = 0;  // every layer's output would be its rest output: zero impulses, x stays x_m
+    skipped_network_ = true;
+    return;
+  }
   network_->reset_flops();
   network_->encode(node_features, edge_features);
   double decoder_flops = 0;
   for (int l = 0; l < w.layer_count(); ++l) {
     PhaseClock layer_clock(&t->layer_ms[l]);
-    layer_geometry(*x);
+    if (l > 0) layer_geometry(*x);
     network_->process(l, geometry_);
     network_->pooled_edges(&pooled_);
     decoder_flops += decode(l, w.layers[l], w.rest_anchored, t);
@@ -65,8 +84,10 @@ void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vect
   const MeshGraph& g = graph();
   const size_t E = g.edges.size();
   network_->set_times(nullptr);
-  network_->encode(node_features, momentum_gnn_rest_edge_features(g, w));
+  rest_edge_features_ = momentum_gnn_rest_edge_features(g, w);
+  network_->encode(node_features, rest_edge_features_);
   fill_geometry(std::vector<double>(E, 0.0), std::vector<double>(E, 0.0), std::vector<double>(E, 1.0));
+  rest_geometry_ = geometry_;
   rest_stretch_.assign(w.layer_count(), MatrixF());
   rest_bend_.assign(w.layer_count(), MatrixF());
   for (int l = 0; l < w.layer_count(); ++l) {

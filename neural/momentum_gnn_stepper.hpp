@@ -17,7 +17,9 @@
 // undeformed state subtracted layer by layer, so that an undeformed x_m gets
 // exactly zero impulse (implicit Euler's answer: grad E(x_m) = 0 there). The
 // rest outputs depend on topology, rest shape, materials, pins and dt only:
-// computed once, again when the pin set or dt changes.
+// computed once, again when the pin set or dt changes. Where the network's
+// inputs at x_m are bitwise those of the rest pass, its outputs are too, every
+// layer's impulse is zero, and the network is skipped (NeuralOptions::skip_at_rest).
 #include <memory>
 
 #include "neural/graph_network.hpp"
@@ -61,6 +63,7 @@ class MomentumGnnStepper final : public NeuralStepper {
   std::vector<HingeGradient> hinge_gradient_;  // d theta / dx at x^(l-1), per hinge
   std::vector<double> hinge_weight_;           // w_h of eq. 18, per hinge
   std::vector<MatrixF> rest_stretch_, rest_bend_;  // per layer: E x 1, H x 1 (rest anchoring)
+  MatrixF rest_edge_features_, rest_geometry_;     // the rest pass's inputs (NeuralOptions::skip_at_rest)
   std::vector<char> rest_pinned_;                  // the pin set and dt they were computed for
   double rest_dt_ = 0;
   Positions edge_impulse_, impulse_;

@@ -97,7 +97,10 @@ void NeuralStepper::refine(const Model& model, const State& state, Positions* x,
 void NeuralStepper::predict_and_search(const Model& model, const State& start,
                                        const std::vector<char>& pinned, const Positions& x_m,
                                        Positions* x) {
+  skipped_network_ = false;
   predict(model, start, pinned, x);
+  if (skipped_network_) return;
+  ++network_passes_;
   if (!line_search_) return;
   PhaseClock clock(&times_->line_search_ms);
   line_search_->search(x_m, x);
@@ -122,6 +125,7 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   NeuralPhaseTimes& t = stats->neural;
   t.layer_ms.assign(weights_->layer_count(), 0.0);  // predict() adds each pass's layer times
   times_ = &t;
+  network_passes_ = 0;
   const double dt = model.dt(), t_end = state.t + dt;
   const std::vector<char> pinned = model.pinned_mask(t_end);
   // 1. Momentum step with pins and contact (its contact displacement spread
@@ -180,7 +184,7 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
       project_velocities(model.masses(), next->x, begin, end, target, &next->v);
     }
   }
-  stats->iterations = passes * weights_->layer_count();
+  stats->iterations = network_passes_ * weights_->layer_count();
 }
 
 }  // namespace impulse

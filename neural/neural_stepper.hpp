@@ -67,6 +67,14 @@ struct NeuralOptions {
   /// (neural/matrix_product.hpp; CPUs with AVX-512 BF16). Off: float32, the
   /// precision the networks were trained and the parity tests run in.
   bool bf16 = false;
+  /// A rest-anchored MomentumGNN skips its network where every input the
+  /// network reads at the momentum step (the edge features and the first
+  /// layer's geometry, float32) is bitwise the rest pass's: its output there is
+  /// exactly the rest output the anchoring subtracts, so every layer's impulse
+  /// is zero and the step is x_m, bit for bit as with the network run (a body
+  /// in free flight, undeformed; docs/neural.md, "Rest anchoring"). Off: the
+  /// network always runs (for timing it).
+  bool skip_at_rest = true;
 };
 
 class NeuralStepper : public Stepper {
@@ -95,6 +103,10 @@ class NeuralStepper : public Stepper {
   /// The running step's phase times, for predict() to add its parts to.
   NeuralPhaseTimes* times() const { return times_; }
   double flops_ = 0;
+  /// Set by predict() where it left *x at x_m without running the network
+  /// (NeuralOptions::skip_at_rest): the line search is then skipped too (along
+  /// a zero step it returns x_m unchanged) and the pass counts no layers.
+  bool skipped_network_ = false;
 
  private:
   /// Step 2 and 2a: the prediction from x_m (in *x), then its line search.
@@ -112,6 +124,7 @@ class NeuralStepper : public Stepper {
   std::unique_ptr<QuasiNewtonStepper> refiner_;  ///< with refine_iterations > 0
   std::unique_ptr<NetworkLineSearch> line_search_;  ///< with line_search, for the bound model
   NeuralPhaseTimes* times_ = nullptr;
+  int network_passes_ = 0;  ///< passes of this step that ran the network
 };
 
 }  // namespace impulse

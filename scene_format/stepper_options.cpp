@@ -79,6 +79,7 @@ NeuralOptions read_neural(const std::string& name, JsonObject c, std::string* we
   o.refine_iterations = c.integer("refine_iterations", o.refine_iterations, 0, 100000);
   o.line_search = c.boolean("line_search", o.line_search);
   o.bf16 = c.boolean("bf16", o.bf16);
+  o.skip_at_rest = c.boolean("skip_at_rest", o.skip_at_rest);
   if (o.bf16 && !bf16_products_supported())
     c.fail("bf16", "this CPU has no AVX-512 BF16, which the bf16 products need");
   c.finish("option for the " + name + " stepper");

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "sim/line_search.hpp"
 
@@ -214,6 +215,7 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     minimize_shifted(potential, dt, stop, phi, 0, x, stats);
     return;
   }
+  if (converged_at_start(potential, dt, stop, *x, stats)) return;
   bool use_exact = options_.projection == HessianProjection::Never;
   double first_residual = 0.0;
   int slow = 0;  // consecutive projected iterations that shrank the step by less than half
@@ -283,6 +285,36 @@ void NewtonSolver::minimize(Potential* potential, double dt, double scene_size,
     }
   }
   stats->stop_reason = StopReason::Cap;
+}
+
+bool NewtonSolver::converged_at_start(Potential* potential, double dt, double stop, const Positions& x,
+                                      StepStats* stats) {
+  // With every element Hessian projected (Always, and Adaptive's first
+  // iteration), the Newton matrix is H = M/dt^2 + K with K >= 0, so H >= M/dt^2
+  // and the first Newton step d = -H^-1 g satisfies
+  //   d^T M d / dt^2 <= d^T H d = g^T H^-1 g <= dt^2 g^T M^-1 g,
+  // hence m_i d_i^2 <= d^T M d <= dt^4 g^T M^-1 g for every free coordinate and
+  //   ||d||_inf / dt <= dt sqrt(g^T M^-1 g / min_i m_i).
+  // Below the stopping test, the first iteration would stop at once: the start
+  // (a body in free flight, whose momentum step is its rest shape moved
+  // rigidly) is returned without assembling or factorizing the Hessian.
+  if (options_.projection == HessianProjection::Never || masses_.size() == 0) return false;
+  const auto t0 = Clock::now();
+  potential->gradient(x, &gradient_);
+  double g_Minv_g = 0.0, min_mass = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < masses_.size(); ++v) {
+    const int dof = potential->free_dof(v);
+    if (dof < 0) continue;
+    g_Minv_g += gradient_.segment<3>(dof).squaredNorm() / masses_[v];
+    min_mass = std::min(min_mass, masses_[v]);
+  }
+  stats->assembly_ms += ms_since(t0);
+  const double bound = dt * std::sqrt(g_Minv_g / min_mass);
+  if (!(bound < stop)) return false;
+  stats->converged = true;
+  stats->stop_reason = StopReason::Tolerance;
+  stats->residual = bound;
+  return true;
 }
 
 bool NewtonSolver::out_of_time(StepStats* stats) const {

@@ -76,6 +76,11 @@ class NewtonSolver {
   int assemble_and_factorize(Potential* potential, const Positions& x, bool* use_exact,
                              StepStats* stats);
 
+  /// True (stats filled: converged, Tolerance, no iteration) where a bound on
+  /// the first projected Newton step from x, from the gradient and the masses
+  /// alone, is already below the stopping test `stop`; false otherwise, and in
+  /// the Never mode or without masses (set_masses), where no such bound holds.
+  bool converged_at_start(Potential* potential, double dt, double stop, const Positions& x, StepStats* stats);
   /// True (and the stop reason set) once this solve has done an iteration and
   /// run past its time limit.
   bool out_of_time(StepStats* stats) const;

@@ -87,6 +87,7 @@ add_executable(test_neural
   neural/test_neural_geometry.cpp
   neural/test_neural_steppers.cpp
   neural/test_refinement.cpp
+  neural/test_skip_at_rest.cpp
   neural/test_step_phases.cpp
   sim/test_constrained_implicit_euler.cpp
 )

@@ -178,6 +178,54 @@ TEST(ImplicitEuler, ATimeLimitStopsTheSolveWithItsReason) {
   }
 }
 
+TEST(ImplicitEuler, AnUndeformedBodyInFreeFlightNeedsNoFactorization) {
+  // Its momentum step is the rest shape moved rigidly: the elastic gradient is
+  // rounding, and NewtonSolver::converged_at_start's bound stops the solve there.
+  const Model model = cube_model(3, 0.3, {1e5, 0.3, 1000.0}, 0.01, Vec3(0.0, -9.81, 0.0));
+  ImplicitEulerStepper ie;
+  State s = model.rest_state(), next;
+  for (int i = 0; i < s.v.rows(); ++i) s.v.row(i) << 0.4, 1.5, -0.2;
+  for (int n = 0; n < 5; ++n) {
+    ie.step(model, s, &next);
+    const StepStats& st = ie.last_stats();
+    EXPECT_TRUE(st.converged);
+    EXPECT_EQ(st.iterations, 0) << "step " << n;
+    EXPECT_EQ(st.factorization_ms, 0.0);
+    EXPECT_TRUE(next.x == ImplicitEulerStepper::momentum_step(model, s)) << "step " << n;
+    std::swap(s, next);
+  }
+}
+
+TEST(ImplicitEuler, TheStartIsReturnedOnlyWithinTheTolerance) {
+  // Stretched by 1 + eps: where the bound takes the start as converged, the
+  // tightly converged solution is within the stopping test's distance of it
+  // (tolerance * L * dt); larger stretches are solved as before.
+  const Model model = cube_model(3, 0.3, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
+  NewtonOptions tight;
+  tight.tolerance = 1e-12;
+  ImplicitEulerStepper ie, reference(tight);
+  const double allowed = NewtonOptions{}.tolerance * model.characteristic_length() * model.dt();
+  int at_start = 0, solved = 0;
+  for (double eps : {1e-14, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4}) {
+    State s = stretched_spinning(model, 1.0 + eps), next, converged;
+    for (int i = 0; i < s.v.rows(); ++i) s.v.row(i) << 0.4, 1.5, -0.2;  // translating: stretch is the only stress
+    ie.step(model, s, &next);
+    reference.step(model, s, &converged);
+    ASSERT_TRUE(ie.last_stats().converged);
+    const double distance = (next.x - converged.x).cwiseAbs().maxCoeff();
+    std::cout << "  stretch 1 + " << eps << ": " << ie.last_stats().iterations << " iterations, " << distance
+              << " m from the tight solution (allowed at the start: " << allowed << ")\n";
+    if (ie.last_stats().iterations == 0) {
+      ++at_start;
+      EXPECT_LE(distance, allowed) << "eps " << eps << ": the start was taken " << distance << " m from the solution";
+    } else {
+      ++solved;
+    }
+  }
+  EXPECT_GT(at_start, 0) << "no stretch was small enough for the bound: the test would be trivial";
+  EXPECT_GT(solved, 0) << "every stretch was taken as converged at the start";
+}
+
 TEST(ImplicitEuler, SpinningCubeKeepsLinearMomentum) {
   const Model model = cube_model(3, 0.3, {5e4, 0.4, 1000.0}, 1.0 / 60.0, Vec3::Zero());
   ImplicitEulerStepper ie;
