@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include "sim/line_search.hpp"
 
@@ -40,6 +39,15 @@ double quadratic_form(const UpperPattern& p, const std::vector<double>& values, 
       sum += (i == j ? 1.0 : 2.0) * values[k] * d[i] * d[j];
     }
   return sum;
+}
+
+/// Each free coordinate's vertex mass (kg), in the potential's reduced order:
+/// the diagonal of M on the unknowns.
+Eigen::VectorXd reduced_masses(const Potential& potential, const Eigen::VectorXd& masses) {
+  Eigen::VectorXd m(potential.free_dof_count());
+  for (int v = 0; v < int(masses.size()); ++v)
+    if (potential.free_dof(v) >= 0) m.segment<3>(potential.free_dof(v)).setConstant(masses[v]);
+  return m;
 }
 
 }  // namespace
@@ -91,9 +99,7 @@ void NewtonSolver::minimize_shifted(Potential* potential, double dt, double stop
                                     Positions* x, StepStats* stats) {
   const UpperPattern& pattern = potential->pattern();
   const std::vector<int> diagonal = diagonal_entries(pattern);
-  Eigen::VectorXd metric(potential->free_dof_count());
-  for (int v = 0; v < int(masses_.size()); ++v)
-    if (potential->free_dof(v) >= 0) metric.segment<3>(potential->free_dof(v)).setConstant(masses_[v] / (dt * dt));
+  const Eigen::VectorXd metric = reduced_masses(*potential, masses_) / (dt * dt);
   std::vector<double> exact;
   bool moved = true;  // x changed since the last assembly (a rejected step keeps x, gradient and H)
   double growth = 2.0;  // the factor of the next rejection's shift increase
@@ -301,15 +307,9 @@ bool NewtonSolver::converged_at_start(Potential* potential, double dt, double st
   if (options_.projection == HessianProjection::Never || masses_.size() == 0) return false;
   const auto t0 = Clock::now();
   potential->gradient(x, &gradient_);
-  double g_Minv_g = 0.0, min_mass = std::numeric_limits<double>::infinity();
-  for (int v = 0; v < masses_.size(); ++v) {
-    const int dof = potential->free_dof(v);
-    if (dof < 0) continue;
-    g_Minv_g += gradient_.segment<3>(dof).squaredNorm() / masses_[v];
-    min_mass = std::min(min_mass, masses_[v]);
-  }
+  const Eigen::VectorXd m = reduced_masses(*potential, masses_);
   stats->assembly_ms += ms_since(t0);
-  const double bound = dt * std::sqrt(g_Minv_g / min_mass);
+  const double bound = dt * std::sqrt((gradient_.array().square() / m.array()).sum() / m.minCoeff());
   if (!(bound < stop)) return false;
   stats->converged = true;
   stats->stop_reason = StopReason::Tolerance;
