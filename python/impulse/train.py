@@ -29,7 +29,7 @@ import torch
 import torch.distributed as dist
 
 import _impulse
-from . import batch, data, depth_growth, split_dataset, stepping, threads
+from . import batch, data, depth_growth, split_dataset, stepping, threads, width_growth
 from . import line_search as line_search_module
 from .loss import contact_after_network, optimality_gap, searched_step_potential, step_potential
 from .model import MeshGraphNet, MomentumGNN
@@ -150,10 +150,17 @@ def initialize_from(net, path, train_set):
     file's network, and their normalization statistics from the training data.
     A network with more layers than the file's gets the file's layers first and
     identity layers after them (depth_growth), again starting as the file's
-    network."""
+    network. A network whose latent size is a multiple of the file's gets the
+    file's units duplicated (width_growth), again the file's network."""
     from .weights import load_weights
     old = load_weights(path).state_dict()
     state = net.state_dict()
+    file_latent, own_latent = width_growth.latent_size(old), width_growth.latent_size(state)
+    if file_latent != own_latent:
+        try:
+            old = width_growth.widened_state(old, own_latent)
+        except ValueError as error:
+            raise SystemExit(f"init_from {path}: {error}")
     file_layers, own_layers = depth_growth.layer_count(old), depth_growth.layer_count(state)
     if file_layers > own_layers:
         raise SystemExit(f"init_from {path}: it has {file_layers} layers, this network {own_layers}")

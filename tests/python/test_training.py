@@ -383,6 +383,42 @@ def test_init_from_fewer_layers_starts_identical(dataset, tmp_path, model):
         train.initialize_from(train.make_net(c2), c2["init_from"], trajectories)
 
 
+@pytest.mark.parametrize("model,rest_anchored,latent", [("momentum-gnn", False, 16), ("momentum-gnn", True, 24),
+                                                        ("mgn", False, 16)])
+def test_init_from_a_narrower_network_starts_identical(dataset, tmp_path, model, rest_anchored, latent):
+    """Width growth (impulse.width_growth): a latent-8 file into a latent-16 or
+    -24 network predicts the same step up to float rounding, and the copies of
+    a unit get different gradients, so they can part."""
+    from impulse.weights import save_weights
+    trajectories = data.load_trajectories(dataset)
+    extra = {"rest_anchored": True} if rest_anchored else {}
+    narrow = trained_tiny_net(train.load_config(config(dataset, tmp_path / "narrow", model=model, **extra), {}),
+                              trajectories)
+    narrow.ranges = data.trained_ranges(trajectories)
+    save_weights(str(tmp_path / "narrow.h5"), narrow)
+    c = train.load_config(config(dataset, tmp_path / "run", model=model, latent=latent,
+                                 init_from=str(tmp_path / "narrow.h5"), **extra), {})
+    net = train.make_net(c)
+    train.initialize_from(net, c["init_from"], trajectories)
+    assert net.latent == latent
+    traj, f = trajectories[1], 2
+    x_m = torch.as_tensor(traj.problem.momentum_step(traj.times[f], traj.x[f], traj.v[f]))
+    a = train.predict(narrow, traj, traj.times[f], traj.x[f], traj.v[f], x_m.numpy())
+    b = train.predict(net, traj, traj.times[f], traj.x[f], traj.v[f], x_m.numpy())
+    correction = float((a - x_m).abs().max())
+    assert correction > 1e-6
+    assert float((a - b).abs().max()) <= 1e-4 * correction  # float32 rounding of the split sums
+    loss = train.sample_loss(net, c, traj, f, 3)
+    loss.backward()
+    grad = net.layers[0].edge.hidden.weight.grad  # rows k and k + 8 are copies of one unit
+    assert float(grad.abs().max()) > 0
+    assert float((grad[:8] - grad[8:16]).abs().max()) > 1e-3 * float(grad.abs().max())
+    c_bad = train.load_config(config(dataset, tmp_path / "bad", model=model, latent=12,
+                                     init_from=str(tmp_path / "narrow.h5"), **extra), {})
+    with pytest.raises(SystemExit, match="not a multiple"):
+        train.initialize_from(train.make_net(c_bad), c_bad["init_from"], trajectories)
+
+
 @pytest.fixture(scope="module")
 def grounded(make_dataset):
     return make_dataset("grounded", {
