@@ -46,7 +46,7 @@ add_dependencies(impulse_scenes impulse-file-reader)
 # The readers (the file formats and the scene format) do not link the mesher
 # (cmake/LinkRule.cmake).
 include(cmake/LinkRule.cmake)
-foreach(reader impulse_io impulse_scene_format)
+foreach(reader impulse_io impulse_scene_format impulse-file-reader)
   impulse_forbid_links(${reader} FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
 endforeach()
@@ -71,7 +71,7 @@ endif()
 # shipped weights and meshes (assets/), the scenes, the Python package with its
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
 # them from its own location (io/install_layout.hpp).
-install(TARGETS impulse impulse-file-reader RUNTIME DESTINATION bin)
+install(TARGETS impulse impulse-file-reader impulse-msh-reader RUNTIME DESTINATION bin)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)
 install(DIRECTORY scenes/examples scenes/paper scenes/datasets DESTINATION share/impulse/scenes)

@@ -46,9 +46,9 @@ void remember_known_good(const std::filesystem::path& path) {
 }
 
 std::string read_in_fresh_process(const std::string& kind, const std::filesystem::path& path) {
-  const std::filesystem::path program = file_reader_program();
+  const std::filesystem::path program = file_reader_program(kind);
   if (program.empty())
-    throw FileReaderMissing("cannot check the file: " + file_reader_search_note());
+    throw FileReaderMissing("cannot check the file: " + file_reader_search_note(kind));
   const ChildResult r = run_child_capturing(program.string(), {program.filename().string(), kind, path.string()});
   switch (r.end) {
     case ChildResult::End::NotStarted:

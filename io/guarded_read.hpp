@@ -6,7 +6,8 @@
 // attribute message.
 //
 // The file is first read by a fresh process, `impulse-file-reader KIND PATH`
-// (app/file_reader_main.cpp), started by argument vector (posix_spawn, never a
+// (`impulse-msh-reader msh PATH` for meshes; app/file_reader_main.cpp,
+// io/install_layout.hpp), started by argument vector (posix_spawn, never a
 // fork of this possibly multi-threaded process). Its protocol: exit 0 and the
 // reply (if any) on standard output; exit kCleanErrorExit with the reader's
 // message on standard error; anything else (a signal, a sanitizer's exit) is a

@@ -32,6 +32,10 @@ std::filesystem::path installed_data_dir() {
 }
 
 constexpr const char* kFileReader = "impulse-file-reader";
+constexpr const char* kMshReader = "impulse-msh-reader";
+
+/// The reader program's name for files of `kind`.
+const char* reader_name(const std::string& kind) { return kind == "msh" ? kMshReader : kFileReader; }
 
 /// The shared object or program this code was loaded from (the Python
 /// extension, when the bindings call it).
@@ -41,28 +45,29 @@ std::filesystem::path loaded_module() {
   return info.dli_fname;
 }
 
-std::vector<std::filesystem::path> file_reader_candidates() {
+std::vector<std::filesystem::path> file_reader_candidates(const std::string& kind) {
+  const char* name = reader_name(kind);
   std::vector<std::filesystem::path> places;
   if (const char* p = std::getenv("IMPULSE_FILE_READER"); p != nullptr && *p != '\0') places.push_back(p);
-  if (const auto exe = running_program(); !exe.empty()) places.push_back(exe.parent_path() / kFileReader);
+  if (const auto exe = running_program(); !exe.empty()) places.push_back(exe.parent_path() / name);
   if (const auto module = loaded_module(); !module.empty())  // <prefix>/share/impulse/python/_impulse.so
-    places.push_back(module.parent_path().parent_path().parent_path().parent_path() / "bin" / kFileReader);
-  places.push_back(std::filesystem::path(IMPULSE_BINARY_DIR) / "bin" / kFileReader);
+    places.push_back(module.parent_path().parent_path().parent_path().parent_path() / "bin" / name);
+  places.push_back(std::filesystem::path(IMPULSE_BINARY_DIR) / "bin" / name);
   return places;
 }
 
 }  // namespace
 
-std::filesystem::path file_reader_program() {
+std::filesystem::path file_reader_program(const std::string& kind) {
   std::error_code ec;
-  for (const auto& p : file_reader_candidates())
+  for (const auto& p : file_reader_candidates(kind))
     if (std::filesystem::is_regular_file(p, ec)) return p;
   return {};
 }
 
-std::string file_reader_search_note() {
-  std::string note = std::string("the program ") + kFileReader + " is in none of";
-  for (const auto& p : file_reader_candidates()) note += " " + p.string();
+std::string file_reader_search_note(const std::string& kind) {
+  std::string note = std::string("the program ") + reader_name(kind) + " is in none of";
+  for (const auto& p : file_reader_candidates(kind)) note += " " + p.string();
   return note + " (build it with the impulse target, or set IMPULSE_FILE_READER to its path)";
 }
 

@@ -10,11 +10,16 @@
 //   3. the source tree the program was built from (compiled in).
 // Both layouts hold assets/weights and python/ under it.
 //
-// The file reader program (impulse-file-reader, io/guarded_read.hpp) is, in
-// this order: $IMPULSE_FILE_READER; the one beside the running program
-// (<prefix>/bin, or build/bin for the impulse program, tests and benchmarks);
-// <prefix>/bin for code loaded from <prefix>/share/impulse/python (the
-// installed Python extension); the build tree's bin/ (compiled in).
+// The file reader programs (io/guarded_read.hpp) are impulse-file-reader for
+// the HDF5 files (trajectory, dataset, weights) and impulse-msh-reader for
+// Gmsh meshes: two programs, so that a weights file is not read by a process
+// that first loads Gmsh and the ~140 libraries it brings, each bound at load
+// (BIND_NOW), 0.2 s of start-up (docs/robustness.md, "Guarded reads"). Each is, in
+// this order: $IMPULSE_FILE_READER (one program for every kind); the one
+// beside the running program (<prefix>/bin, or build/bin for the impulse
+// program, tests and benchmarks); <prefix>/bin for code loaded from
+// <prefix>/share/impulse/python (the installed Python extension); the build
+// tree's bin/ (compiled in).
 #include <filesystem>
 #include <string>
 
@@ -24,9 +29,10 @@ std::filesystem::path impulse_data_dir();
 std::filesystem::path shipped_weights_dir();  ///< impulse_data_dir() / "assets/weights"
 std::filesystem::path python_package_dir();   ///< impulse_data_dir() / "python"
 
-/// The file reader program, or an empty path when none of the places holds one.
-std::filesystem::path file_reader_program();
-/// Where file_reader_program() looks, for an error message.
-std::string file_reader_search_note();
+/// The reader program for files of `kind` ("trajectory", "dataset", "weights",
+/// "msh"), or an empty path when none of the places holds one.
+std::filesystem::path file_reader_program(const std::string& kind);
+/// Where file_reader_program(kind) looks, for an error message.
+std::string file_reader_search_note(const std::string& kind);
 
 }  // namespace impulse

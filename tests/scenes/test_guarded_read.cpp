@@ -1,5 +1,5 @@
 // The guarded readers (io/guarded_read.hpp): an untrusted file is read first by
-// a fresh process (impulse-file-reader, or the program IMPULSE_FILE_READER
+// a fresh process (impulse-file-reader, impulse-msh-reader for meshes, or the program IMPULSE_FILE_READER
 // names), a file impulse wrote itself or already read is read once, and the
 // reader process's crash becomes the file's error. And the child process
 // runner they use (io/child_process.hpp).
@@ -11,6 +11,7 @@
 
 #include "io/child_process.hpp"
 #include "io/guarded_read.hpp"
+#include "io/install_layout.hpp"
 #include "io/weights_file.hpp"
 
 namespace impulse {
@@ -87,6 +88,25 @@ TEST_F(GuardedRead, TheReadersOwnErrorIsThrownWithItsMessage) {
   const std::string e = error_of(text);
   EXPECT_NE(e.find(text.string()), std::string::npos) << e;
   EXPECT_EQ(e.find("crashed"), std::string::npos) << e;
+}
+
+// Meshes go to impulse-msh-reader, the HDF5 files to impulse-file-reader,
+// which links no Gmsh (io/install_layout.hpp) and refuses meshes.
+TEST_F(GuardedRead, MeshesAndHdf5FilesHaveTheirOwnReaderProgram) {
+  const fs::path hdf5 = file_reader_program("weights"), msh = file_reader_program("msh");
+  EXPECT_EQ(hdf5.filename(), "impulse-file-reader");
+  EXPECT_EQ(msh.filename(), "impulse-msh-reader");
+  EXPECT_EQ(file_reader_program("trajectory"), hdf5);
+  EXPECT_EQ(file_reader_program("dataset"), hdf5);
+  const fs::path mesh = fs::path(IMPULSE_ASSETS_DIR) / "meshes" / "sphere1k.msh";
+  ASSERT_TRUE(fs::exists(mesh)) << mesh;
+  EXPECT_TRUE(run_child_capturing(msh.string(), {"impulse-msh-reader", "msh", mesh.string()}).succeeded());
+  const ChildResult refused = run_child_capturing(hdf5.string(), {"impulse-file-reader", "msh", mesh.string()});
+  EXPECT_EQ(refused.end, ChildResult::End::Exited);
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("unknown kind 'msh'"), std::string::npos) << refused.err;
+  setenv("IMPULSE_FILE_READER", script("any.sh", "exit 0").c_str(), 1);  // one program for every kind
+  EXPECT_EQ(file_reader_program("msh"), file_reader_program("weights"));
 }
 
 TEST(ChildProcess, CollectsBothStreamsWithoutStallingAndReportsHowItEnded) {
