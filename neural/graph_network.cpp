@@ -39,6 +39,7 @@ GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph
 }
 
 void GraphNetwork::encode(const MatrixF& node_features, const MatrixF& edge_features) {
+  projected_layer_ = -1;  // R changes: no layer's projection is current
   w_.node_encoder.apply(node_features, &R_, &workspace_, times_);
   w_.edge_encoder.apply(edge_features, &S_, &workspace_, times_);
   flops_ += w_.node_encoder.flops(node_features.rows()) + w_.edge_encoder.flops(edge_features.rows());
@@ -49,22 +50,28 @@ void GraphNetwork::process(int l, const MatrixF& geometry) {
   const int H = w_.latent, D = g_.directed_edge_count(), N = g_.nodes;
   const int gdim = L.edge.in() - 3 * H;
   flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim) + L.edge.output.flops(D) + L.node.flops(N);
-  project_nodes(l);
+  if (projected_layer_ != l) project_nodes(l);
   send_messages(L, geometry);
-  aggregate_messages();
-  update_nodes(L);
+  update_nodes(l);
 }
 
 // [r_i W_r^T | r_i W_t^T] for every node i (N x 2H), in parallel row blocks.
 void GraphNetwork::project_nodes(int l) {
-  const Linear& w = node_projection_[l];
-  const long H = w_.latent;
-  projection_.resize(g_.nodes, 2 * H);
+  projection_.resize(g_.nodes, 2 * w_.latent);
   StageTimes stages(times_);
-  for_each_row_block(g_.nodes, [&](long begin, long end) {
-    StageTimes::Scope scope(stages, StageTimes::Matmul);
-    w.product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f, projection_.data() + begin * 2 * H, 2 * H);
-  });
+  for_each_row_block(g_.nodes, [&](long begin, long end) { project_rows(l, begin, end, stages); });
+  projected_layer_ = l;
+}
+
+// Rows [begin, end) of layer l's node projection, from the same rows of R.
+// Called on the fixed kRowBlock blocks only (by project_nodes, and by the
+// previous layer's node update as soon as a block of R is final), so that the
+// products, and their rounding, are the same either way.
+void GraphNetwork::project_rows(int l, long begin, long end, StageTimes& stages) {
+  StageTimes::Scope scope(stages, StageTimes::Matmul);
+  const long H = w_.latent;
+  node_projection_[l].product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f,
+                              projection_.data() + begin * 2 * H, 2 * H);
 }
 
 // Eqs. 1/20 and 2, one fused pass per block of directed edges d = (i <- j):
@@ -96,40 +103,48 @@ void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry)
   L.edge.apply_blocks(g_.directed_edge_count(), pre_activation, residual, &message_, &workspace_, times_);
 }
 
-// sum_j m_ij at every receiver i (N x H), each node over its incoming edges in edge order.
-void GraphNetwork::aggregate_messages() {
+// sum_j m_ij at receivers [begin, end) (rows of aggregate_), each node over
+// its incoming edges in edge order.
+void GraphNetwork::aggregate_rows(long begin, long end, StageTimes& stages) {
+  StageTimes::Scope scope(stages, StageTimes::Gather);
   const long H = w_.latent;
-  aggregate_.resize(g_.nodes, H);
-  StageTimes stages(times_);
-  tbb::parallel_for(tbb::blocked_range<int>(0, g_.nodes, 256), [&](const tbb::blocked_range<int>& r) {
-    StageTimes::Scope scope(stages, StageTimes::Gather);
-    with_fixed_width(H, [&](auto width) {
-      constexpr int W = decltype(width)::value;
-      for (int i = r.begin(); i < r.end(); ++i) {
-        RowArray<W> sum(aggregate_.data() + i * H, H);
-        sum.setZero();
-        for (const int* d = incoming_.begin(i); d != incoming_.end(i); ++d)
-          sum += ConstRowArray<W>(message_.data() + *d * H, H);
-      }
-    });
+  with_fixed_width(H, [&](auto width) {
+    constexpr int W = decltype(width)::value;
+    for (long i = begin; i < end; ++i) {
+      RowArray<W> sum(aggregate_.data() + i * H, H);
+      sum.setZero();
+      for (const int* d = incoming_.begin(int(i)); d != incoming_.end(int(i)); ++d)
+        sum += ConstRowArray<W>(message_.data() + *d * H, H);
+    }
   });
 }
 
 // Eq. 3: r_i <- r_i + f_vertex(r_i, sum_j m_ij), the concatenation's product
-// as the sum of its two column blocks.
-void GraphNetwork::update_nodes(const NetworkLayer& L) {
+// as the sum of its two column blocks. One parallel pass over node blocks:
+// each block sums its messages, runs the node MLP, adds the residual and, as
+// its rows of R are then final, computes them for the next layer's node
+// projection (one parallel region for what were three).
+void GraphNetwork::update_nodes(int l) {
+  const NetworkLayer& L = w_.layers[l];
   const long H = w_.latent;
+  const bool project_next = l + 1 < int(w_.layers.size());
   const Linear& W = L.node.hidden;  // H x 2H: column blocks for r_i and for the sum
+  aggregate_.resize(g_.nodes, H);
   auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
+    aggregate_rows(begin, end, stages);
     StageTimes::Scope scope(stages, StageTimes::Matmul);
     W.product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f, h, H);
     W.product(aggregate_.data() + begin * H, end - begin, H, H, H, 1.0f, h, H);
   };
   auto residual = [&](long begin, long end, StageTimes& stages) {
-    StageTimes::Scope scope(stages, StageTimes::Pointwise);
-    R_.middleRows(begin, end - begin) += node_out_.middleRows(begin, end - begin);
+    {
+      StageTimes::Scope scope(stages, StageTimes::Pointwise);
+      R_.middleRows(begin, end - begin) += node_out_.middleRows(begin, end - begin);
+    }
+    if (project_next) project_rows(l + 1, begin, end, stages);
   };
   L.node.apply_blocks(g_.nodes, pre_activation, residual, &node_out_, &workspace_, times_);
+  projected_layer_ = project_next ? l + 1 : -1;
 }
 
 void GraphNetwork::pooled_edges(MatrixF* out) const {

@@ -36,9 +36,10 @@ class GraphNetwork {
 
  private:
   void project_nodes(int l);
+  void project_rows(int l, long begin, long end, StageTimes& stages);
   void send_messages(const NetworkLayer& L, const MatrixF& geometry);
-  void aggregate_messages();
-  void update_nodes(const NetworkLayer& L);
+  void aggregate_rows(long begin, long end, StageTimes& stages);
+  void update_nodes(int l);
 
   const NetworkWeights& w_;
   const MeshGraph& g_;
@@ -47,6 +48,7 @@ class GraphNetwork {
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF projection_, message_, aggregate_, node_out_;
   MlpWorkspace workspace_;
+  int projected_layer_ = -1;  // the layer whose node projection projection_ holds (-1: none)
   double flops_ = 0;
   NeuralPhaseTimes* times_ = nullptr;
 };

@@ -1,6 +1,5 @@
 #include "neural/impulse_assembly.hpp"
 
-#include "neural/features.hpp"
 
 namespace impulse {
 
@@ -17,21 +16,9 @@ ImpulseAssembly::ImpulseAssembly(const MeshGraph& g) {
 
 void ImpulseAssembly::assemble(const Positions& edge_impulse, const std::vector<double>& hinge_weight,
                                const std::vector<HingeGradient>& hinge_gradient, Positions* impulse) const {
-  const size_t nodes = size_t(edges_.lists());
-  impulse->resize(Eigen::Index(nodes), 3);
-  for_each_index(nodes, [&](size_t i) {
-    Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
-    for (const Incidence* c = edges_.begin(int(i)); c != edges_.end(int(i)); ++c) {
-      if (c->slot == 0)
-        sum += edge_impulse.row(c->item);
-      else
-        sum -= edge_impulse.row(c->item);
-    }
-    if (!hinge_weight.empty())
-      for (const Incidence* c = hinges_.begin(int(i)); c != hinges_.end(int(i)); ++c)
-        sum += hinge_weight[c->item] * hinge_gradient[c->item].segment<3>(3 * c->slot).transpose();
-    impulse->row(Eigen::Index(i)) = sum;
-  });
+  impulse->resize(Eigen::Index(edges_.lists()), 3);
+  for_each_vertex_sum(edge_impulse, hinge_weight, hinge_gradient,
+                      [&](size_t i, const Eigen::RowVector3d& sum) { impulse->row(Eigen::Index(i)) = sum; });
 }
 
 }  // namespace impulse

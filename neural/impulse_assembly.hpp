@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "neural/features.hpp"
 #include "neural/mesh_graph.hpp"
 #include "sim/dihedral_angle.hpp"
 #include "sim/grouped_lists.hpp"
@@ -28,6 +29,14 @@ class ImpulseAssembly {
   void assemble(const Positions& edge_impulse, const std::vector<double>& hinge_weight,
                 const std::vector<HingeGradient>& hinge_gradient, Positions* impulse) const;
 
+  /// The same sums, each passed to use(i, sum) on the thread that made it
+  /// (sum: Eigen::RowVector3d), in parallel over vertices: a caller that
+  /// only needs each vertex's own impulse (the position update, eq. 19)
+  /// does its work in the same parallel pass.
+  template <class Use>
+  void for_each_vertex_sum(const Positions& edge_impulse, const std::vector<double>& hinge_weight,
+                           const std::vector<HingeGradient>& hinge_gradient, Use&& use) const;
+
  private:
   struct Incidence {
     int item;  // edge or hinge index
@@ -35,5 +44,23 @@ class ImpulseAssembly {
   };
   GroupedLists<Incidence> edges_, hinges_;  // per vertex, in increasing item order
 };
+
+template <class Use>
+void ImpulseAssembly::for_each_vertex_sum(const Positions& edge_impulse, const std::vector<double>& hinge_weight,
+                                          const std::vector<HingeGradient>& hinge_gradient, Use&& use) const {
+  for_each_index(size_t(edges_.lists()), [&](size_t i) {
+    Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+    for (const Incidence* c = edges_.begin(int(i)); c != edges_.end(int(i)); ++c) {
+      if (c->slot == 0)
+        sum += edge_impulse.row(c->item);
+      else
+        sum -= edge_impulse.row(c->item);
+    }
+    if (!hinge_weight.empty())
+      for (const Incidence* c = hinges_.begin(int(i)); c != hinges_.end(int(i)); ++c)
+        sum += hinge_weight[c->item] * hinge_gradient[c->item].segment<3>(3 * c->slot).transpose();
+    use(i, sum);
+  });
+}
 
 }  // namespace impulse

@@ -173,11 +173,13 @@ void MomentumGnnStepper::move(const Model& model, const std::vector<char>& pinne
     const double l0 = g.rest_length[g.hinge_edge[h]];
     hinge_weight_[h] = double(w_bend_(h, 0)) * hinge_mass_[h] * l0 * l0 / dt;
   });
-  assembly_->assemble(edge_impulse_, hinge_weight_, hinge_gradient_, &impulse_);
   // x^(l) = x^(l-1) + dt^2 a, a_i = impulse_i / (m_i dt)  (eq. 19); pins stay.
-  for_each_index(g.nodes, [&](size_t i) {
-    if (!pinned[i]) x->row(i) += (dt / model.masses()[i]) * impulse_.row(i);
-  });
+  // Each vertex's impulse is summed and applied in one parallel pass.
+  const Eigen::VectorXd& m = model.masses();
+  assembly_->for_each_vertex_sum(edge_impulse_, hinge_weight_, hinge_gradient_,
+                                 [&](size_t i, const Eigen::RowVector3d& impulse) {
+                                   if (!pinned[i]) x->row(Eigen::Index(i)) += (dt / m[Eigen::Index(i)]) * impulse;
+                                 });
 }
 
 }  // namespace impulse

@@ -66,7 +66,7 @@ class MomentumGnnStepper final : public NeuralStepper {
   MatrixF rest_edge_features_, rest_geometry_;     // the rest pass's inputs (NeuralOptions::skip_at_rest)
   std::vector<char> rest_pinned_;                  // the pin set and dt they were computed for
   double rest_dt_ = 0;
-  Positions edge_impulse_, impulse_;
+  Positions edge_impulse_;
 };
 
 }  // namespace impulse
