@@ -1,7 +1,5 @@
 #include "neural/graph_network.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include "neural/fixed_width.hpp"
 #include "sim/library_threads.hpp"
 
@@ -147,19 +145,15 @@ void GraphNetwork::update_nodes(int l) {
   projected_layer_ = project_next ? l + 1 : -1;
 }
 
-void GraphNetwork::pooled_edges(MatrixF* out) const {
-  const int E = int(g_.edges.size());
-  StageTimes stages(times_);
+// max(s_ij, s_ji) for undirected edges [begin, end), eqs. 15 and 17.
+void GraphNetwork::pooled_rows(long begin, long end, MatrixF* out, StageTimes& stages) const {
   StageTimes::Scope scope(stages, StageTimes::Gather);
-  out->resize(E, w_.latent);
   const long H = w_.latent;
   with_fixed_width(H, [&](auto width) {
     constexpr int W = decltype(width)::value;
-    tbb::parallel_for(tbb::blocked_range<int>(0, E, 512), [&](const tbb::blocked_range<int>& r) {
-      for (int e = r.begin(); e < r.end(); ++e)
-        RowArray<W>(out->data() + e * H, H) = ConstRowArray<W>(S_.data() + 2 * e * H, H)
-                                                  .max(ConstRowArray<W>(S_.data() + (2 * e + 1) * H, H));
-    });
+    for (long e = begin; e < end; ++e)
+      RowArray<W>(out->data() + e * H, H) =
+          ConstRowArray<W>(S_.data() + 2 * e * H, H).max(ConstRowArray<W>(S_.data() + (2 * e + 1) * H, H));
   });
 }
 

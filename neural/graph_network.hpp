@@ -23,15 +23,17 @@ class GraphNetwork {
   void encode(const MatrixF& node_features, const MatrixF& edge_features);
   /// Runs layer l; geometry: 2E x g extra edge inputs (empty for g = 0).
   void process(int l, const MatrixF& geometry);
-  /// max(s_ij, s_ji) per undirected edge (E x H), eqs. 15 and 17.
-  void pooled_edges(MatrixF* out) const;
+  /// max(s_ij, s_ji) per undirected edge (eqs. 15 and 17), for edges [begin,
+  /// end) into those rows of *out (sized E x H by the caller), on the calling
+  /// thread (MomentumGNN's decoder runs it per block of its rows).
+  void pooled_rows(long begin, long end, MatrixF* out, StageTimes& stages) const;
 
   const MatrixF& nodes() const { return R_; }
   const MatrixF& edges() const { return S_; }
   /// Floating-point operations of encode + all layers (matrix products only).
   double flops() const { return flops_; }
   void reset_flops() { flops_ = 0; }
-  /// Where encode, process and pooled_edges add their time (null: not timed).
+  /// Where encode and process add their time (null: not timed).
   void set_times(NeuralPhaseTimes* times) { times_ = times; }
 
  private:

@@ -69,7 +69,6 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
     PhaseClock layer_clock(&t->layer_ms[l]);
     if (l > 0) layer_geometry(*x);
     network_->process(l, geometry_);
-    network_->pooled_edges(&pooled_);
     decoder_flops += decode(l, w.layers[l], w.rest_anchored, t);
     move(model, pinned, x);
   }
@@ -92,7 +91,6 @@ void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vect
   rest_bend_.assign(w.layer_count(), MatrixF());
   for (int l = 0; l < w.layer_count(); ++l) {
     network_->process(l, geometry_);
-    network_->pooled_edges(&pooled_);
     decode(l, w.layers[l], false, nullptr);
     rest_stretch_[l] = w_stretch_;
     rest_bend_[l] = w_bend_;
@@ -136,8 +134,7 @@ double MomentumGnnStepper::decode(int l, const NetworkLayer& L, bool anchored, N
   const MeshGraph& g = graph();
   const bool shell = weights().body == NetworkBody::Shell;
   const int E = int(g.edges.size()), H = int(g.hinges.size());
-  L.stretch.apply(pooled_, &w_stretch_, &workspace_, t);
-  if (anchored) w_stretch_ -= rest_stretch_[l];
+  decode_stretch(l, L, anchored, t);
   double flops = L.stretch.flops(E);
   if (shell && H > 0) {
     {
@@ -150,6 +147,26 @@ double MomentumGnnStepper::decode(int l, const NetworkLayer& L, bool anchored, N
     flops += L.bend.flops(H);
   }
   return flops;
+}
+
+// The pooled edge latents (eqs. 15, 17), the stretch head on them and its rest
+// anchor, in one parallel pass over edge blocks (pooled_ is kept whole for
+// the bend head's hinges).
+void MomentumGnnStepper::decode_stretch(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t) {
+  const long E = long(graph().edges.size()), H = weights().latent;
+  const Linear& W = L.stretch.hidden;
+  pooled_.resize(E, H);
+  auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
+    network_->pooled_rows(begin, end, &pooled_, stages);
+    StageTimes::Scope scope(stages, StageTimes::Matmul);
+    W.product(pooled_.data() + begin * H, end - begin, H, 0, H, 0.0f, h, W.out());
+  };
+  auto anchor = [&](long begin, long end, StageTimes& stages) {
+    if (!anchored) return;
+    StageTimes::Scope scope(stages, StageTimes::Pointwise);
+    w_stretch_.middleRows(begin, end - begin) -= rest_stretch_[l].middleRows(begin, end - begin);
+  };
+  L.stretch.apply_blocks(E, pre_activation, anchor, &w_stretch_, &workspace_, t);
 }
 
 void MomentumGnnStepper::move(const Model& model, const std::vector<char>& pinned, Positions* x) {

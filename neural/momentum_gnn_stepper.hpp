@@ -44,10 +44,11 @@ class MomentumGnnStepper final : public NeuralStepper {
   /// geometry_ from raw per-edge strain, dihedral deviation and volume ratio.
   void fill_geometry(const std::vector<double>& strain, const std::vector<double>& dihedral,
                      const std::vector<double>& ratio);
-  /// Layer L's decoders on pooled_ into w_stretch_ (E x 1) and w_bend_ (H x 1),
-  /// less layer l's rest outputs when anchored; times added to *t unless null.
-  /// Returns their floating-point operations.
+  /// Layer L's decoders on the pooled edge latents (kept in pooled_) into
+  /// w_stretch_ (E x 1) and w_bend_ (H x 1), less layer l's rest outputs when
+  /// anchored; times added to *t unless null. Returns their floating-point operations.
   double decode(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
+  void decode_stretch(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
   /// The impulses of w_stretch_, w_bend_ and the move of the free vertices of *x (eq. 19).
   void move(const Model& model, const std::vector<char>& pinned, Positions* x);
   /// rest_stretch_, rest_bend_: the decoders' outputs, layer by layer, on the
