@@ -1,6 +1,5 @@
 #include "neural/impulse_assembly.hpp"
 
-
 namespace impulse {
 
 ImpulseAssembly::ImpulseAssembly(const MeshGraph& g) {
