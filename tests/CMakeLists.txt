@@ -100,16 +100,21 @@ target_link_libraries(test_network_kernels PRIVATE impulse_test_support impulse:
 gtest_discover_tests(test_network_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # The paper scenes' expected outcomes (tests/scenes/test_paper_scenes.cpp): a
-# short version in CI, the full-length one behind `ctest -L paper`.
-foreach(variant short full)
+# short version in CI, the full-length one behind `ctest -L paper`, and the
+# full-length network outcomes with bf16 products behind `ctest -L bf16`
+# (skipped on CPUs without AVX-512 BF16).
+foreach(variant short full full_bf16)
   add_executable(test_paper_scenes_${variant} scenes/test_paper_scenes.cpp scenes/paper_scene_rollout.cpp)
   target_link_libraries(test_paper_scenes_${variant} PRIVATE impulse_test_support GTest::gtest_main)
   target_compile_definitions(test_paper_scenes_${variant} PRIVATE
                              IMPULSE_PAPER_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/paper")
 endforeach()
 target_compile_definitions(test_paper_scenes_full PRIVATE IMPULSE_PAPER_FULL=1)
+target_compile_definitions(test_paper_scenes_full_bf16 PRIVATE IMPULSE_PAPER_FULL=1 IMPULSE_PAPER_BF16=1)
 gtest_discover_tests(test_paper_scenes_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" TEST_PREFIX "short.")
 gtest_discover_tests(test_paper_scenes_full DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "paper" TEST_PREFIX "full.")
+gtest_discover_tests(test_paper_scenes_full_bf16 DISCOVERY_TIMEOUT 60 TEST_FILTER "-*_ie"
+                     PROPERTIES LABELS "bf16" TEST_PREFIX "bf16.")
 
 # The stability suite (tests/hard_cases/test_hard_cases.cpp, docs/robustness.md):
 # a few steps of every case in CI, the scenes' full lengths behind

@@ -32,7 +32,12 @@ double SceneRollout::penetration(size_t k) const {
 SceneRollout roll_out(const std::filesystem::path& scene_file, const std::string& stepper_name, int steps) {
   SceneRollout r{load_scene(scene_file), {}, 0, 0};
   r.vertex_end = r.scene.model.bodies()[0].vertex_count;
-  const auto options = scene_stepper_options(r.scene.spec.stepper_options, r.scene.model, stepper_name);
+  auto options = scene_stepper_options(r.scene.spec.stepper_options, r.scene.model, stepper_name);
+#ifdef IMPULSE_PAPER_BF16
+  // The bf16 variant (label "bf16"): the network steppers' products in
+  // bfloat16 (NeuralOptions::bf16); `ie` is not a network and stays as it is.
+  if (stepper_name != "ie") options["bf16"] = true;
+#endif
   const auto stepper = make_stepper(stepper_name, options, "steppers." + stepper_name);
   stepper->prepare(r.scene.model);
   const int n = steps > 0 ? steps : r.scene.spec.steps;

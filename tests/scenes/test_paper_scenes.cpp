@@ -2,13 +2,16 @@
 // description field says what it is), checked per stepper. Built twice: the
 // short version (label "unit", in CI) runs the cheap scenes in full and the
 // expensive ones for their first steps; with IMPULSE_PAPER_FULL (label
-// "paper", `ctest -L paper`) every scene runs for its whole duration.
+// "paper", `ctest -L paper`) every scene runs for its whole duration; with
+// IMPULSE_PAPER_BF16 as well (label "bf16") the network steppers run their
+// products in bf16 (docs/performance.md, "bf16 products").
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "neural/matrix_product.hpp"
 #include "sim/momentum_drift.hpp"
 #include "tests/scenes/paper_scene_rollout.hpp"
 
@@ -19,6 +22,16 @@ namespace {
 constexpr bool kFull = true;
 #else
 constexpr bool kFull = false;
+#endif
+
+#ifdef IMPULSE_PAPER_BF16
+// The stepper refuses bf16 on a CPU without AVX-512 BF16: every test skips there.
+class Bf16Cpu : public ::testing::Environment {
+  void SetUp() override {
+    if (!bf16_products_supported()) GTEST_SKIP() << "this CPU has no AVX-512 BF16";
+  }
+};
+const ::testing::Environment* const bf16_cpu = ::testing::AddGlobalTestEnvironment(new Bf16Cpu);
 #endif
 
 // Every outcome holds with the shipped weights since 2026-12-16 (tennis_ball
