@@ -1,5 +1,5 @@
 // The expected outcome of every paper scene (scenes/paper/*.json, each scene's
-// description field says what it is), checked per stepper. Built twice: the
+// description field says what it is), checked per stepper. Built three times: the
 // short version (label "unit", in CI) runs the cheap scenes in full and the
 // expensive ones for their first steps; with IMPULSE_PAPER_FULL (label
 // "paper", `ctest -L paper`) every scene runs for its whole duration; with
