@@ -34,6 +34,24 @@ const OpenMpLevels& openmp_levels() {
   return levels;
 }
 
+// Whether the calling thread is inside a ScopedSerialOpenMp that took effect,
+// and how many regions it ran directly there.
+thread_local int serial_scope_depth = 0;
+thread_local long regions_run_directly = 0;
+
+using GompParallel = void (*)(void (*)(void*), void*, unsigned, unsigned);
+
+/// libgomp's own GOMP_parallel, the next definition after impulse's (nullptr
+/// when no OpenMP runtime is loaded).
+GompParallel libgomp_parallel() {
+  static const GompParallel next = [] {
+    void* found = ::dlvsym(RTLD_NEXT, "GOMP_parallel", "GOMP_4.0");
+    if (found == nullptr) found = ::dlsym(RTLD_NEXT, "GOMP_parallel");
+    return reinterpret_cast<GompParallel>(found);
+  }();
+  return next;
+}
+
 }  // namespace
 
 bool use_single_threaded_blas() {
@@ -50,10 +68,30 @@ ScopedSerialOpenMp::ScopedSerialOpenMp() {
   if (user_decides || omp.get == nullptr || omp.set == nullptr) return;
   saved_levels_ = omp.get();
   omp.set(0);
+  ++serial_scope_depth;
 }
 
 ScopedSerialOpenMp::~ScopedSerialOpenMp() {
-  if (saved_levels_ >= 0) openmp_levels().set(saved_levels_);
+  if (saved_levels_ < 0) return;
+  --serial_scope_depth;
+  openmp_levels().set(saved_levels_);
 }
 
+long openmp_regions_run_directly() { return regions_run_directly; }
+
 }  // namespace impulse
+
+/// The entry point of every `#pragma omp parallel` GCC compiles (libgomp's ABI
+/// since GCC 4.9, symbol version GOMP_4.0): run `fn(data)` on a team of
+/// `num_threads`. Inside a ScopedSerialOpenMp the calling thread runs the body
+/// itself, as a one-thread team would, without the team's barrier and its
+/// futex call (sim/library_threads.hpp); everywhere else libgomp does it.
+extern "C" __attribute__((visibility("default"))) void GOMP_parallel(void (*fn)(void*), void* data,
+                                                                     unsigned num_threads,
+                                                                     unsigned flags) {
+  using namespace impulse;
+  const GompParallel libgomp = libgomp_parallel();
+  if (serial_scope_depth == 0 && libgomp != nullptr) return libgomp(fn, data, num_threads, flags);
+  ++regions_run_directly;
+  fn(data);
+}

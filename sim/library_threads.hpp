@@ -17,6 +17,22 @@
 // (`strace -c -f`), 181k with the teams serial (docs/performance.md, "Threads").
 // The factorization's real work is in the BLAS calls, so impulse runs those
 // regions on the calling thread (ScopedSerialOpenMp).
+//
+// A region that runs on one thread still costs libgomp a system call: GCC turns
+// `#pragma omp parallel` into GOMP_parallel(fn, data, n, flags), and libgomp
+// ends even a one-thread team at a barrier whose last arrival wakes the futex of
+// everyone waiting, unconditionally (libgomp/config/linux/bar.c,
+// gomp_team_barrier_wait_end). CHOLMOD opens two such regions per descendant
+// supernode: 543k futex calls in a 3-step Armadillo `ie` run, about 0.4 s of
+// system time on this machine's paravirtualized guest. So inside the scope
+// impulse's own GOMP_parallel (below, found before libgomp's because the
+// program defines it) calls the region's body directly on the calling thread.
+// That is what a one-thread team computes: CHOLMOD 3's regions are
+// statically scheduled loops (its only OpenMP imports are GOMP_parallel,
+// omp_get_num_threads and omp_get_thread_num, `nm -D libcholmod.so.3`), and
+// outside a team those report 1 thread and thread 0. Outside the scope every
+// call goes on to libgomp's GOMP_parallel unchanged. Measured in
+// docs/performance.md ("CHOLMOD's one-thread teams").
 namespace impulse {
 
 /// Limits the loaded BLAS to one thread when it is OpenBLAS (found by name at run
@@ -27,11 +43,12 @@ bool use_single_threaded_blas();
 
 /// While alive, every OpenMP parallel region the calling thread opens runs on that
 /// thread alone (OpenMP 5.0, sec. 2.6.1: with max-active-levels-var 0 no region is
-/// active, so each gets one thread). The previous setting comes back on
-/// destruction, so PyTorch's own OpenMP threads, in the same process as the
-/// bindings, are untouched outside the scope. A no-op when no OpenMP runtime is
-/// loaded, or when OMP_MAX_ACTIVE_LEVELS, OMP_THREAD_LIMIT or OMP_NUM_THREADS is
-/// set in the environment (the user decides then).
+/// active, so each gets one thread), and without libgomp's team and barrier
+/// (above). The previous setting comes back on destruction, so PyTorch's own
+/// OpenMP threads, in the same process as the bindings, are untouched outside
+/// the scope. A no-op when no OpenMP runtime is loaded, or when
+/// OMP_MAX_ACTIVE_LEVELS, OMP_THREAD_LIMIT or OMP_NUM_THREADS is set in the
+/// environment (the user decides then).
 class ScopedSerialOpenMp {
  public:
   ScopedSerialOpenMp();
@@ -42,5 +59,11 @@ class ScopedSerialOpenMp {
  private:
   int saved_levels_ = -1;  // -1: nothing changed
 };
+
+/// How many OpenMP regions the calling thread has run directly, without a
+/// libgomp team (inside a ScopedSerialOpenMp, or with no OpenMP runtime
+/// loaded). For the tests: none after a CHOLMOD factorization would mean that
+/// libgomp's GOMP_parallel was called instead of impulse's.
+long openmp_regions_run_directly();
 
 }  // namespace impulse

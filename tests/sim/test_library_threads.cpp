@@ -3,12 +3,17 @@
 #include <dirent.h>
 #include <dlfcn.h>
 
+#include <atomic>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "sim/cholmod_solver.hpp"
 #include "sim/library_threads.hpp"
+
+// libgomp's entry point for a parallel region, defined by impulse
+// (sim/library_threads.cpp) in front of libgomp's own.
+extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags);
 
 namespace impulse {
 namespace {
@@ -80,6 +85,57 @@ TEST(LibraryThreads, CholmodFactorizationStartsNoThreads) {
   solver.solve(b, &x);
   EXPECT_GT(x.norm(), 0.0);
   EXPECT_NEAR(7.0 * x[0] - x[1] - x[24] - x[24 * 24], 1.0, 1e-9);  // corner row of A x = b
+}
+
+TEST(LibraryThreads, CholmodRegionsRunWithoutLibgompTeams) {
+  if (::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels") == nullptr)
+    GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
+  if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
+  std::vector<double> values;
+  const UpperPattern pattern = grid_laplacian(24, &values);
+  CholmodSolver solver;
+  solver.analyze(pattern);
+  const long before = openmp_regions_run_directly();
+  ASSERT_TRUE(solver.factorize(values));
+  EXPECT_GT(openmp_regions_run_directly() - before, 100)
+      << "CHOLMOD's regions went to libgomp's GOMP_parallel, each ending at a futex call";
+}
+
+// What a region body records: the team size it ran in (omp_get_num_threads).
+struct RegionProbe {
+  int (*team_size)() = reinterpret_cast<int (*)()>(::dlsym(RTLD_DEFAULT, "omp_get_num_threads"));
+  std::atomic<int> largest_team{0};
+  std::atomic<int> bodies{0};
+};
+
+void record_team(void* probe_pointer) {
+  auto* probe = static_cast<RegionProbe*>(probe_pointer);
+  int team = probe->team_size();
+  int seen = probe->largest_team.load();
+  while (team > seen && !probe->largest_team.compare_exchange_weak(seen, team)) {
+  }
+  ++probe->bodies;
+}
+
+TEST(LibraryThreads, RegionsOutsideTheScopeGetLibgompTeams) {
+  if (::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels") == nullptr)
+    GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
+  if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
+  RegionProbe outside;
+  const long before = openmp_regions_run_directly();
+  GOMP_parallel(record_team, &outside, 2, 0);
+  EXPECT_EQ(outside.largest_team.load(), 2) << "a team of 2 asked for outside the scope";
+  EXPECT_EQ(outside.bodies.load(), 2);
+  EXPECT_EQ(openmp_regions_run_directly(), before);
+
+  RegionProbe inside;
+  {
+    const ScopedSerialOpenMp serial;
+    GOMP_parallel(record_team, &inside, 2, 0);
+  }
+  EXPECT_EQ(inside.largest_team.load(), 1) << "inside the scope the caller runs the body alone";
+  EXPECT_EQ(inside.bodies.load(), 1);
+  EXPECT_EQ(openmp_regions_run_directly(), before + 1);
 }
 
 }  // namespace
