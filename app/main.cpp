@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   using namespace impulse::app;
   impulse::configure_hdf5_for_program();
   impulse::use_single_threaded_blas();  // sim/library_threads.hpp: why
+  impulse::stop_idle_blas_threads();
   impulse::set_warning_sink(impulse::stderr_warning_sink());
   CLI::App app{"impulse: deformable-body simulation with implicit-Euler and neural steppers"};
   app.require_subcommand(1);

@@ -58,8 +58,19 @@ bool use_single_threaded_blas() {
   if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return true;
   auto set = loaded_function<void (*)(int)>("openblas_set_num_threads");
   if (set == nullptr) return false;
-  set(1);
+  // Setting the count again would start a stopped pool (stop_idle_blas_threads):
+  // OpenBLAS 0.3.21 restarts it there, as after a fork.
+  auto get = loaded_function<int (*)()>("openblas_get_num_threads");
+  if (get == nullptr || get() != 1) set(1);
   return true;
+}
+
+bool stop_idle_blas_threads() {
+  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return false;  // no pool, or the user's
+  auto threads = loaded_function<int (*)()>("openblas_get_num_threads");
+  auto shutdown = loaded_function<int (*)()>("blas_thread_shutdown_");
+  if (threads == nullptr || shutdown == nullptr || threads() != 1) return false;
+  return shutdown() == 0;
 }
 
 ScopedSerialOpenMp::ScopedSerialOpenMp() {

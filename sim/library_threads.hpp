@@ -41,6 +41,20 @@ namespace impulse {
 /// OPENBLAS_NUM_THREADS in the environment is left as the user set it.
 bool use_single_threaded_blas();
 
+/// Ends OpenBLAS's thread pool after use_single_threaded_blas(), for a program
+/// at its start, while it runs one thread. OpenBLAS starts its pool (one
+/// pthread per further core) when it loads, before main(), and a pool thread
+/// with no work yields the core in a loop (sched_yield) for OpenBLAS's thread
+/// timeout, about 2^28 cycles, before it sleeps: 3,073 of the 4,717
+/// sched_yield calls of a 20-step cloth_torus `ie` run (`strace -c -f`,
+/// against 1,644 with OPENBLAS_NUM_THREADS=1 in the environment, which keeps
+/// OpenBLAS from starting the pool at all). With one BLAS thread the pool does
+/// no work, so `blas_thread_shutdown_` (OpenBLAS's own, the one its fork
+/// handler calls) joins it; OpenBLAS starts it again if a caller later asks
+/// for more threads. Returns whether a pool was ended. Not for libraries (the
+/// Python bindings): another thread of the process may be inside BLAS there.
+bool stop_idle_blas_threads();
+
 /// While alive, every OpenMP parallel region the calling thread opens runs on that
 /// thread alone (OpenMP 5.0, sec. 2.6.1: with max-active-levels-var 0 no region is
 /// active, so each gets one thread), and without libgomp's team and barrier

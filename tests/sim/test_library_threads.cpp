@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +86,32 @@ TEST(LibraryThreads, CholmodFactorizationStartsNoThreads) {
   solver.solve(b, &x);
   EXPECT_GT(x.norm(), 0.0);
   EXPECT_NEAR(7.0 * x[0] - x[1] - x[24] - x[24 * 24], 1.0, 1e-9);  // corner row of A x = b
+}
+
+TEST(LibraryThreads, StoppingOpenBlasIdlePoolEndsItsThreadsAndBlasStillWorks) {
+  if (::dlsym(RTLD_DEFAULT, "blas_thread_shutdown_") == nullptr)
+    GTEST_SKIP() << "the loaded BLAS is not OpenBLAS with a thread pool";
+  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr)
+    GTEST_SKIP() << "OPENBLAS_NUM_THREADS set: OpenBLAS started no pool, or the user decides";
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: OpenBLAS starts no pool";
+  ASSERT_TRUE(use_single_threaded_blas());
+  const int before = threads_of_this_process();
+  const bool stopped = stop_idle_blas_threads();
+  const int after = threads_of_this_process();
+  ASSERT_TRUE(stopped);
+  EXPECT_LT(after, before) << "OpenBLAS's pool threads are still there";
+
+  // A solver (which asks for one BLAS thread again) and a factorization with
+  // BLAS (dgemm, dsyrk) must not start the pool again.
+  std::vector<double> values;
+  const UpperPattern pattern = grid_laplacian(16, &values);
+  CholmodSolver solver;
+  solver.analyze(pattern);
+  ASSERT_TRUE(solver.factorize(values));
+  EXPECT_EQ(threads_of_this_process(), after) << "OpenBLAS's pool started again";
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(pattern.n), x;
+  solver.solve(b, &x);
+  EXPECT_NEAR(7.0 * x[0] - x[1] - x[16] - x[16 * 16], 1.0, 1e-9);  // corner row of A x = b
 }
 
 TEST(LibraryThreads, CholmodRegionsRunWithoutLibgompTeams) {
