@@ -32,7 +32,11 @@
 // omp_get_num_threads and omp_get_thread_num, `nm -D libcholmod.so.3`), and
 // outside a team those report 1 thread and thread 0. Outside the scope every
 // call goes on to libgomp's GOMP_parallel unchanged. Measured in
-// docs/performance.md ("CHOLMOD's one-thread teams").
+// docs/performance.md ("CHOLMOD's one-thread teams without libgomp"). In a
+// Python process CHOLMOD binds to this definition (in the _impulse extension)
+// only if the extension loads before libgomp is in the global scope, which
+// `import torch` does; otherwise its regions go through libgomp as before
+// (docs/python.md says what that costs and how to import).
 namespace impulse {
 
 /// Limits the loaded BLAS to one thread when it is OpenBLAS (found by name at run
