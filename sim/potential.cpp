@@ -8,6 +8,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "sim/huge_pages.hpp"
+
 namespace impulse {
 
 Potential::Potential(std::vector<const Energy*> terms, int vertex_count)
@@ -24,7 +26,7 @@ Potential::Potential(std::vector<const Energy*> terms, int vertex_count)
   }
   values_.resize(nv);
   grads_.resize(ng);
-  hess_.resize(nh);
+  resize_on_huge_pages(&hess_, nh);  // the largest array of a step (sim/huge_pages.hpp)
   set_pinned(std::vector<char>(vertex_count_, 0));
 }
 
@@ -51,7 +53,7 @@ void Potential::build_layout() {
     const size_t d = 3 * e->stencil_size();
     estimate += e->stencil_count() * d * (d + 1) / 2;
   }
-  entries.reserve(estimate);
+  reserve_on_huge_pages(&entries, estimate);
   for (size_t t = 0; t < terms_.size(); ++t) {
     const Energy& e = *terms_[t];
     const int d = 3 * e.stencil_size();
@@ -81,7 +83,7 @@ void Potential::build_layout() {
   pattern_.n = free_dofs_;
   pattern_.col_ptr.assign(free_dofs_ + 1, 0);
   gather_ptr_.clear();
-  gather_idx_.resize(entries.size());
+  resize_on_huge_pages(&gather_idx_, entries.size());
   for (size_t k = 0; k < entries.size(); ++k) {
     const bool new_nonzero =
         k == 0 || entries[k].col != entries[k - 1].col || entries[k].row != entries[k - 1].row;

@@ -16,6 +16,7 @@ add_executable(test_sim
   sim/test_energy_invariants.cpp
   sim/test_hard_starts.cpp
   sim/test_implicit_euler.cpp
+  sim/test_huge_pages.cpp
   sim/test_implicit_midpoint.cpp
   sim/test_library_threads.cpp
   sim/test_mesh_topology.cpp
