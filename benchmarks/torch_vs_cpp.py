@@ -10,7 +10,10 @@ from impulse.weights import load_weights
 torch.set_num_threads(2)
 scene = impulse.load_scene(sys.argv[1]); w = sys.argv[2]; steps = int(sys.argv[3])
 problem = impulse.StepProblem.from_scene(scene)
-cpp = impulse.make_stepper("momentum-gnn", json.dumps({"weights": w}))
+# The network on every step, as TorchStepper runs it: the C++ stepper's default
+# skips the pass where its inputs are the rest pass's (a falling sheet), which
+# would time no network at all (docs/neural.md, "Skipping the network at rest").
+cpp = impulse.make_stepper("momentum-gnn", json.dumps({"weights": w, "skip_at_rest": False}))
 ts = TorchStepper(load_weights(w), problem, velocity_projection=True)
 def timed(step):
     t, x, v = 0.0, scene.x0, scene.v0
