@@ -47,14 +47,22 @@ add_dependencies(impulse_scenes impulse-file-reader)
 # (cmake/LinkRule.cmake).
 include(cmake/LinkRule.cmake)
 foreach(reader impulse_io impulse_scene_format impulse-file-reader)
-  impulse_forbid_links(${reader} FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
+  impulse_forbid_links(${reader} FORBIDDEN impulse_gmsh impulse_mesh impulse_meshing assimp::assimp
+                       FORBIDDEN_PATTERNS "libgmsh" "libassimp")
+endforeach()
+# The program and the libraries under it load Gmsh and assimp only through the
+# mesher module, when they mesh (mesh/meshing.hpp).
+foreach(user impulse impulse_scenes impulse_datagen)
+  impulse_forbid_links(${user} FORBIDDEN impulse_gmsh impulse_meshing assimp::assimp
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
 endforeach()
 
 option(IMPULSE_BUILD_PYTHON "Build the _impulse Python module" ON)
 if(IMPULSE_BUILD_PYTHON)
   add_subdirectory(python)
-  impulse_forbid_links(_impulse_files FORBIDDEN impulse_gmsh impulse_mesh assimp::assimp
+  impulse_forbid_links(_impulse_files FORBIDDEN impulse_gmsh impulse_mesh impulse_meshing assimp::assimp
+                       FORBIDDEN_PATTERNS "libgmsh" "libassimp")
+  impulse_forbid_links(_impulse FORBIDDEN impulse_gmsh impulse_meshing assimp::assimp
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
 endif()
 
@@ -72,6 +80,7 @@ endif()
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
 # them from its own location (io/install_layout.hpp).
 install(TARGETS impulse impulse-file-reader impulse-msh-reader RUNTIME DESTINATION bin)
+install(TARGETS impulse_mesher LIBRARY DESTINATION lib)  # found as <prefix>/lib (io/install_layout.hpp)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)
 install(DIRECTORY scenes/examples scenes/paper scenes/datasets DESTINATION share/impulse/scenes)

@@ -22,7 +22,7 @@
 
 #include "io/guarded_read.hpp"
 #ifdef IMPULSE_MSH_READER
-#include "mesh/tet_mesh_io.hpp"
+#include "mesh/meshing.hpp"
 #else
 #include "io/dataset_file.hpp"
 #include "io/trajectory_file.hpp"
@@ -47,7 +47,7 @@ constexpr const char* kProgram = "impulse-msh-reader";
 constexpr const char* kKinds = "msh";
 bool read_as(const std::string& kind, const std::string& path, std::string* reply) {
   if (kind != "msh") return false;
-  *reply = impulse::read_msh_packed_in_process(path);
+  *reply = impulse::meshing::read_msh_packed_in_process(path);
   return true;
 }
 #else

@@ -56,7 +56,36 @@ std::vector<std::filesystem::path> file_reader_candidates(const std::string& kin
   return places;
 }
 
+constexpr const char* kMesherModule = "impulse_mesher.so";
+
+std::vector<std::filesystem::path> mesher_module_candidates() {
+  std::vector<std::filesystem::path> places;
+  if (const char* p = std::getenv("IMPULSE_MESHER"); p != nullptr && *p != '\0') places.push_back(p);
+  if (const auto exe = running_program(); !exe.empty())
+    places.push_back(exe.parent_path().parent_path() / "lib" / kMesherModule);
+  if (const auto module = loaded_module(); !module.empty()) {
+    places.push_back(module.parent_path().parent_path() / "lib" / kMesherModule);  // build/python
+    places.push_back(module.parent_path().parent_path().parent_path().parent_path() / "lib" /
+                     kMesherModule);  // <prefix>/share/impulse/python
+  }
+  places.push_back(std::filesystem::path(IMPULSE_BINARY_DIR) / "lib" / kMesherModule);
+  return places;
+}
+
 }  // namespace
+
+std::filesystem::path mesher_module_file() {
+  std::error_code ec;
+  for (const auto& p : mesher_module_candidates())
+    if (std::filesystem::is_regular_file(p, ec)) return p;
+  return {};
+}
+
+std::string mesher_module_search_note() {
+  std::string note = std::string(kMesherModule) + " is in none of";
+  for (const auto& p : mesher_module_candidates()) note += " " + p.string();
+  return note + " (build it with the impulse target, or set IMPULSE_MESHER to its path)";
+}
 
 std::filesystem::path file_reader_program(const std::string& kind) {
   std::error_code ec;

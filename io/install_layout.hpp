@@ -35,4 +35,15 @@ std::filesystem::path file_reader_program(const std::string& kind);
 /// Where file_reader_program(kind) looks, for an error message.
 std::string file_reader_search_note(const std::string& kind);
 
+/// The mesher module (mesh/mesher_module.hpp), impulse_mesher.so, or an empty
+/// path when none of the places holds one. In this order: $IMPULSE_MESHER;
+/// <dir>/../lib/impulse_mesher.so beside the running program (<prefix>/bin
+/// and <prefix>/lib installed, build/bin and build/lib in the build tree); the
+/// same beside the loaded Python extension (build/python, or
+/// <prefix>/share/impulse/python -> <prefix>/lib); the build tree's lib/
+/// (compiled in).
+std::filesystem::path mesher_module_file();
+/// Where mesher_module_file() looks, for an error message.
+std::string mesher_module_search_note();
+
 }  // namespace impulse

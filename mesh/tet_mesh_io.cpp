@@ -5,9 +5,7 @@
 #include <cstring>
 #include <unordered_map>
 
-#include <gmsh.h>
-
-#include "mesh/gmsh_session.hpp"
+#include "mesh/packed_arrays.hpp"
 #include "io/input_file.hpp"
 #include "io/guarded_read.hpp"
 
@@ -31,48 +29,7 @@ void orient_consistently(const std::string& name, const std::vector<std::size_t>
     for (int t = 0; t < tets->rows(); ++t) std::swap((*tets)(t, 2), (*tets)(t, 3));
 }
 
-template <typename T>
-void pack(const std::vector<T>& v, std::string* out) {
-  const std::uint64_t n = v.size();
-  out->append(reinterpret_cast<const char*>(&n), sizeof(n));
-  if (n > 0) out->append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
-}
-
-template <typename T>
-void unpack(const std::string& in, size_t* at, std::vector<T>* v) {
-  std::uint64_t n = 0;
-  if (*at + sizeof(n) > in.size()) throw MeshError("internal: short reply from the mesh reader");
-  std::memcpy(&n, in.data() + *at, sizeof(n));
-  *at += sizeof(n);
-  if (n > (in.size() - *at) / sizeof(T)) throw MeshError("internal: short reply from the mesh reader");
-  v->resize(n);
-  if (n > 0) std::memcpy(v->data(), in.data() + *at, n * sizeof(T));
-  *at += n * sizeof(T);
-}
-
 }  // namespace
-
-std::string read_msh_packed_in_process(const std::string& name) {
-  GmshSession session;
-  std::vector<std::size_t> node_tags, tet_tags, tet_nodes;
-  std::vector<double> coords, params;
-  try {
-    gmsh::open(name);
-    gmsh::model::mesh::getNodes(node_tags, coords, params, -1, -1, false, false);
-    gmsh::model::mesh::getElementsByType(4, tet_tags, tet_nodes);
-  } catch (...) {
-    // Gmsh's exceptions carry no text; its logger holds the reason.
-    std::string reason;
-    gmsh::logger::getLastError(reason);
-    throw std::runtime_error("Gmsh could not read the mesh" + (reason.empty() ? "" : " (" + reason + ")"));
-  }
-  std::string out;
-  pack(node_tags, &out);
-  pack(coords, &out);
-  pack(tet_tags, &out);
-  pack(tet_nodes, &out);
-  return out;
-}
 
 TetMesh read_msh_tet_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();

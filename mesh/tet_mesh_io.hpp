@@ -32,9 +32,4 @@ class MeshError : public std::runtime_error {
 /// Reads the linear tetrahedra (Gmsh element type 4) of an MSH file.
 TetMesh read_msh_tet_mesh(const std::filesystem::path& path);
 
-/// Gmsh's view of the file, read in this process (for the file reader
-/// program): node tags, coordinates, tet tags and tet nodes, each as a 64-bit
-/// count and the raw values. Throws std::runtime_error with Gmsh's reason.
-std::string read_msh_packed_in_process(const std::string& name);
-
 }  // namespace impulse

@@ -44,6 +44,7 @@ add_executable(test_scenes
   scenes/test_datasets.cpp
   scenes/test_guarded_read.cpp
   scenes/test_meshes.cpp
+  scenes/test_mesher_module.cpp
   scenes/test_paper_scene_ranges.cpp
   scenes/test_scene_validation.cpp
   scenes/test_stepper_factory.cpp

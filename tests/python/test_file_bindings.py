@@ -1,5 +1,6 @@
 """The file formats' bindings load without the simulator: `_impulse_files`
-links no mesher (the build's link rule), `import impulse` and the report
+links no mesher, nor does `_impulse` (the build's link rule; the mesher is a
+module of its own), `import impulse` and the report
 generator load only it, and _impulse re-exports the same functions and error
 types, so an error raised by either module is caught under one name."""
 import os
@@ -21,11 +22,18 @@ def test_reading_tools_do_not_load_the_simulator():
     assert out == "['_impulse_files']", out
 
 
-def test_the_files_module_links_no_mesher():
-    libraries = subprocess.run(["ldd", _impulse_files.__file__], capture_output=True, text=True, check=True).stdout
-    assert "libgmsh" not in libraries and "libassimp" not in libraries, libraries
-    simulator = subprocess.run(["ldd", _impulse.__file__], capture_output=True, text=True, check=True).stdout
-    assert "libgmsh" in simulator  # what the test tells apart
+def _linked(path):
+    return subprocess.run(["ldd", path], capture_output=True, text=True, check=True).stdout
+
+
+def test_neither_module_links_the_mesher():
+    """Both extensions load Gmsh and assimp only through the mesher module
+    (mesh/meshing.hpp), which the simulator opens on its first mesh."""
+    for module in (_impulse_files, _impulse):
+        libraries = _linked(module.__file__)
+        assert "libgmsh" not in libraries and "libassimp" not in libraries, (module.__name__, libraries)
+    mesher = os.path.join(os.path.dirname(_impulse.__file__), "..", "lib", "impulse_mesher.so")
+    assert "libgmsh" in _linked(mesher)  # what the test tells apart
 
 
 def test_both_modules_raise_the_same_error_types(tmp_path):
