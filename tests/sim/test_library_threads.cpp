@@ -56,10 +56,26 @@ UpperPattern grid_laplacian(int k, std::vector<double>* values) {
 
 using Levels = int (*)();
 
-TEST(LibraryThreads, ScopedSerialOpenMpSetsNoActiveLevelsAndRestores) {
+/// Tests of ScopedSerialOpenMp's effect: skipped where it is a no-op (no
+/// OpenMP runtime, or OMP_* set by the user).
+class SerialOpenMp : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels") == nullptr)
+      GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
+    if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
+  }
+  /// A solver analyzed for grid_laplacian(24), whose values land in values_.
+  void analyze(CholmodSolver* solver) {
+    pattern_ = grid_laplacian(24, &values_);
+    solver->analyze(pattern_);
+  }
+  UpperPattern pattern_;
+  std::vector<double> values_;
+};
+
+TEST_F(SerialOpenMp, SetsNoActiveLevelsAndRestores) {
   auto get = reinterpret_cast<Levels>(::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
-  if (get == nullptr) GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
-  if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
   const int before = get();
   ASSERT_GT(before, 0);
   {
@@ -69,20 +85,15 @@ TEST(LibraryThreads, ScopedSerialOpenMpSetsNoActiveLevelsAndRestores) {
   EXPECT_EQ(get(), before);
 }
 
-TEST(LibraryThreads, CholmodFactorizationStartsNoThreads) {
-  if (::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels") == nullptr)
-    GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
-  if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
-  std::vector<double> values;
-  const UpperPattern pattern = grid_laplacian(24, &values);
+TEST_F(SerialOpenMp, CholmodFactorizationStartsNoThreads) {
   CholmodSolver solver;
-  solver.analyze(pattern);
+  analyze(&solver);
   const int threads_before = threads_of_this_process();
   ASSERT_GT(threads_before, 0);
-  ASSERT_TRUE(solver.factorize(values));
+  ASSERT_TRUE(solver.factorize(values_));
   EXPECT_EQ(threads_of_this_process(), threads_before)
       << "CHOLMOD's factorization started threads of its own (an OpenMP team)";
-  Eigen::VectorXd b = Eigen::VectorXd::Ones(pattern.n), x;
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(pattern_.n), x;
   solver.solve(b, &x);
   EXPECT_GT(x.norm(), 0.0);
   EXPECT_NEAR(7.0 * x[0] - x[1] - x[24] - x[24 * 24], 1.0, 1e-9);  // corner row of A x = b
@@ -114,16 +125,11 @@ TEST(LibraryThreads, StoppingOpenBlasIdlePoolEndsItsThreadsAndBlasStillWorks) {
   EXPECT_NEAR(7.0 * x[0] - x[1] - x[16] - x[16 * 16], 1.0, 1e-9);  // corner row of A x = b
 }
 
-TEST(LibraryThreads, CholmodRegionsRunWithoutLibgompTeams) {
-  if (::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels") == nullptr)
-    GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
-  if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
-  std::vector<double> values;
-  const UpperPattern pattern = grid_laplacian(24, &values);
+TEST_F(SerialOpenMp, CholmodRegionsRunWithoutLibgompTeams) {
   CholmodSolver solver;
-  solver.analyze(pattern);
+  analyze(&solver);
   const long before = openmp_regions_run_directly();
-  ASSERT_TRUE(solver.factorize(values));
+  ASSERT_TRUE(solver.factorize(values_));
   EXPECT_GT(openmp_regions_run_directly() - before, 100)
       << "CHOLMOD's regions went to libgomp's GOMP_parallel, each ending at a futex call";
 }
@@ -144,10 +150,7 @@ void record_team(void* probe_pointer) {
   ++probe->bodies;
 }
 
-TEST(LibraryThreads, RegionsOutsideTheScopeGetLibgompTeams) {
-  if (::dlsym(RTLD_DEFAULT, "omp_get_max_active_levels") == nullptr)
-    GTEST_SKIP() << "no OpenMP runtime loaded (CHOLMOD built without OpenMP)";
-  if (user_sets_openmp()) GTEST_SKIP() << "OMP_* set in the environment: the guard leaves it";
+TEST_F(SerialOpenMp, RegionsOutsideTheScopeGetLibgompTeams) {
   RegionProbe outside;
   const long before = openmp_regions_run_directly();
   GOMP_parallel(record_team, &outside, 2, 0);
