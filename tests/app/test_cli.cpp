@@ -3,6 +3,7 @@
 // readable file and a non-zero exit.
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
@@ -100,6 +101,18 @@ TEST(Cli, InvalidSceneExitsTwoAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "o3"));
   EXPECT_EQ(run("info " + scene.string()).code, 2);
   EXPECT_EQ(run("run").code, 2);
+}
+
+TEST(Cli, AMesherModuleThatIsNotImpulsesExitsTwoNamingIt) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(1));
+  const char* other = "/lib/x86_64-linux-gnu/libm.so.6";  // loads, but is not impulse_mesher.so
+  ASSERT_EQ(::setenv("IMPULSE_MESHER", other, 1), 0);
+  const Result r = run("validate " + scene.string());
+  ::unsetenv("IMPULSE_MESHER");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(std::string(other) + " is from another build"), std::string::npos) << r.output;
+  EXPECT_EQ(run("validate " + scene.string()).code, 0) << "impulse's own module, found without the variable";
 }
 
 TEST(Cli, ValidatePrintsWhatItWouldBuild) {
