@@ -5,6 +5,7 @@
 # generation and surface-reading functions, which call the mesher module.
 # It links no Gmsh and no assimp (cmake/LinkRule.cmake checks the programs).
 add_library(impulse_mesh
+  mesh_cache.cpp
   mesh_generation.cpp
   mesher_module.cpp
   surface_mesh_io.cpp
@@ -14,6 +15,8 @@ add_library(impulse_mesh
 add_library(impulse::mesh ALIAS impulse_mesh)
 target_include_directories(impulse_mesh PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse_mesh PUBLIC impulse::io impulse::sim PRIVATE ${CMAKE_DL_LIBS})
+# The mesh cache's key names the Gmsh library the module is built against.
+target_compile_definitions(impulse_mesh PRIVATE IMPULSE_GMSH_LIBRARY="${GMSH_LIBRARY}")
 
 # impulse_meshing: the Gmsh and assimp code: primitives, tetrahedralization,
 # surface files, the meshing memory guard, and Gmsh's .msh reader. Linked into

@@ -5,6 +5,7 @@
 #include "scenes/collider_builder.hpp"
 #include "scene_format/initial_deformation.hpp"
 #include "io/json_reader.hpp"
+#include "mesh/mesh_cache.hpp"
 #include "mesh/mesh_generation.hpp"
 #include "mesh/surface_mesh_io.hpp"
 #include "sim/diagnostics.hpp"
@@ -30,11 +31,11 @@ void load_mesh(const SceneSpec& scene, const BodySpec& b, Positions* vertices, T
   try {
     if (b.mesh.primitive) {
       if (b.kind == BodyKind::Solid) {
-        const TetMesh m = generate_tet_primitive(*b.mesh.primitive);
+        const TetMesh m = cached_tet_primitive(*b.mesh.primitive);
         *vertices = m.vertices;
         *tets = m.tets;
       } else {
-        const TriMesh m = generate_surface_primitive(*b.mesh.primitive);
+        const TriMesh m = cached_surface_primitive(*b.mesh.primitive);
         *vertices = m.vertices;
         *triangles = m.triangles;
       }

@@ -43,6 +43,7 @@ add_executable(test_scenes
   scenes/test_compare_settings.cpp
   scenes/test_datasets.cpp
   scenes/test_guarded_read.cpp
+  scenes/test_mesh_cache.cpp
   scenes/test_meshes.cpp
   scenes/test_mesher_module.cpp
   scenes/test_paper_scene_ranges.cpp

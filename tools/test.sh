@@ -8,6 +8,10 @@ cd "$(dirname "$0")/.."
 bash tools/setup.sh
 bash tools/build.sh
 
+# The suite's meshes are cached in the build tree, not in the user's home
+# (mesh/mesh_cache.hpp); a fresh build starts it empty.
+export IMPULSE_MESH_CACHE="$PWD/build/mesh-cache"
+
 echo "== ctest"
 ctest --test-dir build --output-on-failure --timeout 900 -j "$(nproc)" -L unit
 
