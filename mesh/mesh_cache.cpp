@@ -49,6 +49,11 @@ const std::string& mesher_identity() {
   return identity;
 }
 
+// A field added to PrimitiveSpec or HoleSpec must join request_key below, or
+// the cache would hand back meshes made without it; these sizes trip first.
+static_assert(sizeof(HoleSpec) == 56 && sizeof(PrimitiveSpec) == 152,
+              "PrimitiveSpec changed: add the new field to request_key (mesh/mesh_cache.cpp)");
+
 /// Every field of the request, doubles as their bits (%a).
 std::string request_key(const char* what, const PrimitiveSpec& s) {
   char buffer[512];
