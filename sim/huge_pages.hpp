@@ -27,10 +27,10 @@ inline void advise_huge_pages(void* data, std::size_t bytes) {
   if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 }
 
-/// v->resize(n) (new elements value-initialized), with a fresh buffer of n
-/// elements advised onto huge pages before it is written when it is large.
+/// v->reserve(n), with a fresh buffer of n elements advised onto huge pages
+/// before anything is written to it when it is large.
 template <typename T>
-void resize_on_huge_pages(std::vector<T>* v, std::size_t n) {
+void reserve_on_huge_pages(std::vector<T>* v, std::size_t n) {
   if (n * sizeof(T) >= kHugePageArrayBytes && n > v->capacity()) {
     std::vector<T> fresh;
     fresh.reserve(n);  // untouched memory (glibc maps large blocks fresh)
@@ -38,20 +38,14 @@ void resize_on_huge_pages(std::vector<T>* v, std::size_t n) {
     fresh.assign(v->begin(), v->end());
     v->swap(fresh);
   }
-  v->resize(n);
+  v->reserve(n);
 }
 
-/// v->reserve(n), advised onto huge pages the same way.
+/// v->resize(n) (new elements value-initialized) into a buffer reserved as above.
 template <typename T>
-void reserve_on_huge_pages(std::vector<T>* v, std::size_t n) {
-  if (n * sizeof(T) >= kHugePageArrayBytes && n > v->capacity()) {
-    std::vector<T> fresh;
-    fresh.reserve(n);
-    advise_huge_pages(fresh.data(), n * sizeof(T));
-    fresh.assign(v->begin(), v->end());
-    v->swap(fresh);
-  }
-  v->reserve(n);
+void resize_on_huge_pages(std::vector<T>* v, std::size_t n) {
+  reserve_on_huge_pages(v, n);
+  v->resize(n);
 }
 
 }  // namespace impulse
