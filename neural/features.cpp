@@ -85,54 +85,47 @@ void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<d
   });
 }
 
-namespace {
+float normalized_edge_feature(const NetworkWeights& w, double value, int column) {
+  return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
+}
 
-/// The edge features from their raw deformation columns (per undirected edge;
-/// dihedral and ratio read only where the network has those columns; the
-/// volume factor, a rest-mesh constant, from the graph).
-MatrixF momentum_gnn_edge_features_from(const MeshGraph& g, const NetworkWeights& w,
-                                        const std::vector<double>& strain_m,
-                                        const std::vector<double>& strain_n,
-                                        const std::vector<double>& dihedral,
-                                        const std::vector<double>& ratio) {
+MomentumGnnEdgeFeatures::MomentumGnnEdgeFeatures(const MeshGraph& g, const NetworkWeights& w) : w_(w) {
   const bool shell = w.body == NetworkBody::Shell;
   const int vr = w.volume_ratio_column(), vf = w.volume_factor_column();
   const int E = int(g.edges.size());
-  MatrixF f(2 * E, int(w.edge_features.size()));
+  rest_.resize(2 * E, int(w.edge_features.size()));
   for_each_index(E, [&](size_t e) {
     for (size_t d = 2 * e; d < 2 * e + 2; ++d) {
-      f(d, 0) = float(std::log10(g.rest_length[e]));
-      f(d, 1) = float(strain_m[e]);
-      f(d, 2) = float(strain_n[e]);
+      rest_(d, 0) = normalized_edge_feature(w, std::log10(g.rest_length[e]), 0);
+      rest_(d, 1) = normalized_edge_feature(w, 0.0, 1);
+      rest_(d, 2) = normalized_edge_feature(w, 0.0, 2);
       if (shell) {
         const int h = g.edge_hinge[e];
-        f(d, 3) = float(dihedral[e]);
-        f(d, 4) = h >= 0 ? float(g.rest_angle[h]) : 0.0f;
-        f(d, 5) = h >= 0 ? 1.0f : 0.0f;
+        rest_(d, 3) = normalized_edge_feature(w, 0.0, 3);
+        rest_(d, 4) = normalized_edge_feature(w, h >= 0 ? float(g.rest_angle[h]) : 0.0f, 4);
+        rest_(d, 5) = normalized_edge_feature(w, h >= 0 ? 1.0 : 0.0, 5);
       }
-      if (vr >= 0) f(d, vr) = float(ratio[e]);
-      if (vf >= 0) f(d, vf) = float(std::log10(g.edge_volume_factor[e]));
+      if (vr >= 0) rest_(d, vr) = normalized_edge_feature(w, 1.0, vr);
+      if (vf >= 0) rest_(d, vf) = normalized_edge_feature(w, std::log10(g.edge_volume_factor[e]), vf);
     }
   });
-  normalize_columns(w.edge_mean, w.edge_std, &f);
-  return f;
 }
 
-}  // namespace
-
-MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
-                                   const Positions& x_start, const Positions& x_m) {
-  const bool shell = w.body == NetworkBody::Shell;
-  std::vector<double> strain_m, strain_n, dihedral, ratio;
-  edge_geometry(g, x_m, &strain_m, shell ? &dihedral : nullptr);
-  edge_geometry(g, x_start, &strain_n, nullptr);
-  if (w.reads_volume_ratio()) edge_min_volume_ratio(g, x_m, &ratio);
-  return momentum_gnn_edge_features_from(g, w, strain_m, strain_n, dihedral, ratio);
-}
-
-MatrixF momentum_gnn_rest_edge_features(const MeshGraph& g, const NetworkWeights& w) {
-  const std::vector<double> zero(g.edges.size(), 0.0), one(g.edges.size(), 1.0);
-  return momentum_gnn_edge_features_from(g, w, zero, zero, zero, one);
+void MomentumGnnEdgeFeatures::fill(const std::vector<double>& strain_m, const std::vector<double>& strain_n,
+                                   const std::vector<double>& dihedral, const std::vector<double>& ratio,
+                                   MatrixF* f) const {
+  const bool shell = w_.body == NetworkBody::Shell;
+  const int vr = w_.volume_ratio_column();
+  f->resize(rest_.rows(), rest_.cols());
+  for_each_index(size_t(rest_.rows()) / 2, [&](size_t e) {
+    for (Eigen::Index d = 2 * Eigen::Index(e); d < 2 * Eigen::Index(e) + 2; ++d) {
+      f->row(d) = rest_.row(d);
+      (*f)(d, 1) = normalized_edge_feature(w_, strain_m[e], 1);
+      (*f)(d, 2) = normalized_edge_feature(w_, strain_n[e], 2);
+      if (shell) (*f)(d, 3) = normalized_edge_feature(w_, dihedral[e], 3);
+      if (vr >= 0) (*f)(d, vr) = normalized_edge_feature(w_, ratio[e], vr);
+    }
+  });
 }
 
 MatrixF mgn_node_features(const Model& model, const NetworkWeights& w,

@@ -41,13 +41,35 @@ void normalize_columns(const VectorF& mean, const VectorF& std, MatrixF* f);
 
 MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
                                    const std::vector<char>& pinned);
-/// Directed edge features (2E rows; both directions of an edge are equal).
-MatrixF momentum_gnn_edge_features(const MeshGraph& g, const NetworkWeights& w,
-                                   const Positions& x_start, const Positions& x_m);
-/// The same features of the undeformed state: strains 0, dihedral deviation 0,
-/// volume ratio 1 (rest lengths, rest angles, is-hinge and volume factors as they are): the
-/// input of the rest-anchoring pass (NetworkWeights::rest_anchored).
-MatrixF momentum_gnn_rest_edge_features(const MeshGraph& g, const NetworkWeights& w);
+/// One input column normalized as the weights' statistics say: (float(value) -
+/// mean[c]) / std[c], std 0 counting as 1 (bitwise what normalize_columns gives).
+float normalized_edge_feature(const NetworkWeights& w, double value, int column);
+
+/// MomentumGNN's directed edge features (2E rows; both directions of an edge
+/// are equal). The columns that depend only on the rest mesh (log10 rest
+/// length, rest dihedral, is-hinge, log10 volume factor) are computed and
+/// normalized once, when the graph is bound; fill() copies them and writes the
+/// columns of a deformation. The result is bitwise that of building every
+/// column and normalizing it (the computation before 2026-12-24, which took
+/// 4E logarithms per network pass).
+class MomentumGnnEdgeFeatures {
+ public:
+  MomentumGnnEdgeFeatures(const MeshGraph& g, const NetworkWeights& w);
+  /// The features of the undeformed state: strains 0, dihedral deviation 0,
+  /// volume ratio 1 (rest lengths, rest angles, is-hinge and volume factors as
+  /// they are): the input of the rest-anchoring pass (NetworkWeights::rest_anchored).
+  const MatrixF& rest() const { return rest_; }
+  /// The features of a deformation, per undirected edge: strain at x_m and at
+  /// the step's start, dihedral deviation at x_m (read for shells), smallest
+  /// volume ratio at x_m (read where the weights have that column).
+  void fill(const std::vector<double>& strain_m, const std::vector<double>& strain_n,
+            const std::vector<double>& dihedral, const std::vector<double>& ratio, MatrixF* f) const;
+
+ private:
+  const NetworkWeights& w_;
+  MatrixF rest_;
+};
+
 /// Strain and dihedral deviation of every undirected edge at x (dihedral 0 for
 /// edges without a hinge), the raw values of eq. 20.
 void edge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>* strain,

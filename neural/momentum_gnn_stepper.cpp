@@ -29,6 +29,8 @@ void MomentumGnnStepper::bind(const Model& model) {
   const MeshGraph& g = graph();
   network_ = std::make_unique<GraphNetwork>(weights(), g);
   assembly_ = std::make_unique<ImpulseAssembly>(g);
+  edge_features_ = std::make_unique<MomentumGnnEdgeFeatures>(g, weights());
+  node_features_.resize(0, 0);  // a new model: its node features are computed again
   const Eigen::VectorXd& m = model.masses();
   edge_mass_.resize(g.edges.size());
   for (size_t e = 0; e < g.edges.size(); ++e) edge_mass_[e] = 0.5 * (m[g.edges[e][0]] + m[g.edges[e][1]]);
@@ -48,15 +50,16 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   const MeshGraph& g = graph();
   NeuralPhaseTimes* t = times();
   network_->set_times(t);
-  MatrixF node_features, edge_features;
+  const MatrixF& node_features = node_features_for(model, pinned);
+  if (w.rest_anchored) update_rest_anchors(model, pinned, node_features);
+  layer_geometry(*x);  // the first layer's inputs, at x_m: strain_, dihedral_, volume_ratio_
   {
     PhaseClock clock(&t->features_ms);
-    node_features = momentum_gnn_node_features(model, w, pinned);
-    edge_features = momentum_gnn_edge_features(g, w, start.x, *x);
+    edge_geometry(g, start.x, &start_strain_, nullptr);
+    edge_features_->fill(strain_, start_strain_, dihedral_, volume_ratio_, &edge_features_at_x_m_);
   }
-  if (w.rest_anchored) update_rest_anchors(model, pinned, node_features);
-  layer_geometry(*x);  // the first layer's inputs, at x_m
-  if (w.rest_anchored && options().skip_at_rest && bitwise_equal(edge_features, rest_edge_features_) &&
+  const MatrixF& edge_features = edge_features_at_x_m_;
+  if (w.rest_anchored && options().skip_at_rest && bitwise_equal(edge_features, edge_features_->rest()) &&
       bitwise_equal(geometry_, rest_geometry_)) {
     flops_ = 0;  // every layer's output would be its rest output: zero impulses, x stays x_m
     skipped_network_ = true;
@@ -75,6 +78,15 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   flops_ = network_->flops() + decoder_flops;
 }
 
+const MatrixF& MomentumGnnStepper::node_features_for(const Model& model, const std::vector<char>& pinned) {
+  if (node_features_.rows() > 0 && node_pinned_ == pinned && node_dt_ == model.dt()) return node_features_;
+  PhaseClock clock(&times()->features_ms);
+  node_features_ = momentum_gnn_node_features(model, weights(), pinned);
+  node_pinned_ = pinned;
+  node_dt_ = model.dt();
+  return node_features_;
+}
+
 void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vector<char>& pinned,
                                              const MatrixF& node_features) {
   const NetworkWeights& w = weights();
@@ -83,8 +95,7 @@ void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vect
   const MeshGraph& g = graph();
   const size_t E = g.edges.size();
   network_->set_times(nullptr);
-  rest_edge_features_ = momentum_gnn_rest_edge_features(g, w);
-  network_->encode(node_features, rest_edge_features_);
+  network_->encode(node_features, edge_features_->rest());
   fill_geometry(std::vector<double>(E, 0.0), std::vector<double>(E, 0.0), std::vector<double>(E, 1.0));
   rest_geometry_ = geometry_;
   rest_stretch_.assign(w.layer_count(), MatrixF());

@@ -22,6 +22,7 @@
 // layer's impulse is zero, and the network is skipped (NeuralOptions::skip_at_rest).
 #include <memory>
 
+#include "neural/features.hpp"
 #include "neural/graph_network.hpp"
 #include "neural/impulse_assembly.hpp"
 #include "neural/neural_stepper.hpp"
@@ -51,6 +52,9 @@ class MomentumGnnStepper final : public NeuralStepper {
   void decode_stretch(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
   /// The impulses of w_stretch_, w_bend_ and the move of the free vertices of *x (eq. 19).
   void move(const Model& model, const std::vector<char>& pinned, Positions* x);
+  /// The node features (pins, materials, dt), computed again only when the
+  /// pin set or dt changes.
+  const MatrixF& node_features_for(const Model& model, const std::vector<char>& pinned);
   /// rest_stretch_, rest_bend_: the decoders' outputs, layer by layer, on the
   /// undeformed state with these node features, unless already computed for
   /// this pin set and dt.
@@ -64,7 +68,13 @@ class MomentumGnnStepper final : public NeuralStepper {
   std::vector<HingeGradient> hinge_gradient_;  // d theta / dx at x^(l-1), per hinge
   std::vector<double> hinge_weight_;           // w_h of eq. 18, per hinge
   std::vector<MatrixF> rest_stretch_, rest_bend_;  // per layer: E x 1, H x 1 (rest anchoring)
-  MatrixF rest_edge_features_, rest_geometry_;     // the rest pass's inputs (NeuralOptions::skip_at_rest)
+  std::unique_ptr<MomentumGnnEdgeFeatures> edge_features_;  // the rest mesh's columns, once per model
+  MatrixF edge_features_at_x_m_;                  // this pass's edge features
+  std::vector<double> start_strain_;              // strain at the step's start, per undirected edge
+  MatrixF node_features_;                         // for node_pinned_ and node_dt_
+  std::vector<char> node_pinned_;
+  double node_dt_ = 0;
+  MatrixF rest_geometry_;                         // the rest pass's layer inputs (NeuralOptions::skip_at_rest)
   std::vector<char> rest_pinned_;                  // the pin set and dt they were computed for
   double rest_dt_ = 0;
   Positions edge_impulse_;

@@ -1,6 +1,8 @@
 // Equivariance of MomentumGNN, the dihedral-angle gradient, the rank of the
 // stretch basis, and the velocity projection.
 #include <cmath>
+#include <cstring>
+#include <algorithm>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -131,13 +133,77 @@ TEST(EdgeVolumeFactor, IsTheTetsAroundAnEdgeOverItsVerticesLumpedVolume) {
   // A network that reads it: its log10 is the feature column, the same in both directions.
   const NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 8, 2, 1, 1.0, false, true);
   ASSERT_EQ(w.volume_factor_column(), 3);
-  const MatrixF f = momentum_gnn_rest_edge_features(g, w);
+  const MatrixF f = MomentumGnnEdgeFeatures(g, w).rest();
   for (size_t e = 0; e < g.edges.size(); ++e)
     for (int d : {0, 1}) EXPECT_FLOAT_EQ(f(2 * e + d, 3), float(std::log10(g.edge_volume_factor[e])));
   EXPECT_THROW(random_weights(NetworkKind::MeshGraphNet, NetworkBody::Solid, 8, 2, 1, 1.0, false, true),
                std::invalid_argument);
   EXPECT_THROW(random_weights(NetworkKind::MomentumGnn, NetworkBody::Shell, 8, 2, 1, 1.0, false, true),
                std::invalid_argument);
+}
+
+// The edge features: the rest mesh's columns computed once, a deformation's
+// written into its normalized columns on every pass.
+TEST(EdgeFeatures, FillWritesEachDeformationIntoItsNormalizedColumnAndKeepsTheRestColumns) {
+  for (const NetworkBody body : {NetworkBody::Solid, NetworkBody::Shell}) {
+    SCOPED_TRACE(to_string(body));
+    const bool solid = body == NetworkBody::Solid;
+    Model m;
+    if (solid) {
+      m = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
+    } else {
+      const TriMesh s = grid_sheet(4, 4, 0.4, 0.4);
+      ModelBuilder b;
+      b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+      b.set_time_step(0.01);
+      m = b.build();
+    }
+    const MeshGraph g = build_mesh_graph(m);
+    NetworkWeights w = random_weights(NetworkKind::MomentumGnn, body, 8, 2, 1, 1.0, solid, solid);
+    for (int c = 0; c < int(w.edge_mean.size()); ++c) {
+      w.edge_mean[c] = 0.1f * float(c + 1);
+      w.edge_std[c] = 0.5f + float(c);
+    }
+    w.edge_std[1] = 0.0f;  // a zero std counts as 1
+    const MomentumGnnEdgeFeatures features(g, w);
+    const size_t E = g.edges.size();
+    const std::vector<double> zero(E, 0.0), one(E, 1.0);
+    MatrixF f;
+    features.fill(zero, zero, zero, one, &f);
+    ASSERT_EQ(f.rows(), 2 * long(E));
+    ASSERT_EQ(f.cols(), long(w.edge_features.size()));
+    EXPECT_EQ(0, std::memcmp(f.data(), features.rest().data(), sizeof(float) * size_t(f.size())))
+        << "the undeformed state's features are the rest pass's";
+    auto column_of = [&](int k) {
+      const Eigen::VectorXd r = random_vector(long(E), unsigned(10 + k), 0.3);
+      return std::vector<double>(r.data(), r.data() + r.size());
+    };
+    const std::vector<double> strain_m = column_of(0), strain_n = column_of(1), dihedral = column_of(2),
+                              ratio = column_of(3);
+    features.fill(strain_m, strain_n, dihedral, ratio, &f);
+    const int vr = w.volume_ratio_column();
+    std::vector<int> deformation{1, 2};
+    if (!solid) deformation.push_back(3);
+    if (vr >= 0) deformation.push_back(vr);
+    for (size_t e = 0; e < E; ++e) {
+      for (long d : {2 * long(e), 2 * long(e) + 1}) {
+        const float s = w.edge_std[1] > 0 ? w.edge_std[1] : 1.0f;
+        EXPECT_EQ(f(d, 1), (float(strain_m[e]) - w.edge_mean[1]) / s);
+        EXPECT_EQ(f(d, 2), (float(strain_n[e]) - w.edge_mean[2]) / w.edge_std[2]);
+        if (!solid) {
+          EXPECT_EQ(f(d, 3), (float(dihedral[e]) - w.edge_mean[3]) / w.edge_std[3]);
+        }
+        if (vr >= 0) {
+          EXPECT_EQ(f(d, vr), (float(ratio[e]) - w.edge_mean[vr]) / w.edge_std[vr]);
+        }
+        EXPECT_EQ(f(d, 0), (float(std::log10(g.rest_length[e])) - w.edge_mean[0]) / w.edge_std[0]);
+        for (int c = 0; c < f.cols(); ++c)
+          if (std::find(deformation.begin(), deformation.end(), c) == deformation.end())
+            EXPECT_EQ(f(d, c), features.rest()(d, c)) << "column " << c << " depends on the rest mesh only";
+      }
+    }
+    EXPECT_NE(f(0, 1), features.rest()(0, 1)) << "a deformation changes the strain column";
+  }
 }
 
 TEST(DihedralAngle, GradientMatchesFiniteDifferencesAndIsMomentumFree) {

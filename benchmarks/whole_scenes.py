@@ -1,0 +1,112 @@
+"""Each paper scene over its whole duration, through `ie` and momentum-gnn (or
+other steppers), the way a user runs it: `impulse run SCENE --stepper S`.
+
+A 60-step median says little about a scene whose hard part comes later (the
+tennis ball lands at step 30 and rests from step 60 on, every resting step
+with its 6 coupled contact passes). This reports, per scene and stepper, the
+median and the mean ms per step over all of the scene's steps (the first, with
+its set-up, included) and their sum, and per scene the ratio of the first
+stepper's to each other's, by median and by mean (the mean is the ratio of the
+whole runs' step times). The per-step times are the `ms` column of
+`diagnostics.csv` (docs/formats.md). With --repeats R the steppers run in
+turn R times and each figure is the median over the R runs.
+
+    PYTHONPATH=python /usr/bin/python3 benchmarks/whole_scenes.py \
+        [--scenes tennis_ball,basket] [--steppers ie,momentum-gnn] [--steps N] [--repeats R]
+
+--steps N caps each scene at N steps (for a quick look; the default is the
+scene's duration / dt). Output: a markdown table on stdout, progress on stderr.
+Exit 0, 2 on bad arguments, 1 if a run failed (its error is printed).
+"""
+import argparse
+import csv
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+IMPULSE = ROOT / "build" / "bin" / "impulse"
+PAPER = ROOT / "scenes" / "paper"
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--scenes", default=",".join(sorted(s.stem for s in PAPER.glob("*.json"))),
+                   help="comma-separated scene names in scenes/paper/ (default: all)")
+    p.add_argument("--steppers", default="ie,momentum-gnn",
+                   help="comma-separated steppers; ratios are the first's time over each other's")
+    p.add_argument("--steps", type=int, default=0, help="cap on the steps per scene (default: its duration)")
+    p.add_argument("--repeats", type=int, default=1, help="runs per scene and stepper, in turn (default 1)")
+    p.add_argument("--impulse", default=str(IMPULSE), help="the impulse program (default build/bin/impulse)")
+    a = p.parse_args(argv)
+    if a.repeats < 1 or a.steps < 0:
+        p.error("--repeats must be >= 1 and --steps >= 0")
+    a.scenes = a.scenes.split(",")
+    a.steppers = a.steppers.split(",")
+    for name in a.scenes:
+        if not (PAPER / f"{name}.json").is_file():
+            p.error(f"--scenes: no scene {PAPER / name}.json")
+    if len(a.steppers) < 2:
+        p.error("--steppers: name at least two, the first is the baseline")
+    return a
+
+
+def step_times(impulse, scene, stepper, steps, out):
+    """ms of every step of one run (diagnostics.csv's row 0 is the initial state)."""
+    cmd = [impulse, "run", str(scene), "--stepper", stepper, "--out", str(out), "--force"]
+    if steps:
+        cmd += ["--steps", str(steps)]
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited {run.returncode}:\n{run.stderr.strip()}")
+    with open(out / "diagnostics.csv", newline="") as f:
+        return [float(row["ms"]) for row in csv.DictReader(f) if int(row["step"]) > 0]
+
+
+def measure(args):
+    """{(scene, stepper): (steps, median ms, mean ms)}, each the median over the repeats."""
+    results = {}
+    with tempfile.TemporaryDirectory(prefix="whole_scenes_") as tmp:
+        for name in args.scenes:
+            runs = {s: [] for s in args.steppers}
+            for r in range(args.repeats):
+                for stepper in args.steppers:
+                    print(f"{name}: {stepper}, run {r + 1}/{args.repeats}", file=sys.stderr, flush=True)
+                    ms = step_times(args.impulse, PAPER / f"{name}.json", stepper, args.steps, Path(tmp) / "run")
+                    runs[stepper].append((statistics.median(ms), statistics.fmean(ms), len(ms)))
+            for stepper, rs in runs.items():
+                results[name, stepper] = (rs[0][2], statistics.median(r[0] for r in rs),
+                                          statistics.median(r[1] for r in rs))
+    return results
+
+
+def table(args, results):
+    base = args.steppers[0]
+    head = ["scene", "steps"] + [f"{s} median / mean ms" for s in args.steppers]
+    head += [f"{base} / {s}, median / mean" for s in args.steppers[1:]]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for name in args.scenes:
+        steps = results[name, base][0]
+        cells = [name, str(steps)]
+        cells += [f"{results[name, s][1]:.3g} / {results[name, s][2]:.3g}" for s in args.steppers]
+        b = results[name, base]
+        cells += [f"{b[1] / results[name, s][1]:.2f}x / {b[2] / results[name, s][2]:.2f}x" for s in args.steppers[1:]]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main(argv):
+    args = parse_args(argv)
+    try:
+        results = measure(args)
+    except RuntimeError as e:
+        print(f"whole_scenes: {e}", file=sys.stderr)
+        return 1
+    print(table(args, results))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
