@@ -23,21 +23,34 @@ void Linear::product(const float* X, long rows, long ldx, long first, long k, fl
 
 void Linear::use_bf16() { weight_bf16 = pack_bf16_vnni(weight.data(), out(), in(), weight.rows()); }
 
+namespace {
+
 // y = (x - mean) / sqrt(var + eps) * gamma + beta per row, var the biased
-// variance (PyTorch's nn.LayerNorm).
-void LayerNorm::apply_rows(float* rows, long n) const {
-  const long d = gamma.size();
+// variance (PyTorch's nn.LayerNorm); with a bias, x = row + bias, added in the
+// same pass (the rows are 2-8 AVX-512 registers: a second pass over them cost
+// as much as the add).
+void layer_norm_rows(const LayerNorm& norm, const VectorF* bias, float* rows, long n) {
+  const long d = norm.gamma.size();
   with_fixed_width(d, [&](auto width) {
     constexpr int W = decltype(width)::value;
-    const ConstRowArray<W> g(gamma.data(), d), b(beta.data(), d);
+    const ConstRowArray<W> g(norm.gamma.data(), d), b(norm.beta.data(), d);
     for (long i = 0; i < n; ++i) {
       RowArray<W> row(rows + i * d, d);
+      if (bias) row += ConstRowArray<W>(bias->data(), d);
       const float mean = row.sum() / float(d);
       const float var = (row - mean).square().sum() / float(d);
-      const float inv = 1.0f / std::sqrt(var + eps);
+      const float inv = 1.0f / std::sqrt(var + norm.eps);
       row = (row - mean) * inv * g + b;
     }
   });
+}
+
+}  // namespace
+
+void LayerNorm::apply_rows(float* rows, long n) const { layer_norm_rows(*this, nullptr, rows, n); }
+
+void LayerNorm::apply_rows_after_bias(const VectorF& bias, float* rows, long n) const {
+  layer_norm_rows(*this, &bias, rows, n);
 }
 
 void add_bias_rows(const VectorF& bias, float* rows, long n) {
@@ -59,6 +72,26 @@ void gelu_inplace(float* p, long n) {
   a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
 }
 
+void bias_gelu_rows(const VectorF& bias, float* rows, long n) {
+  const long d = bias.size();
+  with_fixed_width(d, [&](auto width) {
+    constexpr int W = decltype(width)::value;
+    if constexpr (W == Eigen::Dynamic) {
+      // Any other width: the two passes (Eigen's erf on a row with a scalar
+      // remainder need not round as on whole packets).
+      add_bias_rows(bias, rows, n);
+      gelu_inplace(rows, n * d);
+    } else {
+      const ConstRowArray<W> b(bias.data(), d);
+      for (long i = 0; i < n; ++i) {
+        RowArray<W> row(rows + i * d, d);
+        const Eigen::Array<float, W, 1> a = row + b;
+        row = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
+      }
+    }
+  });
+}
+
 float* MlpWorkspace::local(size_t n) {
   std::vector<float>& buffer = hidden.local();
   if (buffer.size() < n) buffer.resize(n);
@@ -69,8 +102,7 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
   const long width = hidden.out(), m = out();
   {
     StageTimes::Scope scope(stages, StageTimes::Pointwise);
-    add_bias_rows(hidden.bias, h, n);
-    gelu_inplace(h, n * width);
+    bias_gelu_rows(hidden.bias, h, n);
   }
   float* y_rows = y->data() + begin * m;
   {
@@ -78,8 +110,11 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
     output.product(h, n, width, 0, width, 0.0f, y_rows, m);
   }
   StageTimes::Scope scope(stages, StageTimes::Pointwise);
-  add_bias_rows(output.bias, y_rows, n);
-  if (has_norm) norm.apply_rows(y_rows, n);
+  if (has_norm) {
+    norm.apply_rows_after_bias(output.bias, y_rows, n);
+  } else {
+    add_bias_rows(output.bias, y_rows, n);
+  }
 }
 
 void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times) const {

@@ -47,6 +47,9 @@ struct LayerNorm {
   float eps = 1e-5f;
   /// Normalizes n contiguous rows of gamma.size() floats in place, on the calling thread.
   void apply_rows(float* rows, long n) const;
+  /// rows[i] += bias, then normalizes them: one pass, bitwise add_bias_rows and
+  /// apply_rows one after the other.
+  void apply_rows_after_bias(const VectorF& bias, float* rows, long n) const;
 };
 
 /// rows[i] += bias for n contiguous rows of bias.size() floats, on the calling thread.
@@ -130,5 +133,8 @@ void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epi
 
 /// GELU in place on n floats, exact erf form (PyTorch's default), vectorized, on the calling thread.
 void gelu_inplace(float* p, long n);
+/// rows[i] = GELU(rows[i] + bias) for n contiguous rows of bias.size() floats:
+/// one pass, bitwise add_bias_rows and gelu_inplace one after the other.
+void bias_gelu_rows(const VectorF& bias, float* rows, long n);
 
 }  // namespace impulse

@@ -119,6 +119,33 @@ TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {
     }
 }
 
+TEST(NetworkKernels, FusedBiasPassesAreBitwiseTheTwoPasses) {
+  // GELU(x + b) and LayerNorm(x + b) in one pass over each row, against the
+  // bias add and then the pointwise pass; 20: the run-time-width path.
+  for (int width : {16, 20, 32, 64, 128}) {
+    const long rows = 37;
+    const MatrixF x = random_matrix(rows, width, 7, 2.0f);
+    const VectorF bias = random_matrix(width, 1, 8, 0.5f);
+    LayerNorm norm;
+    norm.gamma = random_matrix(width, 1, 9, 1.0f);
+    norm.beta = random_matrix(width, 1, 10, 1.0f);
+    MatrixF fused = x, two_passes = x;
+    bias_gelu_rows(bias, fused.data(), rows);
+    add_bias_rows(bias, two_passes.data(), rows);
+    gelu_inplace(two_passes.data(), rows * width);
+    ASSERT_GT(fused.cwiseAbs().maxCoeff(), 0.5f) << "outputs must not vanish";
+    EXPECT_EQ(0, std::memcmp(fused.data(), two_passes.data(), sizeof(float) * size_t(fused.size())))
+        << "bias + GELU, width " << width;
+    fused = x, two_passes = x;
+    norm.apply_rows_after_bias(bias, fused.data(), rows);
+    add_bias_rows(bias, two_passes.data(), rows);
+    norm.apply_rows(two_passes.data(), rows);
+    ASSERT_GT(fused.cwiseAbs().maxCoeff(), 0.5f) << "outputs must not vanish";
+    EXPECT_EQ(0, std::memcmp(fused.data(), two_passes.data(), sizeof(float) * size_t(fused.size())))
+        << "bias + LayerNorm, width " << width;
+  }
+}
+
 /// A box of about 1,300 vertices: more node and edge rows than one block holds.
 BuiltScene fine_twisted_box() {
   nlohmann::json scene = {
