@@ -17,6 +17,16 @@
 namespace impulse::testing {
 namespace {
 
+/// A 2x2x2-cell cube (solid) or a 4x4 sheet (shell), 0.2-0.4 m, dt 0.01 s.
+Model small_body_model(NetworkBody body) {
+  if (body == NetworkBody::Solid) return cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
+  const TriMesh s = grid_sheet(4, 4, 0.4, 0.4);
+  ModelBuilder b;
+  b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
+  b.set_time_step(0.01);
+  return b.build();
+}
+
 TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
   for (int variant = 0; variant < 4; ++variant) {
     const NetworkBody body = variant == 1 ? NetworkBody::Shell : NetworkBody::Solid;
@@ -24,16 +34,7 @@ TEST(Equivariance, RigidMotionOfTheInputMovesTheStepAlike) {
     const bool volume_factor = variant == 3;  // a rest-mesh constant
     SCOPED_TRACE(to_string(body) + (volume_ratio ? " with the volume ratio" : "") +
                  (volume_factor ? " with the volume factor" : ""));
-    Model m;
-    if (body == NetworkBody::Solid) {
-      m = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
-    } else {
-      const TriMesh s = grid_sheet(4, 4, 0.4, 0.4);
-      ModelBuilder b;
-      b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
-      b.set_time_step(0.01);
-      m = b.build();
-    }
+    const Model m = small_body_model(body);
     auto w = std::make_shared<const NetworkWeights>(
         random_weights(NetworkKind::MomentumGnn, body, 16, 3, 3, 0.3, volume_ratio, volume_factor));
     NeuralOptions network_only;  // the network's equivariance, without the line search after it
@@ -148,16 +149,7 @@ TEST(EdgeFeatures, FillWritesEachDeformationIntoItsNormalizedColumnAndKeepsTheRe
   for (const NetworkBody body : {NetworkBody::Solid, NetworkBody::Shell}) {
     SCOPED_TRACE(to_string(body));
     const bool solid = body == NetworkBody::Solid;
-    Model m;
-    if (solid) {
-      m = cube_model(2, 0.2, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
-    } else {
-      const TriMesh s = grid_sheet(4, 4, 0.4, 0.4);
-      ModelBuilder b;
-      b.add_shell("sheet", s.vertices, s.triangles, {1e5, 0.3, 1e-3, 200.0, 1.0});
-      b.set_time_step(0.01);
-      m = b.build();
-    }
+    const Model m = small_body_model(body);
     const MeshGraph g = build_mesh_graph(m);
     NetworkWeights w = random_weights(NetworkKind::MomentumGnn, body, 8, 2, 1, 1.0, solid, solid);
     for (int c = 0; c < int(w.edge_mean.size()); ++c) {
