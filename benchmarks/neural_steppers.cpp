@@ -2,7 +2,8 @@
 // 128, 20 layers by default, random weights: the cost does not depend on the
 // values) on the Armadillo (armadillo13k) and on a 514-vertex cloth, printed
 // beside this machine's float32 product peak (libxsmm's kernel on an in-cache
-// block of the networks' shape, on every core at once), and the
+// block of the networks' shape, on every core at once, measured around each
+// run), and the
 // network's time split into matrix products, pointwise passes and gathers
 // (StepStats::neural), with the products' own GFLOP/s.
 //
@@ -67,8 +68,13 @@ double matmul_peak_gflops(int H) {
   return median(rates);
 }
 
+// The peak is measured again right before and right after each run, and the
+// larger of the two is its percentages' base: on a host whose two vCPUs give
+// one or two cores' vector throughput by the minute (224 or 436 GFLOP/s here,
+// docs/performance.md, "Whole scenes"), a peak from the program's start read
+// above 100 %.
 void run(const char* label, const Model& model, NetworkKind kind, NetworkBody body, int H, int L,
-         int steps, double peak, bool bf16) {
+         int steps, bool bf16) {
   auto w = std::make_shared<const NetworkWeights>(random_weights(kind, body, H, L, 1, 1e-3));
   NeuralOptions options;
   options.bf16 = bf16;
@@ -81,6 +87,7 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
   }
   State state = model.rest_state(), next;
   s->step(model, state, &next);  // binds: graph, buffers
+  const double peak_before = matmul_peak_gflops(H);
   std::vector<double> ms, matmul, pointwise, gather;
   for (int n = 0; n < steps; ++n) {
     s->step(model, state, &next);
@@ -90,11 +97,12 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
     pointwise.push_back(t.pointwise_ms);
     gather.push_back(t.gather_scatter_ms);
   }
+  const double peak = std::max(peak_before, matmul_peak_gflops(H));
   const double m = median(ms), mm = median(matmul), network = mm + median(pointwise) + median(gather);
   const double gflops = s->last_flops() / (m * 1e-3) / 1e9;
   const double matmul_gflops = s->last_flops() / (mm * 1e-3) / 1e9;
-  std::printf("%-14s %-13s %8.1f ms/step %7.2f fps %7.1f GFLOP/step %6.1f GFLOP/s (%.0f%% of peak)\n",
-              label, s->name().c_str(), m, 1000.0 / m, s->last_flops() / 1e9, gflops, 100 * gflops / peak);
+  std::printf("%-14s %-13s %8.1f ms/step %7.2f fps %7.1f GFLOP/step %6.1f GFLOP/s (%.0f%% of peak %.0f)\n",
+              label, s->name().c_str(), m, 1000.0 / m, s->last_flops() / 1e9, gflops, 100 * gflops / peak, peak);
   std::printf("%-28s network %.1f ms: matmul %.1f (%.1f GFLOP/s, %.0f%% of peak), pointwise %.1f, gather/scatter %.1f;"
               " network / matmul %.2f\n",
               "", network, mm, matmul_gflops, 100 * matmul_gflops / peak, median(pointwise), median(gather),
@@ -121,9 +129,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   use_product_kernel(kernel == "blas" ? ProductKernel::Blas : ProductKernel::Libxsmm);
-  const double peak = matmul_peak_gflops(H);
-  std::printf("float32 product peak (libxsmm, %ld x %d * %d x %d in cache, on %d threads at once): %.1f GFLOP/s\n",
-              kRowBlock, H, H, H, tbb::this_task_arena::max_concurrency(), peak);
+  std::printf("float32 product peak (libxsmm, %ld x %d * %d x %d in cache, on %d threads at once): "
+              "measured before and after each run, GFLOP/s\n",
+              kRowBlock, H, H, H, tbb::this_task_arena::max_concurrency());
   std::printf("networks: latent %d, %d layers, products on %s%s\n\n", H, L, kernel.c_str(), bf16 ? " in bf16" : "");
 
   TetMesh arm = read_msh_tet_mesh(mesh_path);
@@ -147,8 +155,8 @@ int main(int argc, char** argv) {
               long(cloth_mesh.triangles.rows()));
 
   for (NetworkKind k : {NetworkKind::MomentumGnn, NetworkKind::MeshGraphNet}) {
-    run("armadillo", armadillo, k, NetworkBody::Solid, H, L, steps, peak, bf16);
-    run("cloth (514)", cloth, k, NetworkBody::Shell, H, L, std::max(steps, 10), peak, bf16);
+    run("armadillo", armadillo, k, NetworkBody::Solid, H, L, steps, bf16);
+    run("cloth (514)", cloth, k, NetworkBody::Shell, H, L, std::max(steps, 10), bf16);
   }
   return 0;
 }
