@@ -64,13 +64,16 @@ void hinge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>*
   if (gradient) gradient->resize(g.hinges.size());
   for_each_index(g.hinges.size(), [&](size_t h) {  // one hinge per edge at most
     const auto& v = g.hinges[h];
-    double theta = 0;
-    HingeGradient d_theta;
-    if (dihedral_angle_and_gradient<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3]), &theta, &d_theta)) {
-      (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(theta - g.rest_angle[h]);
-      if (gradient) (*gradient)[h] = d_theta;
-    } else if (gradient) {
-      (*gradient)[h].setZero();
+    const Vec3 x0 = at(x, v[0]), x1 = at(x, v[1]), x2 = at(x, v[2]), x3 = at(x, v[3]);
+    const HingeFrame<double> f = hinge_frame(x0, x1, x2, x3);
+    const bool degenerate = frame_is_degenerate(f);
+    if (!degenerate) (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(frame_angle(f) - g.rest_angle[h]);
+    if (gradient) {  // (the gradient costs more than the angle: only where asked for)
+      if (degenerate) {
+        (*gradient)[h].setZero();
+      } else {
+        (*gradient)[h] = frame_gradient(f, x0, x2, x3);
+      }
     }
   });
 }
@@ -83,10 +86,6 @@ void edge_min_volume_ratio(const MeshGraph& g, const Positions& x, std::vector<d
     for (int k = g.edge_tet_offset[e]; k < g.edge_tet_offset[e + 1]; ++k)
       (*ratio)[e] = k == g.edge_tet_offset[e] ? J[g.edge_tet[k]] : std::min((*ratio)[e], J[g.edge_tet[k]]);
   });
-}
-
-float normalized_edge_feature(const NetworkWeights& w, double value, int column) {
-  return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
 }
 
 MomentumGnnEdgeFeatures::MomentumGnnEdgeFeatures(const MeshGraph& g, const NetworkWeights& w) : w_(w) {
@@ -116,10 +115,9 @@ void MomentumGnnEdgeFeatures::fill(const std::vector<double>& strain_m, const st
                                    MatrixF* f) const {
   const bool shell = w_.body == NetworkBody::Shell;
   const int vr = w_.volume_ratio_column();
-  f->resize(rest_.rows(), rest_.cols());
+  *f = rest_;  // one bulk copy; then the deformation columns
   for_each_index(size_t(rest_.rows()) / 2, [&](size_t e) {
     for (Eigen::Index d = 2 * Eigen::Index(e); d < 2 * Eigen::Index(e) + 2; ++d) {
-      f->row(d) = rest_.row(d);
       (*f)(d, 1) = normalized_edge_feature(w_, strain_m[e], 1);
       (*f)(d, 2) = normalized_edge_feature(w_, strain_n[e], 2);
       if (shell) (*f)(d, 3) = normalized_edge_feature(w_, dihedral[e], 3);

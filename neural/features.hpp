@@ -43,7 +43,9 @@ MatrixF momentum_gnn_node_features(const Model& model, const NetworkWeights& w,
                                    const std::vector<char>& pinned);
 /// One input column normalized as the weights' statistics say: (float(value) -
 /// mean[c]) / std[c], std 0 counting as 1 (bitwise what normalize_columns gives).
-float normalized_edge_feature(const NetworkWeights& w, double value, int column);
+inline float normalized_edge_feature(const NetworkWeights& w, double value, int column) {
+  return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
+}
 
 /// MomentumGNN's directed edge features (2E rows; both directions of an edge
 /// are equal). The columns that depend only on the rest mesh (log10 rest

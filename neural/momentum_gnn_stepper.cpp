@@ -52,25 +52,32 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   network_->set_times(t);
   const MatrixF& node_features = node_features_for(model, pinned);
   if (w.rest_anchored) update_rest_anchors(model, pinned, node_features);
-  layer_geometry(*x);  // the first layer's inputs, at x_m: strain_, dihedral_, volume_ratio_
+  // The first layer's inputs at x_m: strain_, dihedral_, volume_ratio_ (where
+  // the pass may be skipped, the hinges' gradients only once the network runs:
+  // a skipped pass never moves).
+  const bool may_skip = w.rest_anchored && options().skip_at_rest;
+  layer_geometry(*x, !may_skip);
   {
     PhaseClock clock(&t->features_ms);
     edge_geometry(g, start.x, &start_strain_, nullptr);
     edge_features_->fill(strain_, start_strain_, dihedral_, volume_ratio_, &edge_features_at_x_m_);
   }
   const MatrixF& edge_features = edge_features_at_x_m_;
-  if (w.rest_anchored && options().skip_at_rest && bitwise_equal(edge_features, edge_features_->rest()) &&
-      bitwise_equal(geometry_, rest_geometry_)) {
+  if (may_skip && bitwise_equal(edge_features, edge_features_->rest()) && bitwise_equal(geometry_, rest_geometry_)) {
     flops_ = 0;  // every layer's output would be its rest output: zero impulses, x stays x_m
     skipped_network_ = true;
     return;
+  }
+  if (may_skip && w.body == NetworkBody::Shell) {
+    PhaseClock clock(&t->features_ms);
+    hinge_geometry(g, *x, &dihedral_, &hinge_gradient_);  // the first move's d theta / dx at x_m
   }
   network_->reset_flops();
   network_->encode(node_features, edge_features);
   double decoder_flops = 0;
   for (int l = 0; l < w.layer_count(); ++l) {
     PhaseClock layer_clock(&t->layer_ms[l]);
-    if (l > 0) layer_geometry(*x);
+    if (l > 0) layer_geometry(*x, true);
     network_->process(l, geometry_);
     decoder_flops += decode(l, w.layers[l], w.rest_anchored, t);
     move(model, pinned, x);
@@ -111,12 +118,13 @@ void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vect
   network_->set_times(times());
 }
 
-void MomentumGnnStepper::layer_geometry(const Positions& x) {
+void MomentumGnnStepper::layer_geometry(const Positions& x, bool hinge_gradient) {
   // Eq. 20: strain (and dihedral deviation, or volume ratio) at x^(l-1).
   PhaseClock clock(&times()->features_ms);
   const MeshGraph& g = graph();
   edge_geometry(g, x, &strain_, nullptr);
-  if (weights().body == NetworkBody::Shell) hinge_geometry(g, x, &dihedral_, &hinge_gradient_);  // the gradient for move
+  if (weights().body == NetworkBody::Shell)  // the gradient for move
+    hinge_geometry(g, x, &dihedral_, hinge_gradient ? &hinge_gradient_ : nullptr);
   if (weights().reads_volume_ratio()) edge_min_volume_ratio(g, x, &volume_ratio_);
   fill_geometry(strain_, dihedral_, volume_ratio_);
 }

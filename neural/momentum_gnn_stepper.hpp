@@ -40,8 +40,9 @@ class MomentumGnnStepper final : public NeuralStepper {
                Positions* x) override;
 
  private:
-  /// geometry_: eq. 20's per-layer edge inputs at x.
-  void layer_geometry(const Positions& x);
+  /// geometry_: eq. 20's per-layer edge inputs at x; with hinge_gradient,
+  /// hinge_gradient_ too (d theta / dx at x, for move).
+  void layer_geometry(const Positions& x, bool hinge_gradient);
   /// geometry_ from raw per-edge strain, dihedral deviation and volume ratio.
   void fill_geometry(const std::vector<double>& strain, const std::vector<double>& dihedral,
                      const std::vector<double>& ratio);
