@@ -1,6 +1,11 @@
 #include "neural/mlp.hpp"
 
 #include <cmath>
+#include <cstring>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include <unsupported/Eigen/SpecialFunctions>
 
@@ -25,14 +30,101 @@ void Linear::use_bf16() { weight_bf16 = pack_bf16_vnni(weight.data(), out(), in(
 
 namespace {
 
+#if defined(__AVX512F__)
+/// Lane i of the result: the sum of the 16 lanes of v[i]. A transpose-and-add
+/// tree (15 shuffle pairs and adds for 16 rows, where a horizontal sum per row
+/// takes 4 dependent shuffle-adds): every row's lanes are added in the same
+/// order, whichever of the 16 slots it is in.
+__m512 lane_sums(const __m512* v) {
+  __m512 a[8], b[4], c[2];
+  for (int k = 0; k < 8; ++k)
+    a[k] = _mm512_add_ps(_mm512_shuffle_f32x4(v[2 * k], v[2 * k + 1], _MM_SHUFFLE(1, 0, 1, 0)),
+                         _mm512_shuffle_f32x4(v[2 * k], v[2 * k + 1], _MM_SHUFFLE(3, 2, 3, 2)));
+  for (int k = 0; k < 4; ++k)
+    b[k] = _mm512_add_ps(_mm512_shuffle_f32x4(a[2 * k], a[2 * k + 1], _MM_SHUFFLE(2, 0, 2, 0)),
+                         _mm512_shuffle_f32x4(a[2 * k], a[2 * k + 1], _MM_SHUFFLE(3, 1, 3, 1)));
+  for (int k = 0; k < 2; ++k)
+    c[k] = _mm512_add_ps(_mm512_unpacklo_ps(b[2 * k], b[2 * k + 1]), _mm512_unpackhi_ps(b[2 * k], b[2 * k + 1]));
+  const __m512d lo = _mm512_unpacklo_pd(_mm512_castps_pd(c[0]), _mm512_castps_pd(c[1]));
+  const __m512d hi = _mm512_unpackhi_pd(_mm512_castps_pd(c[0]), _mm512_castps_pd(c[1]));
+  const __m512 sums = _mm512_add_ps(_mm512_castpd_ps(lo), _mm512_castpd_ps(hi));
+  // The tree leaves row i's sum in lane (i % 4) * 4 + i / 4: back to lane i.
+  const __m512i order = _mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
+  return _mm512_permutexvar_ps(order, sums);
+}
+
+/// LayerNorm (with the bias added first, where given) of 16 contiguous rows of
+/// W floats, W a multiple of 16: the row means and variances 16 at a time.
+template <int W>
+void layer_norm_16_rows(const LayerNorm& norm, const float* bias, float* rows) {
+  constexpr int P = W / 16;  // AVX-512 registers per row
+  const float* g = norm.gamma.data();
+  const float* b = norm.beta.data();
+  __m512 s[16];
+  for (int i = 0; i < 16; ++i) {
+    float* row = rows + i * W;
+    __m512 acc = _mm512_setzero_ps();
+    for (int p = 0; p < P; ++p) {
+      __m512 x = _mm512_loadu_ps(row + 16 * p);
+      if (bias) {
+        x = _mm512_add_ps(x, _mm512_loadu_ps(bias + 16 * p));
+        _mm512_storeu_ps(row + 16 * p, x);
+      }
+      acc = _mm512_add_ps(acc, x);
+    }
+    s[i] = acc;
+  }
+  alignas(64) float mean[16], inv[16];
+  _mm512_store_ps(mean, _mm512_div_ps(lane_sums(s), _mm512_set1_ps(float(W))));
+  for (int i = 0; i < 16; ++i) {
+    const float* row = rows + i * W;
+    const __m512 m = _mm512_set1_ps(mean[i]);
+    __m512 acc = _mm512_setzero_ps();
+    for (int p = 0; p < P; ++p) {
+      const __m512 t = _mm512_sub_ps(_mm512_loadu_ps(row + 16 * p), m);
+      acc = _mm512_add_ps(acc, _mm512_mul_ps(t, t));
+    }
+    s[i] = acc;
+  }
+  const __m512 var = _mm512_div_ps(lane_sums(s), _mm512_set1_ps(float(W)));
+  _mm512_store_ps(inv, _mm512_div_ps(_mm512_set1_ps(1.0f), _mm512_sqrt_ps(_mm512_add_ps(var, _mm512_set1_ps(norm.eps)))));
+  for (int i = 0; i < 16; ++i) {
+    float* row = rows + i * W;
+    const __m512 m = _mm512_set1_ps(mean[i]), r = _mm512_set1_ps(inv[i]);
+    for (int p = 0; p < P; ++p) {
+      const __m512 t = _mm512_mul_ps(_mm512_sub_ps(_mm512_loadu_ps(row + 16 * p), m), r);
+      _mm512_storeu_ps(row + 16 * p,
+                       _mm512_add_ps(_mm512_mul_ps(t, _mm512_loadu_ps(g + 16 * p)), _mm512_loadu_ps(b + 16 * p)));
+    }
+  }
+}
+#endif
+
 // y = (x - mean) / sqrt(var + eps) * gamma + beta per row, var the biased
 // variance (PyTorch's nn.LayerNorm); with a bias, x = row + bias, added in the
 // same pass (the rows are 2-8 AVX-512 registers: a second pass over them cost
-// as much as the add).
+// as much as the add). With AVX-512 and a width of 16-128, 16 rows at a time
+// (layer_norm_16_rows; the last group padded with zero rows, so that every row
+// is computed the same way wherever it is): a row-by-row LayerNorm spent most
+// of its 6.5 ns a row at latent 32 in its two horizontal sums.
 void layer_norm_rows(const LayerNorm& norm, const VectorF* bias, float* rows, long n) {
   const long d = norm.gamma.size();
   with_fixed_width(d, [&](auto width) {
     constexpr int W = decltype(width)::value;
+#if defined(__AVX512F__)
+    if constexpr (W != Eigen::Dynamic) {
+      const float* bias_data = bias ? bias->data() : nullptr;
+      const long full = n - n % 16;
+      for (long i = 0; i < full; i += 16) layer_norm_16_rows<W>(norm, bias_data, rows + i * W);
+      if (full < n) {
+        alignas(64) float padded[16 * W] = {};
+        std::memcpy(padded, rows + full * W, sizeof(float) * size_t((n - full) * W));
+        layer_norm_16_rows<W>(norm, bias_data, padded);
+        std::memcpy(rows + full * W, padded, sizeof(float) * size_t((n - full) * W));
+      }
+      return;
+    }
+#endif
     const ConstRowArray<W> g(norm.gamma.data(), d), b(norm.beta.data(), d);
     for (long i = 0; i < n; ++i) {
       RowArray<W> row(rows + i * d, d);

@@ -119,7 +119,7 @@ TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {
     }
 }
 
-TEST(NetworkKernels, FusedBiasPassesAreBitwiseTheTwoPasses) {
+TEST(NetworkKernels, FusedBiasPassesAreBitwiseTheTwoPassesAndRowsDoNotDependOnTheirPlace) {
   // GELU(x + b) and LayerNorm(x + b) in one pass over each row, against the
   // bias add and then the pointwise pass; 20: the run-time-width path.
   for (int width : {16, 20, 32, 64, 128}) {
@@ -143,6 +143,18 @@ TEST(NetworkKernels, FusedBiasPassesAreBitwiseTheTwoPasses) {
     ASSERT_GT(fused.cwiseAbs().maxCoeff(), 0.5f) << "outputs must not vanish";
     EXPECT_EQ(0, std::memcmp(fused.data(), two_passes.data(), sizeof(float) * size_t(fused.size())))
         << "bias + LayerNorm, width " << width;
+    // At the networks' widths a row's LayerNorm does not depend on where it
+    // sits among the rows (groups of 16 rows and a padded remainder with
+    // AVX-512): rows 5 .. 36 normalized on their own equal the same rows
+    // normalized among all 37. (At a run-time width Eigen's sums start their
+    // packets at the row's alignment, so there they may differ.)
+    if (width == 20) continue;
+    MatrixF tail = x.bottomRows(rows - 5), all = x;
+    norm.apply_rows(tail.data(), tail.rows());
+    norm.apply_rows(all.data(), rows);
+    const MatrixF all_tail = all.bottomRows(rows - 5);
+    EXPECT_EQ(0, std::memcmp(tail.data(), all_tail.data(), sizeof(float) * size_t(tail.size())))
+        << "LayerNorm of the same rows at other positions, width " << width;
   }
 }
 
