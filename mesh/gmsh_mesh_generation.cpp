@@ -169,6 +169,19 @@ Mesh generate_to_spec(const PrimitiveSpec& s, int dim, Generate generate) {
   return best;
 }
 
+/// One Gmsh meshing of the primitive at size h in `dim` dimensions: its nodes
+/// and its elements of Gmsh element type `type` (N vertices each), read out
+/// before the session ends.
+template <int N>
+void mesh_in_gmsh(const PrimitiveSpec& spec, double h, int dim, int type, Positions* vertices,
+                  Eigen::Matrix<int, Eigen::Dynamic, N, Eigen::RowMajor>* elements) {
+  GmshSession session;
+  build_geometry(spec);
+  set_mesh_size(h);
+  gmsh::model::mesh::generate(dim);
+  extract<N>(type, vertices, elements);
+}
+
 }  // namespace
 
 namespace meshing {
@@ -176,12 +189,8 @@ namespace meshing {
 TetMesh generate_tet_primitive(const PrimitiveSpec& spec) {
   if (spec.kind == "sheet") throw MeshError("a sheet has no volume; use it for a shell");
   return generate_to_spec<TetMesh>(spec, 3, [&](double h) {
-    GmshSession session;
-    build_geometry(spec);
-    set_mesh_size(h);
-    gmsh::model::mesh::generate(3);
     TetMesh m;
-    extract<4>(4, &m.vertices, &m.tets);
+    mesh_in_gmsh<4>(spec, h, 3, 4, &m.vertices, &m.tets);
     if (spec.kind == "torus") z_up_to_y_up(&m.vertices);
     positively_orient(&m);
     if (m.tets.rows() == 0) throw MeshError("Gmsh produced no tetrahedra for the " + spec.kind);
@@ -191,12 +200,8 @@ TetMesh generate_tet_primitive(const PrimitiveSpec& spec) {
 
 TriMesh generate_surface_primitive(const PrimitiveSpec& spec) {
   return generate_to_spec<TriMesh>(spec, 2, [&](double h) {
-    GmshSession session;
-    build_geometry(spec);
-    set_mesh_size(h);
-    gmsh::model::mesh::generate(2);
     TriMesh m;
-    extract<3>(2, &m.vertices, &m.triangles);
+    mesh_in_gmsh<3>(spec, h, 2, 2, &m.vertices, &m.triangles);
     if (spec.kind == "sheet" || spec.kind == "torus") z_up_to_y_up(&m.vertices);
     orient_consistently(&m, spec.kind);
     if (spec.kind == "sheet") {  // normal along +y

@@ -64,16 +64,12 @@ void hinge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>*
   if (gradient) gradient->resize(g.hinges.size());
   for_each_index(g.hinges.size(), [&](size_t h) {  // one hinge per edge at most
     const auto& v = g.hinges[h];
-    const Vec3 x0 = at(x, v[0]), x1 = at(x, v[1]), x2 = at(x, v[2]), x3 = at(x, v[3]);
-    const HingeFrame<double> f = hinge_frame(x0, x1, x2, x3);
-    const bool degenerate = frame_is_degenerate(f);
-    if (!degenerate) (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(frame_angle(f) - g.rest_angle[h]);
-    if (gradient) {  // (the gradient costs more than the angle: only where asked for)
-      if (degenerate) {
-        (*gradient)[h].setZero();
-      } else {
-        (*gradient)[h] = frame_gradient(f, x0, x2, x3);
-      }
+    double theta = 0;
+    HingeGradient* d_theta = gradient ? &(*gradient)[h] : nullptr;  // the angle alone without
+    if (dihedral_angle_and_gradient<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3]), &theta, d_theta)) {
+      (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(theta - g.rest_angle[h]);
+    } else if (d_theta) {
+      d_theta->setZero();
     }
   });
 }

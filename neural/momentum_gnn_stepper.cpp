@@ -136,15 +136,12 @@ void MomentumGnnStepper::fill_geometry(const std::vector<double>& strain, const 
   const bool shell = w.body == NetworkBody::Shell;
   const int E = int(graph().edges.size());
   const int vr = w.volume_ratio_column();
-  auto normalized = [&w](double value, int column) {
-    return (float(value) - w.edge_mean[column]) / (w.edge_std[column] > 0 ? w.edge_std[column] : 1.0f);
-  };
   geometry_.resize(2 * E, layer_geometry_inputs(w.kind, w.body, vr >= 0));
   for_each_index(E, [&](size_t e) {
     for (size_t d = 2 * e; d < 2 * e + 2; ++d) {
-      geometry_(d, 0) = normalized(strain[e], 1);
-      if (shell) geometry_(d, 1) = normalized(dihedral[e], 3);
-      if (vr >= 0) geometry_(d, 1) = normalized(ratio[e], vr);
+      geometry_(d, 0) = normalized_edge_feature(w, strain[e], 1);
+      if (shell) geometry_(d, 1) = normalized_edge_feature(w, dihedral[e], 3);
+      if (vr >= 0) geometry_(d, 1) = normalized_edge_feature(w, ratio[e], vr);
     }
   });
 }

@@ -103,13 +103,14 @@ using HingeGradient = Eigen::Matrix<double, 12, 1>;
 
 /// dihedral_angle and dihedral_angle_gradient from one HingeFrame: false, and
 /// neither output written, for a degenerate hinge (whose gradient is zero).
+/// A null g gives the angle alone (the gradient costs more than the angle).
 template <typename S>
 bool dihedral_angle_and_gradient(const Vec3T<S>& x0, const Vec3T<S>& x1, const Vec3T<S>& x2, const Vec3T<S>& x3,
                                  S* theta, Eigen::Matrix<S, 12, 1>* g) {
   const HingeFrame<S> f = hinge_frame(x0, x1, x2, x3);
   if (frame_is_degenerate(f)) return false;
   *theta = frame_angle(f);
-  *g = frame_gradient(f, x0, x2, x3);
+  if (g) *g = frame_gradient(f, x0, x2, x3);
   return true;
 }
 
