@@ -1,5 +1,7 @@
 #include "contact/penalty_contact_system.hpp"
 
+#include <limits>
+
 #include <tbb/parallel_for.h>
 
 #include "sim/model.hpp"
@@ -41,7 +43,7 @@ bool has_friction(const ColliderList& colliders) {
 class PerVertexContact final : public MomentumStepContact {
  public:
   PerVertexContact(const Model& model, const ColliderList& c, const ContactParameters& p)
-      : masses_(model.masses()), dt_(model.dt()), penalty_(c, p, model.masses()),
+      : colliders_(c), params_(p), masses_(model.masses()), dt_(model.dt()), penalty_(c, p, model.masses()),
         friction_(c, p, model.masses(), model.dt()), with_friction_(has_friction(c)) {}
 
   void project(const State& start, double t_end, const std::vector<char>& pinned,
@@ -55,6 +57,17 @@ class PerVertexContact final : public MomentumStepContact {
     penalty_.set_time(t_end);
     solve_all(pinned, false, x);
   }
+
+  ContactGap nearest(int vertex, const Vec3& position, double t_end) const override {
+    ContactGap nearest{vertex, std::numeric_limits<double>::infinity(), Vec3::Zero()};
+    for (const auto& c : colliders_) {
+      const DistanceSample s = c->sample(position, t_end);
+      if (s.distance < nearest.distance) nearest = {vertex, s.distance, s.gradient.normalized()};
+    }
+    return nearest;
+  }
+  double thickness() const override { return params_.thickness; }
+  double stiffness() const override { return params_.stiffness; }
 
  private:
   void solve_all(const std::vector<char>& pinned, bool friction, Positions* x) const {
@@ -93,6 +106,8 @@ class PerVertexContact final : public MomentumStepContact {
     return x;
   }
 
+  ColliderList colliders_;
+  ContactParameters params_;
   Eigen::VectorXd masses_;
   double dt_;
   PenaltyContactEnergy penalty_;

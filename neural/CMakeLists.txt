@@ -1,4 +1,5 @@
 add_library(impulse_neural
+  contact_compliance.cpp
   contact_impulse_spread.cpp
   features.cpp
   graph_network.cpp

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "neural/contact_compliance.hpp"
 #include "neural/contact_impulse_spread.hpp"
 #include "neural/velocity_projection.hpp"
 #include "sim/contact_system.hpp"
@@ -31,7 +32,12 @@ NeuralStepper::NeuralStepper(std::shared_ptr<const NetworkWeights> weights, Neur
     : weights_(std::move(weights)), options_(options) {
   validate_layout(*weights_);
   if (options_.bf16) weights_ = std::make_shared<const NetworkWeights>(with_bf16_products(*weights_));
+  if (options_.contact_compliance && options_.contact_iterations != 1)
+    throw std::invalid_argument("contact_compliance runs one network pass: contact_iterations must be 1, not " +
+                                std::to_string(options_.contact_iterations));
 }
+
+NeuralStepper::~NeuralStepper() = default;
 
 std::vector<std::string> NeuralStepper::check_model(const Model& model) const {
   return check_model(model, build_mesh_graph(model));
@@ -115,9 +121,31 @@ void NeuralStepper::do_prepare(const Model& model) {
   spread_ = contact_ && options_.contact_spread_rings > 0
                 ? std::make_unique<ContactImpulseSpread>(graph_, model.masses(), options_.contact_spread_rings)
                 : nullptr;
+  compliance_ = contact_ && options_.contact_compliance ? std::make_unique<ContactCompliance>(model) : nullptr;
   line_search_ = options_.line_search ? std::make_unique<NetworkLineSearch>(model) : nullptr;
   bind(model);
   bound_ = model.id();
+}
+
+void NeuralStepper::separate_in_passes(const Model& model, const State& state, const std::vector<char>& pinned,
+                                      Positions* x_m, Positions* x) {
+  const double t_end = state.t + model.dt();
+  for (int pass = 1;; ++pass) {
+    Positions displacement;
+    {
+      PhaseClock clock(&times_->contact_ms);
+      const Positions predicted = *x;
+      contact_->separate(state, t_end, pinned, x);
+      displacement = *x - predicted;
+    }
+    if (pass >= options_.contact_iterations || displacement.cwiseAbs().maxCoeff() == 0.0) {
+      *x_m += displacement;
+      return;
+    }
+    *x_m += spread_ ? spread_->spread(displacement, pinned) : displacement;
+    *x = *x_m;
+    predict_and_search(model, state, pinned, *x_m, x);
+  }
 }
 
 void NeuralStepper::do_step(const Model& model, const State& state, State* next, StepStats* stats) {
@@ -146,24 +174,15 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   //     impulse, so it joins the momentum step's for the projection's targets.
   //     With contact_iterations > 1 the network runs again from the momentum
   //     step plus that displacement (spread, with contact_spread_rings), until
-  //     no vertex needs separating; the last pass's stays per vertex.
-  int passes = 1;
+  //     no vertex needs separating; the last pass's stays per vertex. With
+  //     contact_compliance the compliant solve replaces the passes, and its
+  //     contact impulse joins x_m the same way.
   if (contact_ && options_.contact_after_network) {
-    for (int& pass = passes;; ++pass) {
-      Positions displacement;
-      {
-        PhaseClock clock(&t.contact_ms);
-        const Positions predicted = next->x;
-        contact_->separate(state, t_end, pinned, &next->x);
-        displacement = next->x - predicted;
-      }
-      if (pass >= options_.contact_iterations || displacement.cwiseAbs().maxCoeff() == 0.0) {
-        x_m += displacement;
-        break;
-      }
-      x_m += spread_ ? spread_->spread(displacement, pinned) : displacement;
-      next->x = x_m;
-      predict_and_search(model, state, pinned, x_m, &next->x);
+    if (compliance_) {
+      PhaseClock clock(&t.contact_ms);
+      x_m += compliance_->correct(model, *contact_, t_end, pinned, &next->x);
+    } else {
+      separate_in_passes(model, state, pinned, &x_m, &next->x);
     }
   }
   // 2c. Refinement: ie-qn iterations on the full eq. 9 potential.

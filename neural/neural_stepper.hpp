@@ -49,6 +49,11 @@ struct NeuralOptions {
   /// the network again from the momentum step plus the contact displacements
   /// of passes 1..k (docs/neural.md, "Coupled contact"). 1: a single pass.
   int contact_iterations = 1;
+  /// With contact after the network: the compliant contact solve
+  /// (neural/contact_compliance.hpp; docs/neural.md, "Compliant contact")
+  /// in place of the per-vertex separation, after one network pass. It needs
+  /// contact_iterations = 1.
+  bool contact_compliance = false;
   /// With colliders: spread every contact displacement the network's target
   /// receives (the momentum step's and, between passes, the second contact
   /// solve's) over the contact vertex's k-ring in proportion to mass
@@ -80,6 +85,7 @@ struct NeuralOptions {
 class NeuralStepper : public Stepper {
  public:
   NeuralStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options);
+  ~NeuralStepper() override;
   const NetworkWeights& weights() const { return *weights_; }
   const NeuralOptions& options() const { return options_; }
   /// Floating-point operations of the network in the last step.
@@ -112,6 +118,9 @@ class NeuralStepper : public Stepper {
   /// Step 2 and 2a: the prediction from x_m (in *x), then its line search.
   void predict_and_search(const Model& model, const State& start, const std::vector<char>& pinned,
                           const Positions& x_m, Positions* x);
+  /// Step 2b by the coupled passes (contact_iterations).
+  void separate_in_passes(const Model& model, const State& state, const std::vector<char>& pinned,
+                         Positions* x_m, Positions* x);
   /// Step 2c: options().refine_iterations ie-qn iterations from *x.
   void refine(const Model& model, const State& state, Positions* x, StepStats* stats);
 
@@ -121,6 +130,7 @@ class NeuralStepper : public Stepper {
   MeshGraph graph_;
   std::unique_ptr<class MomentumStepContact> contact_;
   std::unique_ptr<ContactImpulseSpread> spread_;
+  std::unique_ptr<class ContactCompliance> compliance_;  ///< with contact_compliance and colliders
   std::unique_ptr<QuasiNewtonStepper> refiner_;  ///< with refine_iterations > 0
   std::unique_ptr<NetworkLineSearch> line_search_;  ///< with line_search, for the bound model
   NeuralPhaseTimes* times_ = nullptr;

@@ -22,10 +22,12 @@ add_library(impulse_sim
   momentum_step.cpp
   momentum_drift.cpp
   newton_solver.cpp
+  nonnegative_qp.cpp
   line_search.cpp
   potential.cpp
   quasi_newton_solver.cpp
   quasi_newton_stepper.cpp
+  rest_step_hessian.cpp
   step_potential.cpp
   stepper.cpp
   warnings.cpp

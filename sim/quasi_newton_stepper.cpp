@@ -8,23 +8,16 @@ QuasiNewtonStepper::QuasiNewtonStepper(QuasiNewtonOptions options) : solver_(opt
 
 void QuasiNewtonStepper::bind(const Model& model) {
   step_ = std::make_unique<StepPotential>(model, model.dt());
-  rest_inertia_ = std::make_unique<InertiaEnergy>(model.masses(), model.dt());
-  rest_inertia_->set_target(model.rest_positions());
-  std::vector<const Energy*> terms{rest_inertia_.get()};
-  for (const EnergyPtr& e : model.internal_energies()) terms.push_back(e.get());
-  rest_potential_ = std::make_unique<Potential>(terms, model.vertex_count());
+  rest_hessian_ = std::make_unique<RestStepHessian>(model);
   factored_ = false;
   bound_model_ = model.id();
 }
 
 void QuasiNewtonStepper::update_pins(const Model& model, double t_end, StepStats* stats) {
   if (!step_->update_pins(model, t_end) && factored_) return;
-  rest_potential_->set_pinned(step_->pinned());
   // H0 = M/dt^2 + H_elastic(rest), the free dofs numbered as in the step potential.
-  Eigen::VectorXd unused_gradient;
-  std::vector<double> values;
-  rest_potential_->gradient_and_hessian(model.rest_positions(), true, &unused_gradient, &values);
-  solver_.factor_initial_hessian(rest_potential_->pattern(), values, stats);
+  const std::vector<double>& values = rest_hessian_->assemble(model, step_->pinned());
+  solver_.factor_initial_hessian(rest_hessian_->pattern(), values, stats);
   factored_ = true;
 }
 

@@ -9,6 +9,7 @@
 
 #include "sim/inertia_energy.hpp"
 #include "sim/quasi_newton_solver.hpp"
+#include "sim/rest_step_hessian.hpp"
 #include "sim/step_potential.hpp"
 #include "sim/stepper.hpp"
 
@@ -36,8 +37,7 @@ class QuasiNewtonStepper final : public Stepper {
   QuasiNewtonSolver solver_;
   std::uint64_t bound_model_ = 0;  ///< Model::id() of the model the caches are for
   std::unique_ptr<StepPotential> step_;            ///< what is minimized
-  std::unique_ptr<InertiaEnergy> rest_inertia_;    ///< H0's inertia term (its target is irrelevant)
-  std::unique_ptr<Potential> rest_potential_;      ///< inertia + internal: H0's terms
+  std::unique_ptr<RestStepHessian> rest_hessian_;  ///< H0, assembled per pin set
   bool factored_ = false;
 };
 

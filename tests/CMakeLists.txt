@@ -22,6 +22,7 @@ add_executable(test_sim
   sim/test_mesh_topology.cpp
   sim/test_spd_projection.cpp
   sim/test_neo_hookean_eigensystem.cpp
+  sim/test_nonnegative_qp.cpp
   sim/test_deformation_gradient.cpp
   sim/test_quasi_newton.cpp
   sim/test_model_builder.cpp
@@ -82,6 +83,7 @@ target_compile_definitions(test_contact PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_AS
 gtest_discover_tests(test_contact DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(test_neural
+  neural/test_contact_compliance.cpp
   neural/test_contact_impulse_spread.cpp
   neural/test_impulse_assembly.cpp
   neural/test_model_caches.cpp

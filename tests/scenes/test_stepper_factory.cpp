@@ -74,6 +74,8 @@ TEST(StepperFactory, BadNeuralOptionsNameTheirPath) {
        "steppers.momentum-gnn.contact_spread_rings: expected an integer, got a string \"2\""},
       {{{"weights", "w.h5"}, {"contact_after_network", 1}},
        "steppers.momentum-gnn.contact_after_network: expected true or false"},
+      {{{"weights", "w.h5"}, {"contact_compliance", true}, {"contact_iterations", 6}},
+       "steppers.momentum-gnn.contact_compliance: runs one network pass: contact_iterations must be 1, not 6"},
       {{{"weights", "w.h5"}, {"contact_iteration", 3}},
        "steppers.momentum-gnn.contact_iteration: unknown option"},
   };
