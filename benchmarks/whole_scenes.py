@@ -2,13 +2,13 @@
 other steppers), the way a user runs it: `impulse run SCENE --stepper S`.
 
 A 60-step median says little about a scene whose hard part comes later (the
-tennis ball lands at step 30 and rests from step 60 on, every resting step
-with its 6 coupled contact passes). This reports, per scene and stepper, the
+tennis ball lands at step 30 and rests from step 60 on: with the 6 coupled
+contact passes it ran until 2026-12-24, every resting step took all 6). This reports, per scene and stepper, the
 median and the mean ms per step over all of the scene's steps (the first, with
 its set-up, included) and their sum, and per scene the ratio of the first
 stepper's to each other's, by median and by mean (the mean is the ratio of the
 whole runs' step times). The per-step times are the `ms` column of
-`diagnostics.csv` (docs/formats.md). With --repeats R the steppers run in
+`diagnostics.csv` (docs/file-formats.md). With --repeats R the steppers run in
 turn R times and each figure is the median over the R runs.
 
     PYTHONPATH=python /usr/bin/python3 benchmarks/whole_scenes.py \
