@@ -1,6 +1,7 @@
 #include "neural/contact_compliance.hpp"
 
 #include <chrono>
+#include <string>
 
 #include "sim/model.hpp"
 #include "sim/nonnegative_qp.hpp"
@@ -13,8 +14,9 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-ContactCompliance::ContactCompliance(const Model& model)
-    : hessian_(model), responses_(size_t(model.vertex_count())), masses_(model.masses()) {}
+ContactCompliance::ContactCompliance(const Model& model, double response_budget_bytes)
+    : hessian_(model), responses_(size_t(model.vertex_count())), masses_(model.masses()),
+      response_budget_(response_budget_bytes) {}
 
 void ContactCompliance::update_pins(const Model& model, const std::vector<char>& pinned) {
   if (factored_ && pinned == factored_pins_) return;
@@ -24,16 +26,20 @@ void ContactCompliance::update_pins(const Model& model, const std::vector<char>&
   if (!cholmod_.factorize(values))
     throw SimulationError("compliant contact: the rest-state Hessian M/dt^2 + H(rest) is not positive definite");
   stats_.factorization_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  for (auto& r : responses_) r.resize(0, 0);
+  drop_responses();
   factored_pins_ = pinned;
   factored_ = true;
 }
 
 const Eigen::MatrixXd& ContactCompliance::response(int v) {
-  Eigen::MatrixXd& r = responses_[size_t(v)];
-  if (r.size() > 0) return r;
+  if (responses_[size_t(v)].size() > 0) return responses_[size_t(v)];
   const Potential& layout = hessian_.layout();
   const int n = layout.free_dof_count(), dof = layout.free_dof(v);
+  const double bytes = 3.0 * n * sizeof(double);
+  if (response_bytes_ + bytes > response_budget_) drop_responses();
+  response_bytes_ += bytes;
+  ++stats_.columns_computed;
+  Eigen::MatrixXd& r = responses_[size_t(v)];
   r.resize(n, 3);
   Eigen::VectorXd e = Eigen::VectorXd::Zero(n), column;
   for (int k = 0; k < 3; ++k) {
@@ -43,6 +49,12 @@ const Eigen::MatrixXd& ContactCompliance::response(int v) {
     e[dof + k] = 0.0;
   }
   return r;
+}
+
+void ContactCompliance::drop_responses() {
+  for (auto& r : responses_) r.resize(0, 0);
+  response_bytes_ = 0.0;
+  ++drops_;
 }
 
 void ContactCompliance::add_entering(const MomentumStepContact& contact, const Positions& x, double t_end,
@@ -64,7 +76,17 @@ void ContactCompliance::solve_round(const MomentumStepContact& contact, double t
   // W = C H0^{-1} C^T from the response columns' 3x3 blocks at the contact vertices.
   Eigen::MatrixXd W(n, n);
   std::vector<const Eigen::MatrixXd*> R(static_cast<size_t>(n), nullptr);
-  for (int b = 0; b < n; ++b) R[size_t(b)] = &response((*contacts)[size_t(b)].vertex);
+  const double needed = 3.0 * n * layout.free_dof_count() * sizeof(double);
+  if (needed > response_budget_)
+    throw SimulationError("compliant contact: " + std::to_string(n) + " vertices in contact need " +
+                          std::to_string(needed / (1024 * 1024)) + " MB of response columns, over their " +
+                          std::to_string(response_budget_ / (1024 * 1024)) + " MB budget (contact_compliance is for bodies resting on few vertices)");
+  // A drop while gathering frees the columns already gathered: gather again (then they fit).
+  for (int generation = drops_;;) {
+    for (int b = 0; b < n; ++b) R[size_t(b)] = &response((*contacts)[size_t(b)].vertex);
+    if (generation == drops_) break;
+    generation = drops_;
+  }
   for (int a = 0; a < n; ++a) {
     const Contact& ca = (*contacts)[size_t(a)];
     const int dof = layout.free_dof(ca.vertex);

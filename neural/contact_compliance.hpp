@@ -30,7 +30,10 @@
 // dt^2 f_c n_c / m_c at each contact vertex, for the velocity projection.
 //
 // The columns H0^{-1} e of each vertex ever in contact (3 per vertex, one
-// triangular solve pair each) are kept until the model or the pin set changes.
+// triangular solve pair each) are kept until the model or the pin set changes,
+// or until they would pass their budget (512 MB by default; then they are dropped and
+// computed again as needed). It is meant for bodies that rest on few
+// vertices: the QP's active-set steps cost O(k^3) for k vertices in contact.
 #include <cstdint>
 #include <vector>
 
@@ -48,14 +51,17 @@ struct ComplianceStats {
   int contacts = 0;  ///< vertices in the last round's solve
   int rounds = 0;
   int qp_iterations = 0;
+  int columns_computed = 0;  ///< vertices whose response columns this step computed
   double factorization_ms = 0.0;  ///< H0's analysis and factorization, when they ran
 };
 
 class ContactCompliance {
  public:
   static constexpr int kMaxRounds = 4;
+  static constexpr double kResponseBudgetBytes = 512.0 * 1024 * 1024;
 
-  explicit ContactCompliance(const Model& model);
+  /// response_budget_bytes: the most the response columns may hold.
+  explicit ContactCompliance(const Model& model, double response_budget_bytes = kResponseBudgetBytes);
   /// Moves *x (the network's prediction) by H0^{-1} C^T f and returns the
   /// contact impulse as a displacement of the momentum step's target (zero
   /// rows away from contact).
@@ -72,6 +78,7 @@ class ContactCompliance {
   void update_pins(const Model& model, const std::vector<char>& pinned);
   /// H0^{-1} for the 3 dofs of vertex v: (free dofs) x 3, computed on first use.
   const Eigen::MatrixXd& response(int v);
+  void drop_responses();
   /// Adds the contact vertices of x not yet in `contacts` (distance below d_hat).
   void add_entering(const MomentumStepContact& contact, const Positions& x, double t_end,
                     const std::vector<char>& pinned, std::vector<Contact>* contacts) const;
@@ -84,6 +91,9 @@ class ContactCompliance {
   std::vector<char> factored_pins_;
   bool factored_ = false;
   std::vector<Eigen::MatrixXd> responses_;  ///< per vertex; empty until used
+  double response_budget_;
+  double response_bytes_ = 0.0;             ///< held by responses_
+  int drops_ = 0;                           ///< times responses_ was dropped
   Eigen::VectorXd masses_;
   ComplianceStats stats_;
 };

@@ -6,6 +6,7 @@
 #include "neural/contact_compliance.hpp"
 #include "scenes/scene_builder.hpp"
 #include "sim/model.hpp"
+#include "sim/stepper.hpp"
 
 namespace impulse::testing {
 namespace {
@@ -85,6 +86,44 @@ TEST(ContactCompliance, LeavesABodyOutsideTheContactLayerAndPinsAlone) {
   EXPECT_EQ((x.row(pin) - pressed.row(pin)).norm(), 0.0);
   EXPECT_EQ(shift.row(pin).norm(), 0.0);
   EXPECT_GT(shift.col(1).maxCoeff(), 0.0);
+}
+
+TEST(ContactCompliance, ABudgetTooSmallForTheColumnsRecomputesThemOrStopsWithTheCount) {
+  const BuiltScene s = block_on_the_ground();
+  const Model& model = s.model;
+  auto contact = model.contact()->make_momentum_step_contact(model);
+  const std::vector<char> pinned(size_t(model.vertex_count()), 0);
+  Positions pressed = model.rest_positions();
+  pressed.col(1).array() -= 0.003;
+  Positions expected = pressed;
+  ContactCompliance unlimited(model);
+  unlimited.correct(model, *contact, model.dt(), pinned, &expected);
+  const int k = unlimited.last_stats().contacts;
+  ASSERT_GT(k, 2);
+  const double column_bytes = 3.0 * 3 * model.vertex_count() * sizeof(double);  // no pins: every dof free
+  // Room for this contact set's columns and no more: after a tilted state
+  // (another contact set) they no longer fit beside its columns, so they are
+  // dropped and computed again, with the same result.
+  ContactCompliance tight(model, k * column_bytes);
+  Positions tilted = model.rest_positions();
+  tilted.col(1).array() += 0.5 * tilted.col(0).array();  // only the low edge in contact
+  Positions x = tilted;
+  tight.correct(model, *contact, model.dt(), pinned, &x);
+  ASSERT_LT(tight.last_stats().contacts, k);
+  x = pressed;
+  tight.correct(model, *contact, model.dt(), pinned, &x);
+  EXPECT_GE(tight.last_stats().columns_computed, k) << "every column of the pressed set, computed again";
+  EXPECT_EQ((x - expected).norm(), 0.0);
+  unlimited.correct(model, *contact, model.dt(), pinned, &x);
+  EXPECT_EQ(unlimited.last_stats().columns_computed, 0) << "kept from the first step";
+  ContactCompliance too_small(model, (k - 1) * column_bytes);
+  x = pressed;
+  try {
+    too_small.correct(model, *contact, model.dt(), pinned, &x);
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(k) + " vertices in contact"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
