@@ -79,7 +79,7 @@ endif()
 # shipped weights and meshes (assets/), the scenes, the Python package with its
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
 # them from its own location (io/install_layout.hpp).
-install(TARGETS impulse impulse-file-reader impulse-msh-reader RUNTIME DESTINATION bin)
+install(TARGETS impulse impulse-launcher impulse-file-reader impulse-msh-reader RUNTIME DESTINATION bin)
 install(TARGETS impulse_mesher LIBRARY DESTINATION lib)  # found as <prefix>/lib (io/install_layout.hpp)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)

@@ -11,6 +11,12 @@ add_executable(impulse
 )
 target_include_directories(impulse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse PRIVATE impulse::eval impulse::datagen impulse::scenes impulse::io impulse::sim CLI11::CLI11)
+# The program is built as impulse-main; `impulse` is its launcher
+# (app/launcher_main.c: the heap on transparent huge pages), beside it.
+set_target_properties(impulse PROPERTIES OUTPUT_NAME impulse-main)
+add_executable(impulse-launcher launcher_main.c)
+set_target_properties(impulse-launcher PROPERTIES OUTPUT_NAME impulse)
+add_dependencies(impulse-launcher impulse)
 # IMPULSE_VERSION: the project() version, the one place it is written.
 target_compile_definitions(impulse PRIVATE IMPULSE_VERSION="impulse ${PROJECT_VERSION}"
                                           IMPULSE_PYTHON="/usr/bin/python3")

@@ -55,8 +55,8 @@ add_executable(test_scenes
 target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main hdf5::hdf5)
 target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}"
                                                IMPULSE_PAPER_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/paper"
-                                               IMPULSE_BIN="$<TARGET_FILE:impulse>")
-add_dependencies(test_scenes impulse)
+                                               IMPULSE_BIN="$<TARGET_FILE:impulse-launcher>")
+add_dependencies(test_scenes impulse-launcher)
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 
@@ -65,11 +65,11 @@ add_executable(test_app
   app/test_cli.cpp
 )
 target_link_libraries(test_app PRIVATE impulse_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>"
+target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse-launcher>"
                                            IMPULSE_EXPECTED_VERSION="impulse ${PROJECT_VERSION}"
                                            IMPULSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/examples"
                                            IMPULSE_BAD_INPUT_DIR="${PROJECT_SOURCE_DIR}/tests/data/bad")
-add_dependencies(test_app impulse)
+add_dependencies(test_app impulse-launcher)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(test_contact
@@ -128,9 +128,9 @@ foreach(variant short full)
   add_executable(test_hard_cases_${variant} hard_cases/test_hard_cases.cpp)
   target_link_libraries(test_hard_cases_${variant} PRIVATE impulse_test_support GTest::gtest_main
                         nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_hard_cases_${variant} PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse>"
+  target_compile_definitions(test_hard_cases_${variant} PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse-launcher>"
                              IMPULSE_HARD_CASES_DIR="${PROJECT_SOURCE_DIR}/tests/hard_cases")
-  add_dependencies(test_hard_cases_${variant} impulse)
+  add_dependencies(test_hard_cases_${variant} impulse-launcher)
 endforeach()
 target_compile_definitions(test_hard_cases_full PRIVATE IMPULSE_HARD_CASES_FULL=1)
 gtest_discover_tests(test_hard_cases_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" TEST_PREFIX "short.")

@@ -351,6 +351,32 @@ TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
   EXPECT_TRUE(std::filesystem::exists(out / "trajectory.xdmf"));
 }
 
+// The program executes itself once with glibc.malloc.hugetlb=1
+// (sim/huge_page_malloc.hpp): the running process has the tunable in its
+// environment, and malloc's memory advised onto huge pages ("hg" in smaps).
+TEST(Cli, ARunHasItsHeapAdvisedOntoHugePages) {
+  if (const char* t = std::getenv("GLIBC_TUNABLES"); t && std::string(t).find("glibc.malloc.hugetlb") != std::string::npos)
+    GTEST_SKIP() << "GLIBC_TUNABLES already chooses: " << t;
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(100000));
+  const pid_t pid = start_long_run(scene, dir / "out");
+  ASSERT_GT(pid, 0);
+  wait_for_diagnostics(dir / "out", 3);
+  std::ifstream environ_file("/proc/" + std::to_string(pid) + "/environ");
+  const std::string environ_text((std::istreambuf_iterator<char>(environ_file)), std::istreambuf_iterator<char>());
+  std::ifstream smaps("/proc/" + std::to_string(pid) + "/smaps");
+  int advised = 0;
+  for (std::string line; std::getline(smaps, line);)
+    if (line.rfind("VmFlags:", 0) == 0 && line.find(" hg") != std::string::npos) ++advised;
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_NE(environ_text.find(std::string("GLIBC_TUNABLES=glibc.malloc.hugetlb=1") + '\0'), std::string::npos);
+  EXPECT_GT(advised, 0) << "no mapping advised onto huge pages";
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << "the re-executed program still handles SIGINT";
+}
+
 // A network that blows up (decoder outputs scaled by 1e37) stops cleanly: exit
 // 3 naming the step and the reason, and every frame written before it finite.
 TEST(Cli, ANetworkThatBlowsUpStopsWithExitThreeAndWritesNoNaN) {

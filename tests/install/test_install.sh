@@ -15,6 +15,7 @@ for f in assets/weights/momentum_gnn_solid.h5 python/impulse/report.py scenes/pa
 done
 [ -x "$prefix/bin/impulse-file-reader" ] || { echo "not installed: bin/impulse-file-reader"; exit 1; }
 [ -x "$prefix/bin/impulse-msh-reader" ] || { echo "not installed: bin/impulse-msh-reader"; exit 1; }
+[ -x "$prefix/bin/impulse-main" ] || { echo "not installed: bin/impulse-main"; exit 1; }
 mkdir "$work/elsewhere" && cd "$work/elsewhere"
 cat > cube.json <<'SCENE'
 {"time": {"dt": 0.01, "steps": 4},
