@@ -14,9 +14,9 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-ContactCompliance::ContactCompliance(const Model& model, double response_budget_bytes)
+ContactCompliance::ContactCompliance(const Model& model, double response_budget_bytes, int max_rounds)
     : hessian_(model), responses_(size_t(model.vertex_count())), masses_(model.masses()),
-      response_budget_(response_budget_bytes) {}
+      response_budget_(response_budget_bytes), max_rounds_(max_rounds) {}
 
 void ContactCompliance::update_pins(const Model& model, const std::vector<char>& pinned) {
   if (factored_ && pinned == factored_pins_) return;
@@ -125,12 +125,13 @@ Positions ContactCompliance::correct(const Model& model, const MomentumStepConta
   update_pins(model, pinned);
   std::vector<Contact> contacts;
   add_entering(contact, *x, t_end, pinned, &contacts);
-  for (int round = 0; round < kMaxRounds && !contacts.empty(); ++round) {
+  for (int round = 0; round < max_rounds_ && !contacts.empty(); ++round) {
     solve_round(contact, t_end, &contacts, x);
     ++stats_.rounds;
     const size_t before = contacts.size();
     add_entering(contact, *x, t_end, pinned, &contacts);
     if (contacts.size() == before) break;
+    if (round + 1 == max_rounds_) stats_.unresolved = int(contacts.size() - before);
   }
   stats_.contacts = int(contacts.size());
   Positions target_shift = Positions::Zero(x->rows(), 3);

@@ -21,7 +21,8 @@
 // is held in one network pass, and a force can also shrink between rounds.
 // While the correction moves further vertices into the layer, another round
 // re-linearizes at the corrected positions with them added (at most
-// kMaxRounds); a round's forces replace the last one's, so they can shrink.
+// kMaxRounds; the caller separates any still entering per vertex); a round's
+// forces replace the last one's, so they can shrink.
 //
 // Momentum: H0 T = M T / dt^2 for a rigid translation T (the elastic energy is
 // translation invariant), so sum_i m_i dx_i / dt = dt sum_c f_c n_c exactly:
@@ -52,6 +53,9 @@ struct ComplianceStats {
   int rounds = 0;
   int qp_iterations = 0;
   int columns_computed = 0;  ///< vertices whose response columns this step computed
+  /// Vertices that entered the contact layer after the last round allowed
+  /// (max_rounds): left for the caller's per-vertex separation.
+  int unresolved = 0;
   double factorization_ms = 0.0;  ///< H0's analysis and factorization, when they ran
 };
 
@@ -60,8 +64,10 @@ class ContactCompliance {
   static constexpr int kMaxRounds = 4;
   static constexpr double kResponseBudgetBytes = 512.0 * 1024 * 1024;
 
-  /// response_budget_bytes: the most the response columns may hold.
-  explicit ContactCompliance(const Model& model, double response_budget_bytes = kResponseBudgetBytes);
+  /// response_budget_bytes: the most the response columns may hold;
+  /// max_rounds: linearized solves per step.
+  explicit ContactCompliance(const Model& model, double response_budget_bytes = kResponseBudgetBytes,
+                             int max_rounds = kMaxRounds);
   /// Moves *x (the network's prediction) by H0^{-1} C^T f and returns the
   /// contact impulse as a displacement of the momentum step's target (zero
   /// rows away from contact).
@@ -92,6 +98,7 @@ class ContactCompliance {
   bool factored_ = false;
   std::vector<Eigen::MatrixXd> responses_;  ///< per vertex; empty until used
   double response_budget_;
+  int max_rounds_;
   double response_bytes_ = 0.0;             ///< held by responses_
   int drops_ = 0;                           ///< times responses_ was dropped
   Eigen::VectorXd masses_;

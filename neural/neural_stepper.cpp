@@ -181,6 +181,11 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
     if (compliance_) {
       PhaseClock clock(&t.contact_ms);
       x_m += compliance_->correct(model, *contact_, t_end, pinned, &next->x);
+      if (compliance_->last_stats().unresolved > 0) {  // still entering after the last round
+        const Positions corrected = next->x;
+        contact_->separate(state, t_end, pinned, &next->x);
+        x_m += next->x - corrected;
+      }
     } else {
       separate_in_passes(model, state, pinned, &x_m, &next->x);
     }

@@ -11,14 +11,14 @@
 namespace impulse::testing {
 namespace {
 
-BuiltScene block_on_the_ground() {
+BuiltScene block_on_the_ground(double youngs_modulus = 5e4) {
   const nlohmann::json scene = {
       {"time", {{"dt", 0.01}, {"steps", 1}}},
       {"contact", {{"stiffness", 1e6}, {"thickness", 0.005}}},
       {"bodies",
        {{{"type", "solid"},
          {"mesh", {{"primitive", "box"}, {"size", {0.2, 0.1, 0.2}}, {"resolution", 0.05}}},
-         {"material", {{"youngs_modulus", 5e4}, {"poisson_ratio", 0.35}, {"density", 1000}}},
+         {"material", {{"youngs_modulus", youngs_modulus}, {"poisson_ratio", 0.35}, {"density", 1000}}},
          {"transform", {{"translation", {0, 0.05, 0}}}}}}},
       {"colliders", {{{"type", "plane"}}}}};
   return build_scene(parse_scene(scene, "t.json"));
@@ -86,6 +86,30 @@ TEST(ContactCompliance, LeavesABodyOutsideTheContactLayerAndPinsAlone) {
   EXPECT_EQ((x.row(pin) - pressed.row(pin)).norm(), 0.0);
   EXPECT_EQ(shift.row(pin).norm(), 0.0);
   EXPECT_GT(shift.col(1).maxCoeff(), 0.0);
+}
+
+TEST(ContactCompliance, VerticesTheCorrectionBringsIntoContactGetAnotherRoundOrAreReported) {
+  const BuiltScene s = block_on_the_ground(5e8);  // stiff: within a step it turns nearly as a whole
+  const Model& model = s.model;
+  auto contact = model.contact()->make_momentum_step_contact(model);
+  const std::vector<char> pinned(size_t(model.vertex_count()), 0);
+  // Lifted 5.5 mm but for one edge row pressed 1 mm into the ground: pushing
+  // that row up turns the block, and its far edge comes down into the layer.
+  Positions stepped = model.rest_positions();
+  stepped.col(1).array() += 0.0055;
+  for (int i = 0; i < model.vertex_count(); ++i)
+    if (stepped(i, 0) < -0.09) stepped(i, 1) -= 0.0065;
+  Positions x = stepped;
+  ContactCompliance one_round(model, ContactCompliance::kResponseBudgetBytes, 1);
+  one_round.correct(model, *contact, model.dt(), pinned, &x);
+  EXPECT_EQ(one_round.last_stats().rounds, 1);
+  EXPECT_GT(one_round.last_stats().unresolved, 0) << "vertices entered after the only round";
+  x = stepped;
+  ContactCompliance rounds(model);
+  rounds.correct(model, *contact, model.dt(), pinned, &x);
+  EXPECT_GT(rounds.last_stats().rounds, 1);
+  EXPECT_EQ(rounds.last_stats().unresolved, 0);
+  for (int i = 0; i < model.vertex_count(); ++i) EXPECT_GT(x(i, 1), 0.0) << "vertex " << i << " below the ground";
 }
 
 TEST(ContactCompliance, ABudgetTooSmallForTheColumnsRecomputesThemOrStopsWithTheCount) {
