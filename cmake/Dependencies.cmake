@@ -39,6 +39,8 @@ add_library(impulse_openvdb INTERFACE)
 target_include_directories(impulse_openvdb SYSTEM INTERFACE ${OPENVDB_INCLUDE_DIR})
 target_link_libraries(impulse_openvdb INTERFACE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# SHA-256 of the shipped files (io/shipped_checksums.hpp); HDF5 already loads libcrypto.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 CONFIG REQUIRED)
 
 if(IMPULSE_BUILD_TESTS)

@@ -13,6 +13,7 @@ add_library(impulse_io
   install_layout.cpp
   json_reader.cpp
   output_error.cpp
+  shipped_checksums.cpp
   trajectory_file.cpp
   trajectory_recovery.cpp
   weights_file.cpp
@@ -20,6 +21,6 @@ add_library(impulse_io
 )
 add_library(impulse::io ALIAS impulse_io)
 target_include_directories(impulse_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_io PUBLIC impulse::sim impulse::neural nlohmann_json::nlohmann_json PRIVATE hdf5::hdf5 ${CMAKE_DL_LIBS})
+target_link_libraries(impulse_io PUBLIC impulse::sim impulse::neural nlohmann_json::nlohmann_json PRIVATE hdf5::hdf5 OpenSSL::Crypto ${CMAKE_DL_LIBS})
 target_compile_definitions(impulse_io PRIVATE IMPULSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              IMPULSE_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -13,10 +13,13 @@
 // message on standard error; anything else (a signal, a sanitizer's exit) is a
 // crash. A file that read cleanly, or that impulse wrote itself in this
 // process, is remembered (device, inode, size, modification time) and read
-// once from then on.
+// once from then on. A file the project ships, listed with its SHA-256 in the
+// SHA256SUMS beside it and unchanged, is read once too (io/shipped_checksums.hpp).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+
+#include "io/shipped_checksums.hpp"
 
 namespace impulse {
 
@@ -55,7 +58,7 @@ void remember_known_good(const std::filesystem::path& path);
 /// for read() to throw here, with its own type and message.
 template <typename Error, typename Read>
 auto read_guarded(const std::filesystem::path& path, const std::string& kind, Read read) {
-  if (!is_known_good(path)) {
+  if (!is_known_good(path) && !matches_shipped_checksum(path)) {
     try {
       read_in_fresh_process(kind, path);
     } catch (const FileReaderCrashed& e) {

@@ -9,7 +9,7 @@ packages=(
   ocl-icd-opencl-dev  # libdnnl-dev's CMake config requires OpenCL, only a Recommends of it
   libhdf5-dev hdf5-tools libassimp-dev libopenvdb-dev coinor-libipopt-dev
   libgmsh-dev gmsh python3-gmsh
-  nlohmann-json3-dev libcli11-dev
+  nlohmann-json3-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-torch python3-h5py python3-numpy
   python3-matplotlib python3-pytest

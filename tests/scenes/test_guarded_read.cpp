@@ -12,6 +12,7 @@
 #include "io/child_process.hpp"
 #include "io/guarded_read.hpp"
 #include "io/install_layout.hpp"
+#include "io/shipped_checksums.hpp"
 #include "io/weights_file.hpp"
 
 namespace impulse {
@@ -63,6 +64,39 @@ TEST_F(GuardedRead, AnUntrustedFileIsReadByTheReaderProgramFirst) {
   setenv("IMPULSE_FILE_READER", script("segfault.sh", "kill -SEGV $$").c_str(), 1);
   EXPECT_EQ(error_of(file),
             file.string() + ": the HDF5 library crashed (signal 11, Segmentation fault) reading the file; it is corrupt");
+}
+
+TEST_F(GuardedRead, AShippedFileListedWithItsSha256IsReadWithoutTheReaderProgramUntilItChanges) {
+  const fs::path file = copy_of_shipped_weights("shipped.h5");
+  const std::string sum = sha256_of_file(file);
+  ASSERT_EQ(sum.size(), 64u);
+  std::ofstream(dir_ / "SHA256SUMS") << std::string(64, '0') << "  other.h5\n" << sum << "  shipped.h5\n";
+  EXPECT_TRUE(matches_shipped_checksum(file));
+  setenv("IMPULSE_FILE_READER", script("fails.sh", "exit 1").c_str(), 1);
+  EXPECT_EQ(error_of(file), "") << "listed and unchanged: read here, the failing reader not run";
+  // One byte changed (a new file: the process has not read it): checked again, by the failing reader.
+  const fs::path changed = copy_of_shipped_weights("changed.h5");
+  {
+    std::fstream f(changed, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-1, std::ios::end);
+    f.put('\x5a');
+  }
+  std::ofstream(dir_ / "SHA256SUMS", std::ios::app) << sum << "  changed.h5\n";
+  EXPECT_FALSE(matches_shipped_checksum(changed));
+  EXPECT_NE(error_of(changed).find("the HDF5 library stopped without a result"), std::string::npos);
+  EXPECT_FALSE(matches_shipped_checksum(dir_ / "unlisted.h5"));
+}
+
+TEST_F(GuardedRead, TheShippedWeightsMatchTheirSha256Sums) {
+  int listed = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(IMPULSE_ASSETS_DIR) / "weights"))
+    if (entry.path().extension() == ".h5") {
+      EXPECT_TRUE(matches_shipped_checksum(entry.path()))
+          << entry.path() << ": not in assets/weights/SHA256SUMS or changed since "
+          << "(update: cd assets/weights && sha256sum *.h5 > SHA256SUMS)";
+      ++listed;
+    }
+  EXPECT_EQ(listed, 4);
 }
 
 TEST_F(GuardedRead, AFileReadCleanlyOrWrittenHereIsReadOnce) {
