@@ -79,7 +79,11 @@ void add_phases(const NeuralPhaseTimes& t, NeuralPhaseTimes* sum) {
 
 /// For the network steppers: the mean ms per step of each phase (StepStats::neural).
 void print_phases(long steps, const NeuralPhaseTimes& sum) {
-  if (steps <= 0 || sum.network_ms() == 0.0) return;
+  // Every phase is zero only for a stepper that has none (ie, ie-qn); a
+  // network stepper whose network skipped every pass still shows its phases.
+  const bool any = sum.momentum_step_ms > 0.0 || sum.features_ms > 0.0 || sum.network_ms() > 0.0 ||
+                   sum.projection_ms > 0.0;
+  if (steps <= 0 || !any) return;
   const double n = double(steps);
   std::printf("network step phases ms/step (mean): momentum step %.2f, features %.2f, network %.2f "
               "(matmul %.2f, pointwise %.2f, gather/scatter %.2f), impulses %.2f, line search %.2f, contact %.2f, "

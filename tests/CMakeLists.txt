@@ -68,6 +68,7 @@ target_link_libraries(test_app PRIVATE impulse_test_support GTest::gtest_main nl
 target_compile_definitions(test_app PRIVATE IMPULSE_BIN="$<TARGET_FILE:impulse-launcher>"
                                            IMPULSE_EXPECTED_VERSION="impulse ${PROJECT_VERSION}"
                                            IMPULSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/examples"
+                                           IMPULSE_PAPER_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/paper"
                                            IMPULSE_BAD_INPUT_DIR="${PROJECT_SOURCE_DIR}/tests/data/bad")
 add_dependencies(test_app impulse-launcher)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -277,6 +277,20 @@ TEST(Cli, CompareRunsFamiliesAndListsTheirParetoFronts) {
       << bad.output;
 }
 
+// The phase split is printed for a network stepper also when its network
+// skipped every pass (cloth_release's free fall), and not for ie.
+TEST(Cli, ANetworkRunPrintsItsPhasesEvenWhenTheNetworkSkippedEveryPass) {
+  const auto dir = fresh_directory();
+  const std::string scene = std::string(IMPULSE_PAPER_SCENES_DIR) + "/cloth_release.json";
+  const Result net = run("run " + scene + " --stepper momentum-gnn --steps 3 --out " + (dir / "n").string());
+  ASSERT_EQ(net.code, 0) << net.output;
+  EXPECT_NE(net.output.find("iterations/step     0.00"), std::string::npos) << "the network skipped: " << net.output;
+  EXPECT_NE(net.output.find("network step phases ms/step (mean): momentum step"), std::string::npos) << net.output;
+  const Result ie = run("run " + scene + " --stepper ie --steps 3 --out " + (dir / "i").string());
+  ASSERT_EQ(ie.code, 0) << ie.output;
+  EXPECT_EQ(ie.output.find("network step phases"), std::string::npos) << ie.output;
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   for (const std::string sub : {"", "run ", "validate ", "info ", "weights ", "weights init ", "weights info ", "dataset ", "dataset merge ", "compare "}) {
     const Result r = run(sub + "--help");
