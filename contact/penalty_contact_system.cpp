@@ -33,6 +33,17 @@ class FrictionTerm final : public StepTerm {
   FrictionEnergy energy_;
 };
 
+/// The nearest of the colliders at time t to p (distance infinite without any).
+DistanceSample nearest_collider(const ColliderList& colliders, const Vec3& p, double t) {
+  DistanceSample nearest;
+  nearest.distance = std::numeric_limits<double>::infinity();
+  for (const auto& c : colliders) {
+    DistanceSample s = c->sample(p, t);
+    if (s.distance < nearest.distance) nearest = std::move(s);
+  }
+  return nearest;
+}
+
 bool has_friction(const ColliderList& colliders) {
   for (const auto& c : colliders)
     if (c->friction() > 0) return true;
@@ -58,13 +69,9 @@ class PerVertexContact final : public MomentumStepContact {
     solve_all(pinned, false, x);
   }
 
-  ContactGap nearest(int vertex, const Vec3& position, double t_end) const override {
-    ContactGap nearest{vertex, std::numeric_limits<double>::infinity(), Vec3::Zero()};
-    for (const auto& c : colliders_) {
-      const DistanceSample s = c->sample(position, t_end);
-      if (s.distance < nearest.distance) nearest = {vertex, s.distance, s.gradient.normalized()};
-    }
-    return nearest;
+  ContactGap nearest(const Vec3& position, double t_end) const override {
+    const DistanceSample s = nearest_collider(colliders_, position, t_end);
+    return {s.distance, colliders_.empty() ? Vec3::Zero() : Vec3(s.gradient.normalized())};
   }
   double thickness() const override { return params_.thickness; }
   double stiffness() const override { return params_.stiffness; }
@@ -135,8 +142,7 @@ ContactStats PenaltyContactSystem::statistics(const Positions& x, double t) cons
   int penetrating = 0;
   double sum = 0.0;
   for (int i = 0; i < x.rows(); ++i) {
-    double d = std::numeric_limits<double>::infinity();
-    for (const auto& c : colliders_) d = std::min(d, c->sample(x.row(i).transpose(), t).distance);
+    const double d = nearest_collider(colliders_, x.row(i).transpose(), t).distance;
     if (d < 0) {
       ++penetrating;
       sum += -d;

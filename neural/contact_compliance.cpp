@@ -1,6 +1,5 @@
 #include "neural/contact_compliance.hpp"
 
-#include <chrono>
 #include <string>
 
 #include "sim/model.hpp"
@@ -8,11 +7,6 @@
 #include "sim/stepper.hpp"
 
 namespace impulse {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-}  // namespace
 
 ContactCompliance::ContactCompliance(const Model& model, double response_budget_bytes, int max_rounds)
     : hessian_(model), responses_(size_t(model.vertex_count())), masses_(model.masses()),
@@ -20,12 +14,10 @@ ContactCompliance::ContactCompliance(const Model& model, double response_budget_
 
 void ContactCompliance::update_pins(const Model& model, const std::vector<char>& pinned) {
   if (factored_ && pinned == factored_pins_) return;
-  const auto t0 = Clock::now();
   const std::vector<double>& values = hessian_.assemble(model, pinned);
   cholmod_.analyze(hessian_.pattern());
   if (!cholmod_.factorize(values))
     throw SimulationError("compliant contact: the rest-state Hessian M/dt^2 + H(rest) is not positive definite");
-  stats_.factorization_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   drop_responses();
   factored_pins_ = pinned;
   factored_ = true;
@@ -63,7 +55,7 @@ void ContactCompliance::add_entering(const MomentumStepContact& contact, const P
   for (const Contact& c : *contacts) present[size_t(c.vertex)] = 1;
   for (int v = 0; v < int(x.rows()); ++v) {
     if (pinned[size_t(v)] || present[size_t(v)]) continue;
-    const ContactGap g = contact.nearest(v, x.row(v).transpose(), t_end);
+    const ContactGap g = contact.nearest(x.row(v).transpose(), t_end);
     if (g.distance < contact.thickness()) contacts->push_back({v, g.normal, 0.0});
   }
 }
@@ -98,7 +90,7 @@ void ContactCompliance::solve_round(const MomentumStepContact& contact, double t
   for (int a = 0; a < n; ++a) {
     const Contact& c = (*contacts)[size_t(a)];
     previous[a] = c.force;
-    q[a] = contact.nearest(c.vertex, x->row(c.vertex).transpose(), t_end).distance - d_hat;
+    q[a] = contact.nearest(x->row(c.vertex).transpose(), t_end).distance - d_hat;
   }
   q -= W * previous;
   Eigen::MatrixXd A = W;

@@ -35,7 +35,6 @@
 // or until they would pass their budget (512 MB by default; then they are dropped and
 // computed again as needed). It is meant for bodies that rest on few
 // vertices: the QP's active-set steps cost O(k^3) for k vertices in contact.
-#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -56,7 +55,6 @@ struct ComplianceStats {
   /// Vertices that entered the contact layer after the last round allowed
   /// (max_rounds): left for the caller's per-vertex separation.
   int unresolved = 0;
-  double factorization_ms = 0.0;  ///< H0's analysis and factorization, when they ran
 };
 
 class ContactCompliance {

@@ -28,13 +28,17 @@ std::string describe_outside(const std::string& name, double lo, double hi, cons
 
 }  // namespace
 
+std::string contact_compliance_conflict(const NeuralOptions& o) {
+  if (!o.contact_compliance || o.contact_iterations == 1) return "";
+  return "runs one network pass: contact_iterations must be 1, not " + std::to_string(o.contact_iterations);
+}
+
 NeuralStepper::NeuralStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options)
     : weights_(std::move(weights)), options_(options) {
   validate_layout(*weights_);
   if (options_.bf16) weights_ = std::make_shared<const NetworkWeights>(with_bf16_products(*weights_));
-  if (options_.contact_compliance && options_.contact_iterations != 1)
-    throw std::invalid_argument("contact_compliance runs one network pass: contact_iterations must be 1, not " +
-                                std::to_string(options_.contact_iterations));
+  if (const std::string conflict = contact_compliance_conflict(options_); !conflict.empty())
+    throw std::invalid_argument("contact_compliance " + conflict);
 }
 
 NeuralStepper::~NeuralStepper() = default;

@@ -82,6 +82,11 @@ struct NeuralOptions {
   bool skip_at_rest = true;
 };
 
+/// What is wrong with contact_compliance's combination with the other
+/// options, to follow "contact_compliance" in an error (empty: nothing). The
+/// stepper throws it; the scene reader names the option's JSON path with it.
+std::string contact_compliance_conflict(const NeuralOptions& options);
+
 class NeuralStepper : public Stepper {
  public:
   NeuralStepper(std::shared_ptr<const NetworkWeights> weights, NeuralOptions options);

@@ -76,9 +76,8 @@ NeuralOptions read_neural(const std::string& name, JsonObject c, std::string* we
   o.contact_after_network = c.boolean("contact_after_network", o.contact_after_network);
   o.contact_iterations = c.integer("contact_iterations", o.contact_iterations, 1, 1000);
   o.contact_compliance = c.boolean("contact_compliance", o.contact_compliance);
-  if (o.contact_compliance && o.contact_iterations != 1)
-    c.fail("contact_compliance", "runs one network pass: contact_iterations must be 1, not " +
-                                     std::to_string(o.contact_iterations));
+  if (const std::string conflict = contact_compliance_conflict(o); !conflict.empty())
+    c.fail("contact_compliance", conflict);
   o.contact_spread_rings = c.integer("contact_spread_rings", o.contact_spread_rings, 0, 20);
   o.refine_iterations = c.integer("refine_iterations", o.refine_iterations, 0, 100000);
   o.line_search = c.boolean("line_search", o.line_search);

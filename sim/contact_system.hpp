@@ -37,10 +37,9 @@ struct ContactStats {
   double penetrating_fraction = 0.0;
 };
 
-/// A free vertex in a collider's contact layer: the distance to the nearest
-/// collider (m) and that distance's gradient, the unit outward normal.
+/// A point's distance to the nearest collider (m) and that distance's
+/// gradient, the unit outward normal.
 struct ContactGap {
-  int vertex = -1;
   double distance = 0.0;
   Vec3 normal = Vec3::Zero();
 };
@@ -61,9 +60,9 @@ class MomentumStepContact {
   /// again; it acted once, in project().
   virtual void separate(const State& start, double t_end, const std::vector<char>& pinned,
                         Positions* x) = 0;
-  /// The nearest collider at t_end to `vertex` at `position`: its distance
-  /// and normal (distance infinite without colliders).
-  virtual ContactGap nearest(int vertex, const Vec3& position, double t_end) const = 0;
+  /// The nearest collider at t_end to `position`: its distance and normal
+  /// (distance infinite without colliders).
+  virtual ContactGap nearest(const Vec3& position, double t_end) const = 0;
   /// The penalty m kappa/2 (d_hat - d)^2: d_hat (m) and kappa (1/s^2, per unit mass).
   virtual double thickness() const = 0;
   virtual double stiffness() const = 0;

@@ -7,7 +7,6 @@
 // (refine_iterations) runs the same iterations from the network's output.
 #include <memory>
 
-#include "sim/inertia_energy.hpp"
 #include "sim/quasi_newton_solver.hpp"
 #include "sim/rest_step_hessian.hpp"
 #include "sim/step_potential.hpp"
