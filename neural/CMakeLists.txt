@@ -13,6 +13,7 @@ add_library(impulse_neural
   network_weights.cpp
   network_line_search.cpp
   neural_stepper.cpp
+  rest_input_test.cpp
   velocity_projection.cpp
 )
 add_library(impulse::neural ALIAS impulse_neural)

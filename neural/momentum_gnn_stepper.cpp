@@ -30,6 +30,7 @@ void MomentumGnnStepper::bind(const Model& model) {
   network_ = std::make_unique<GraphNetwork>(weights(), g);
   assembly_ = std::make_unique<ImpulseAssembly>(g);
   edge_features_ = std::make_unique<MomentumGnnEdgeFeatures>(g, weights());
+  rest_input_test_ = std::make_unique<RestInputTest>(g, weights());
   node_features_.resize(0, 0);  // a new model: its node features are computed again
   const Eigen::VectorXd& m = model.masses();
   edge_mass_.resize(g.edges.size());
@@ -56,6 +57,11 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   // the pass may be skipped, the hinges' gradients only once the network runs:
   // a skipped pass never moves).
   const bool may_skip = w.rest_anchored && options().skip_at_rest;
+  if (may_skip && inputs_certainly_at_rest(*x, start.x)) {
+    flops_ = 0;  // every layer's output would be its rest output: zero impulses, x stays x_m
+    skipped_network_ = true;
+    return;
+  }
   layer_geometry(*x, !may_skip);
   {
     PhaseClock clock(&t->features_ms);
@@ -83,6 +89,11 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
     move(model, pinned, x);
   }
   flops_ = network_->flops() + decoder_flops;
+}
+
+bool MomentumGnnStepper::inputs_certainly_at_rest(const Positions& x_m, const Positions& x_start) {
+  PhaseClock clock(&times()->features_ms);
+  return rest_input_test_->holds(x_m, x_start);
 }
 
 const MatrixF& MomentumGnnStepper::node_features_for(const Model& model, const std::vector<char>& pinned) {

@@ -26,6 +26,7 @@
 #include "neural/graph_network.hpp"
 #include "neural/impulse_assembly.hpp"
 #include "neural/neural_stepper.hpp"
+#include "neural/rest_input_test.hpp"
 
 namespace impulse {
 
@@ -53,6 +54,9 @@ class MomentumGnnStepper final : public NeuralStepper {
   void decode_stretch(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
   /// The impulses of w_stretch_, w_bend_ and the move of the free vertices of *x (eq. 19).
   void move(const Model& model, const std::vector<char>& pinned, Positions* x);
+  /// RestInputTest at (x_m, x_start), timed as input preparation: true skips
+  /// the network without building its inputs; false leaves it to the exact test.
+  bool inputs_certainly_at_rest(const Positions& x_m, const Positions& x_start);
   /// The node features (pins, materials, dt), computed again only when the
   /// pin set or dt changes.
   const MatrixF& node_features_for(const Model& model, const std::vector<char>& pinned);
@@ -76,6 +80,7 @@ class MomentumGnnStepper final : public NeuralStepper {
   std::vector<char> node_pinned_;
   double node_dt_ = 0;
   MatrixF rest_geometry_;                         // the rest pass's layer inputs (NeuralOptions::skip_at_rest)
+  std::unique_ptr<RestInputTest> rest_input_test_;  // skip_at_rest without building the inputs
   std::vector<char> rest_pinned_;                  // the pin set and dt they were computed for
   double rest_dt_ = 0;
   Positions edge_impulse_;

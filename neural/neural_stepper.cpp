@@ -203,7 +203,10 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
   PhaseClock clock(&t.projection_ms);
   next->v = (next->x - state.x) / dt;
   next->t = t_end;
-  if (options_.velocity_projection) {
+  // Where the step left x_m as it is (a skipped network, or one whose impulses
+  // all vanished), v = (x_m - x_n) / dt has the target momenta by their own
+  // definition (step_momentum of x_m); the projection would only move rounding.
+  if (options_.velocity_projection && next->x != x_m) {
     for (size_t b = 0; b < model.bodies().size(); ++b) {
       if (model.body_is_pinned(int(b), t_end)) continue;
       const Body& body = model.bodies()[b];

@@ -93,11 +93,13 @@ add_executable(test_neural
   neural/test_neural_geometry.cpp
   neural/test_neural_steppers.cpp
   neural/test_refinement.cpp
+  neural/test_rest_input_test.cpp
   neural/test_skip_at_rest.cpp
   neural/test_step_phases.cpp
   sim/test_constrained_implicit_euler.cpp
 )
-target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural GTest::gtest_main hdf5::hdf5)
+target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural impulse::io GTest::gtest_main hdf5::hdf5)
+target_compile_definitions(test_neural PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
 gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # Its own binary: it replaces operator new to count allocations.

@@ -58,6 +58,20 @@ TEST(SkipAtRest, AFlyingUndeformedSheetIsSteppedWithoutTheNetwork) {
   EXPECT_EQ(layers_run_with_skip(sheet, NetworkBody::Shell, translating(sheet), 5), std::vector<int>(5, 0));
 }
 
+// A skipped step leaves x = x_m, where v = (x - x_n) / dt already has the
+// projection's target momenta: the projection is not run and moves no bit.
+TEST(SkipAtRest, ASkippedStepKeepsTheMomentumStepsVelocitiesBitForBit) {
+  const Model sheet = sheet_model(6, 6, 0.5, 0.5);
+  auto skipping = anchored_gnn(NetworkBody::Shell, true);
+  const State start = translating(sheet);
+  State next;
+  skipping->step(sheet, start, &next);
+  ASSERT_EQ(skipping->last_stats().iterations, 0);
+  const Positions v = (next.x - start.x) / sheet.dt();
+  EXPECT_TRUE(next.v == v);
+  EXPECT_GT(v.cwiseAbs().maxCoeff(), 0.1);
+}
+
 TEST(SkipAtRest, ADeformedBodyRunsTheNetwork) {
   const Model cube = cube_model(3, 0.3, {1e5, 0.3, 1000.0}, 0.01, Vec3::Zero());
   const State stretched = stretched_spinning(cube, 1.05);
