@@ -9,6 +9,7 @@
 #include "app/progress.hpp"
 #include "io/json_reader.hpp"
 #include "io/output_error.hpp"
+#include "neural/matrix_product.hpp"
 #include "scenes/recorder.hpp"
 #include "scenes/scene_builder.hpp"
 #include "scenes/stepper_factory.hpp"
@@ -157,6 +158,7 @@ int run_command(const RunArgs& a) {
   }
   const std::string stepper_name = a.stepper.empty() ? spec.default_stepper : a.stepper;
   if (!a.weights.empty() && stepper_name == "ie") return invalid("--weights: the ie stepper takes no weights");
+  if (is_network_stepper(stepper_name)) start_matrix_kernel_setup();  // on the other core, while the scene builds
   BuiltScene scene;
   try {
     scene = build_scene(spec);

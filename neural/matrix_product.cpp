@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <future>
 
 #include <libxsmm.h>
 
@@ -14,11 +15,20 @@ namespace {
 
 std::atomic<ProductKernel> chosen_kernel{ProductKernel::Libxsmm};
 
+/// libxsmm_init on its own thread, started by the first call (a function-local
+/// static, so started once whichever thread asks first).
+const std::shared_future<void>& libxsmm_setup() {
+  static const std::shared_future<void> done = std::async(std::launch::async, [] { libxsmm_init(); }).share();
+  return done;
+}
+
+void wait_for_libxsmm() { libxsmm_setup().wait(); }
+
 // libxsmm's column-major C (m x n) = A (m x k) B (k x n) + beta C, a kernel JIT-
 // compiled once per shape and kept in libxsmm's own thread-safe registry. Only
 // beta 0 and 1 are generated; nullptr means "no kernel for this shape".
 libxsmm_smmfunction libxsmm_kernel(int m, int n, int k, int lda, int ldb, int ldc, float beta) {
-  static const bool initialized = (libxsmm_init(), true);
+  static const bool initialized = (wait_for_libxsmm(), true);
   (void)initialized;
   if (beta != 0.0f && beta != 1.0f) return nullptr;
   const float alpha = 1.0f;
@@ -37,8 +47,10 @@ uint16_t to_bf16(float f) {
 
 }  // namespace
 
+void start_matrix_kernel_setup() { libxsmm_setup(); }
+
 bool bf16_products_supported() {
-  static const bool supported = (libxsmm_init(), libxsmm_get_target_archid() >= LIBXSMM_X86_AVX512_CPX);
+  static const bool supported = (wait_for_libxsmm(), libxsmm_get_target_archid() >= LIBXSMM_X86_AVX512_CPX);
   return supported;
 }
 

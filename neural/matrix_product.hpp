@@ -18,6 +18,12 @@
 
 namespace impulse {
 
+/// Starts libxsmm's one-time set-up on another thread and returns at once: it
+/// takes about 4 ms (libxsmm 1.17 zeroes its kernel registry, page by page),
+/// which a program can hide behind reading its scene and weights; the first
+/// product waits for it. Calling it again, or never, is fine.
+void start_matrix_kernel_setup();
+
 void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw, float beta, float* Y,
               long ldy);
 

@@ -4,6 +4,7 @@
 
 #include "io/install_layout.hpp"
 #include "io/weights_file.hpp"
+#include "neural/matrix_product.hpp"
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
 #include "sim/constrained_implicit_euler_stepper.hpp"
@@ -19,6 +20,7 @@ std::string at(const std::string& path, const std::string& key) {
 
 std::unique_ptr<Stepper> neural_stepper(const std::string& name, const nlohmann::json& options,
                                         const std::string& path, WeightsCache* cache) {
+  start_matrix_kernel_setup();  // behind the weights' read and the model's binding
   std::string weights;
   const NeuralOptions o = neural_options(name, options, path, weights);
   if (weights.empty())
@@ -72,6 +74,10 @@ nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options
   return options;
 }
 
+bool is_network_stepper(const std::string& name) {
+  return name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
+}
+
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,
                                       const std::string& json_path, WeightsCache* weights) {
   if (!options.is_object())
@@ -81,8 +87,7 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::j
   if (name == "ie-qn") return std::make_unique<QuasiNewtonStepper>(quasi_newton_options(options, json_path));
   if (name == "ie-constrained")
     return std::make_unique<ConstrainedImplicitEulerStepper>(constrained_options(options, json_path));
-  if (name == "momentum-gnn" || name == "mgn" || name == "mgn-vp")
-    return neural_stepper(name, options, json_path, weights);
+  if (is_network_stepper(name)) return neural_stepper(name, options, json_path, weights);
   throw unknown_stepper(name);
 }
 
