@@ -28,7 +28,7 @@ namespace impulse {
 /// disjoint entries, so the result does not depend on the thread count.
 template <class Body>
 void for_each_index(size_t n, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) body(i);
   });
 }
