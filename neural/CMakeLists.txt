@@ -3,6 +3,7 @@ add_library(impulse_neural
   contact_impulse_spread.cpp
   features.cpp
   graph_network.cpp
+  hinge_batch.cpp
   impulse_assembly.cpp
   mesh_graph.cpp
   matrix_product.cpp
@@ -19,6 +20,9 @@ add_library(impulse_neural
 add_library(impulse::neural ALIAS impulse_neural)
 target_include_directories(impulse_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE ${BLAS_LIBRARIES}
-                      PkgConfig::LIBXSMM)
+                      PkgConfig::LIBXSMM mvec)
+# The hinge batches' square roots vectorize only without errno (their
+# arguments are squared norms); libmvec gives the vector atan2.
+set_source_files_properties(hinge_batch.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # Float32 products go to libxsmm's JIT kernels, shapes libxsmm does not generate to the
 # system BLAS's sgemm (OpenBLAS, run-time CPU dispatch); neural/matrix_product.hpp.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neural/hinge_batch.hpp"
 #include "sim/dihedral_angle.hpp"
 
 namespace impulse {
@@ -62,15 +63,15 @@ void hinge_geometry(const MeshGraph& g, const Positions& x, std::vector<double>*
                     std::vector<HingeGradient>* gradient) {
   dihedral_deviation->assign(g.edges.size(), 0.0);
   if (gradient) gradient->resize(g.hinges.size());
-  for_each_index(g.hinges.size(), [&](size_t h) {  // one hinge per edge at most
-    const auto& v = g.hinges[h];
-    double theta = 0;
-    HingeGradient* d_theta = gradient ? &(*gradient)[h] : nullptr;  // the angle alone without
-    if (dihedral_angle_and_gradient<double>(at(x, v[0]), at(x, v[1]), at(x, v[2]), at(x, v[3]), &theta, d_theta)) {
-      (*dihedral_deviation)[g.hinge_edge[h]] = wrap_angle(theta - g.rest_angle[h]);
-    } else if (d_theta) {
-      d_theta->setZero();
-    }
+  const size_t H = g.hinges.size(), batches = (H + kHingeBatch - 1) / kHingeBatch;
+  for_each_index(batches, kHingeBatchesPerChunk, [&](size_t batch) {  // one hinge per edge at most
+    const size_t first = batch * kHingeBatch;
+    const int count = int(std::min<size_t>(kHingeBatch, H - first));
+    double theta[kHingeBatch];
+    bool valid[kHingeBatch];
+    hinge_angles_batch(x, &g.hinges[first], count, theta, valid, gradient ? &(*gradient)[first] : nullptr);
+    for (int k = 0; k < count; ++k)
+      if (valid[k]) (*dihedral_deviation)[g.hinge_edge[first + k]] = wrap_angle(theta[k] - g.rest_angle[first + k]);
   });
 }
 

@@ -18,19 +18,37 @@
 //   edge (directed i <- j): x_m,j - x_m,i (3) and its norm, X_j - X_i (3, rest) and its norm
 #include <tbb/parallel_for.h>
 
+#include <utility>
+
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
 #include "sim/dihedral_angle.hpp"
 
 namespace impulse {
 
-/// body(i) for i in [0, n), in parallel: for loops whose iterations write
-/// disjoint entries, so the result does not depend on the thread count.
+/// The smallest chunk for_each_index gives a thread (a range below twice it
+/// runs on the calling thread). On this 2-core VM a parallel region costs
+/// about 5 us plus moving its outputs between the cores: the per-edge loops of
+/// a 1.5k-edge cloth (strains, impulses) ran faster serial (cloth_swing's
+/// impulses 0.38 -> 0.21 ms per step), while the Armadillo's 100k-edge loops
+/// still split.
+constexpr size_t kIndexGrain = 8192;
+/// The same for the hinge batches (neural/hinge_batch.hpp), each some 0.2 us.
+constexpr size_t kHingeBatchesPerChunk = 256;
+
+/// body(i) for i in [0, n), in parallel in chunks of at least `grain`: for
+/// loops whose iterations write disjoint entries, so the result does not
+/// depend on the thread count.
 template <class Body>
-void for_each_index(size_t n, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
+void for_each_index(size_t n, size_t grain, Body&& body) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) body(i);
   });
+}
+
+template <class Body>
+void for_each_index(size_t n, Body&& body) {
+  for_each_index(n, kIndexGrain, std::forward<Body>(body));
 }
 
 /// Per-node material and dt inputs shared by both networks (raw, not normalized).

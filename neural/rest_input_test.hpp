@@ -21,8 +21,9 @@
 //   hinge:  theta - theta_rest in (-kappa, kappa), kappa = min(-lo, hi) / 2
 //           <=  (y', x') = (y, x) rotated by -theta_rest has x' > eps and
 //           |y'| + eps <= kappa (x' - eps), eps = 16 u (|x| + |y|)
-//           (atan2(y', x') <= |y'| / x'; eps covers the rotation's rounding;
-//           a degenerate hinge's deviation is 0, inside by construction);
+//           (atan2(y', x') <= |y'| / x', and the atan2 the stepper uses,
+//           libmvec's, is within 4 ulp of it; eps covers the rotation's
+//           rounding; a degenerate hinge's deviation is 0, inside by construction);
 //   volume ratio: every tet's J = V / V_rest in the halved interval around 1.
 // It is sufficient, not necessary: false means "build the inputs and compare"
 // (the exact test), so a step it accepts is bit for bit the step the exact

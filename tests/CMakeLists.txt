@@ -86,6 +86,7 @@ gtest_discover_tests(test_contact DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 add_executable(test_neural
   neural/test_contact_compliance.cpp
   neural/test_contact_impulse_spread.cpp
+  neural/test_hinge_batch.cpp
   neural/test_impulse_assembly.cpp
   neural/test_model_caches.cpp
   neural/test_momentum_conservation.cpp
