@@ -56,6 +56,11 @@ foreach(user impulse impulse_scenes impulse_datagen)
   impulse_forbid_links(${user} FORBIDDEN impulse_gmsh impulse_meshing assimp::assimp
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
 endforeach()
+# ... and OpenVDB only through the level-set module, on their first mesh
+# collider (contact/level_set_module.hpp).
+foreach(user impulse impulse_scenes impulse_datagen impulse_contact)
+  impulse_forbid_links(${user} FORBIDDEN impulse_openvdb FORBIDDEN_PATTERNS "libopenvdb")
+endforeach()
 
 option(IMPULSE_BUILD_PYTHON "Build the _impulse Python module" ON)
 if(IMPULSE_BUILD_PYTHON)
@@ -64,6 +69,7 @@ if(IMPULSE_BUILD_PYTHON)
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
   impulse_forbid_links(_impulse FORBIDDEN impulse_gmsh impulse_meshing assimp::assimp
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
+  impulse_forbid_links(_impulse FORBIDDEN impulse_openvdb FORBIDDEN_PATTERNS "libopenvdb")
 endif()
 
 if(IMPULSE_BUILD_TESTS)
@@ -80,7 +86,7 @@ endif()
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
 # them from its own location (io/install_layout.hpp).
 install(TARGETS impulse impulse-launcher impulse-file-reader impulse-msh-reader RUNTIME DESTINATION bin)
-install(TARGETS impulse_mesher LIBRARY DESTINATION lib)  # found as <prefix>/lib (io/install_layout.hpp)
+install(TARGETS impulse_mesher impulse_level_set LIBRARY DESTINATION lib)  # found as <prefix>/lib (io/install_layout.hpp)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)
 install(DIRECTORY scenes/examples scenes/paper scenes/datasets DESTINATION share/impulse/scenes)

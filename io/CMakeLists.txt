@@ -12,6 +12,7 @@ add_library(impulse_io
   input_file.cpp
   install_layout.cpp
   json_reader.cpp
+  module_loader.cpp
   output_error.cpp
   shipped_checksums.cpp
   trajectory_file.cpp

@@ -57,35 +57,45 @@ std::vector<std::filesystem::path> file_reader_candidates(const std::string& kin
 }
 
 constexpr const char* kMesherModule = "impulse_mesher.so";
+constexpr const char* kLevelSetModule = "impulse_level_set.so";
 
-std::vector<std::filesystem::path> mesher_module_candidates() {
+/// Where module `name` may be, $env first (mesher_module_file's order).
+std::vector<std::filesystem::path> module_candidates(const char* name, const char* env) {
   std::vector<std::filesystem::path> places;
-  if (const char* p = std::getenv("IMPULSE_MESHER"); p != nullptr && *p != '\0') places.push_back(p);
+  if (const char* p = std::getenv(env); p != nullptr && *p != '\0') places.push_back(p);
   if (const auto exe = running_program(); !exe.empty())
-    places.push_back(exe.parent_path().parent_path() / "lib" / kMesherModule);
+    places.push_back(exe.parent_path().parent_path() / "lib" / name);
   if (const auto module = loaded_module(); !module.empty()) {
-    places.push_back(module.parent_path().parent_path() / "lib" / kMesherModule);  // build/python
+    places.push_back(module.parent_path().parent_path() / "lib" / name);  // build/python
     places.push_back(module.parent_path().parent_path().parent_path().parent_path() / "lib" /
-                     kMesherModule);  // <prefix>/share/impulse/python
+                     name);  // <prefix>/share/impulse/python
   }
-  places.push_back(std::filesystem::path(IMPULSE_BINARY_DIR) / "lib" / kMesherModule);
+  places.push_back(std::filesystem::path(IMPULSE_BINARY_DIR) / "lib" / name);
   return places;
 }
 
-}  // namespace
-
-std::filesystem::path mesher_module_file() {
+std::filesystem::path first_module_file(const char* name, const char* env) {
   std::error_code ec;
-  for (const auto& p : mesher_module_candidates())
+  for (const auto& p : module_candidates(name, env))
     if (std::filesystem::is_regular_file(p, ec)) return p;
   return {};
 }
 
-std::string mesher_module_search_note() {
-  std::string note = std::string(kMesherModule) + " is in none of";
-  for (const auto& p : mesher_module_candidates()) note += " " + p.string();
-  return note + " (build it with the impulse target, or set IMPULSE_MESHER to its path)";
+std::string module_search_note(const char* name, const char* env) {
+  std::string note = std::string(name) + " is in none of";
+  for (const auto& p : module_candidates(name, env)) note += " " + p.string();
+  return note + " (build it with the impulse target, or set " + env + " to its path)";
 }
+
+}  // namespace
+
+std::filesystem::path mesher_module_file() { return first_module_file(kMesherModule, "IMPULSE_MESHER"); }
+
+std::string mesher_module_search_note() { return module_search_note(kMesherModule, "IMPULSE_MESHER"); }
+
+std::filesystem::path level_set_module_file() { return first_module_file(kLevelSetModule, "IMPULSE_LEVEL_SET"); }
+
+std::string level_set_module_search_note() { return module_search_note(kLevelSetModule, "IMPULSE_LEVEL_SET"); }
 
 std::filesystem::path file_reader_program(const std::string& kind) {
   std::error_code ec;

@@ -45,5 +45,9 @@ std::string file_reader_search_note(const std::string& kind);
 std::filesystem::path mesher_module_file();
 /// Where mesher_module_file() looks, for an error message.
 std::string mesher_module_search_note();
+/// The mesh level-set module (contact/level_set_module.hpp),
+/// impulse_level_set.so, looked for in the same places ($IMPULSE_LEVEL_SET first).
+std::filesystem::path level_set_module_file();
+std::string level_set_module_search_note();
 
 }  // namespace impulse

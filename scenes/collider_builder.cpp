@@ -113,7 +113,7 @@ std::shared_ptr<const Collider> parse_collider(JsonObject c, size_t index,
         mesh.vertices.row(i) = scale.cwiseProduct(mesh.vertices.row(i).transpose()).transpose();
       try {
         shape = make_mesh_level_set(mesh.vertices, mesh.triangles, o);
-      } catch (const std::invalid_argument& e) {
+      } catch (const std::exception& e) {  // a bad surface, or the level-set module missing
         c.fail("", "mesh collider '" + name + "' (" + file.string() + "): " + e.what());
       }
     }

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_library(impulse_test_support
   support/cli_runner.cpp
   support/energy_cases.cpp
+  support/process_maps.cpp
   support/temp_files.cpp
   support/test_meshes.cpp
 )
@@ -77,6 +78,7 @@ add_executable(test_contact
   contact/test_colliders.cpp
   contact/test_contact_derivatives.cpp
   contact/test_contact_scenes.cpp
+  contact/test_level_set_module.cpp
   contact/test_momentum_step_contact.cpp
 )
 target_link_libraries(test_contact PRIVATE impulse_test_support impulse::contact GTest::gtest_main)

@@ -115,6 +115,18 @@ TEST(Cli, AMesherModuleThatIsNotImpulsesExitsTwoNamingIt) {
   EXPECT_EQ(run("validate " + scene.string()).code, 0) << "impulse's own module, found without the variable";
 }
 
+TEST(Cli, ALevelSetModuleThatIsNotImpulsesExitsTwoNamingIt) {
+  const std::string scene = std::string(IMPULSE_SCENES_DIR) + "/torus_mesh_collider.json";
+  const char* other = "/lib/x86_64-linux-gnu/libm.so.6";  // loads, but is not impulse_level_set.so
+  ASSERT_EQ(::setenv("IMPULSE_LEVEL_SET", other, 1), 0);
+  const Result r = run("validate " + scene);
+  ::unsetenv("IMPULSE_LEVEL_SET");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("mesh collider 'torus'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::string(other) + " is from another build"), std::string::npos) << r.output;
+  EXPECT_EQ(run("validate " + scene).code, 0) << "impulse's own module, found without the variable";
+}
+
 TEST(Cli, ValidatePrintsWhatItWouldBuild) {
   const auto dir = fresh_directory();
   const Result r = run("validate " + write_file(dir / "cube.json", cube_scene(5)).string());

@@ -2,7 +2,6 @@
 // asks for a mesh, a module that is not impulse's is refused by name, and the
 // meshes through the module are Gmsh's.
 #include <cstdlib>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,18 +9,10 @@
 #include "mesh/mesh_generation.hpp"
 #include "mesh/mesher_module.hpp"
 #include "mesh/tet_mesh_io.hpp"
+#include "tests/support/process_maps.hpp"
 
 namespace impulse::testing {
 namespace {
-
-/// Whether a library whose path contains `name` is mapped in this process.
-bool mapped(const std::string& name) {
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line))
-    if (line.find(name) != std::string::npos) return true;
-  return false;
-}
 
 PrimitiveSpec small_box() {
   PrimitiveSpec box;
