@@ -16,6 +16,9 @@ done
 [ -x "$prefix/bin/impulse-file-reader" ] || { echo "not installed: bin/impulse-file-reader"; exit 1; }
 [ -x "$prefix/bin/impulse-msh-reader" ] || { echo "not installed: bin/impulse-msh-reader"; exit 1; }
 [ -x "$prefix/bin/impulse-main" ] || { echo "not installed: bin/impulse-main"; exit 1; }
+for m in impulse_mesher.so impulse_level_set.so; do
+  [ -f "$prefix/lib/$m" ] || { echo "not installed: lib/$m"; exit 1; }
+done
 mkdir "$work/elsewhere" && cd "$work/elsewhere"
 cat > cube.json <<'SCENE'
 {"time": {"dt": 0.01, "steps": 4},
@@ -45,4 +48,8 @@ chmod +x "$reader"
 "$impulse" info "$out/run/trajectory.h5" > /dev/null
 grep -q "^trajectory $out/run/trajectory.h5\$" "$work/reader_calls" \
   || { echo "the installed impulse did not run $reader for $out/run/trajectory.h5"; exit 1; }
+# A mesh collider through the installed level-set module (io/install_layout.hpp
+# finds <prefix>/lib beside <prefix>/bin first).
+"$impulse" validate "$prefix/share/impulse/scenes/examples/torus_mesh_collider.json" > "$work/validate.log" \
+  || { echo "the installed impulse could not build a mesh collider:"; cat "$work/validate.log"; exit 1; }
 echo "installed impulse ran from $PWD, weights and report from $prefix"
