@@ -59,7 +59,7 @@ void hinge_angles_batch(const Positions& x, const std::array<int, 4>* hinges, in
     }
   }
   alignas(64) double nA[3][B], nB[3][B], m[3][B];
-  alignas(64) double e2[B], nA2[B], nB2[B], me[B], y[B], c[B], angle[B];
+  alignas(64) double e2[B], len[B], nA2[B], nB2[B], me[B], y[B], c[B], angle[B];
   cross(e, a, nA);  // n_A = e x (x2 - x0)
   cross(b, e, nB);  // n_B = (x3 - x0) x e
   cross(nA, nB, m);
@@ -70,7 +70,8 @@ void hinge_angles_batch(const Positions& x, const std::array<int, 4>* hinges, in
   dot(nA, nB, c);
   bool ok[B];
   for (int l = 0; l < B; ++l) {
-    y[l] = me[l] / std::sqrt(e2[l]);
+    len[l] = std::sqrt(e2[l]);
+    y[l] = me[l] / len[l];
     // frame_is_degenerate: a zero edge, or a face with |n| <= kDegenerateHinge |e|^2.
     // (& rather than &&: no branch, so the loop vectorizes)
     ok[l] = (e2[l] > 0) & (std::sqrt(nA2[l]) > kDegenerateHinge * e2[l]) & (std::sqrt(nB2[l]) > kDegenerateHinge * e2[l]);
@@ -87,8 +88,7 @@ void hinge_angles_batch(const Positions& x, const std::array<int, 4>* hinges, in
   dot(a, e, ae);
   dot(b, e, be);
   for (int l = 0; l < B; ++l) {
-    const double len = std::sqrt(e2[l]);
-    const double s2 = -len / nA2[l], s3 = -len / nB2[l];
+    const double s2 = -len[l] / nA2[l], s3 = -len[l] / nB2[l];
     const double a2 = ae[l] / e2[l], a3 = be[l] / e2[l];
     for (int d = 0; d < 3; ++d) {
       const double g2 = s2 * nA[d][l], g3 = s3 * nB[d][l];
