@@ -114,7 +114,7 @@ StepperConfigError unknown_stepper(const std::string& name) {
 
 void validate_stepper_options(const std::string& name, const nlohmann::json& options,
                               const std::string& json_path) {
-  const bool network = name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
+  const bool network = is_network_stepper(name);
   if (!options.is_object())
     throw StepperConfigError((json_path.empty() ? "stepper options" : json_path) + ": expected an object, got " +
                              options.dump());
@@ -128,6 +128,10 @@ void validate_stepper_options(const std::string& name, const nlohmann::json& opt
   if (weights.empty()) return;  // the weights come later (the command line or the shipped ones)
   if (const std::string why = input_file_problem(weights, "no such weights file"); !why.empty())
     throw StepperConfigError(at(json_path, "weights") + ": " + weights + ": " + why);
+}
+
+bool is_network_stepper(const std::string& name) {
+  return name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
 }
 
 std::vector<std::string> stepper_names() { return {"ie", "ie-qn", "momentum-gnn", "mgn", "mgn-vp", "ie-constrained"}; }

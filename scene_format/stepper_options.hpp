@@ -25,6 +25,8 @@ class StepperConfigError : public std::invalid_argument {
 
 /// Names of the steppers this build provides.
 std::vector<std::string> stepper_names();
+/// Whether `name` is one of the network steppers (momentum-gnn, mgn, mgn-vp).
+bool is_network_stepper(const std::string& name);
 /// The error for a stepper name that is none of stepper_names().
 StepperConfigError unknown_stepper(const std::string& name);
 

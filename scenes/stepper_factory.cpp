@@ -74,10 +74,6 @@ nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options
   return options;
 }
 
-bool is_network_stepper(const std::string& name) {
-  return name == "momentum-gnn" || name == "mgn" || name == "mgn-vp";
-}
-
 std::unique_ptr<Stepper> make_stepper(const std::string& name, const nlohmann::json& options,
                                       const std::string& json_path, WeightsCache* weights) {
   if (!options.is_object())

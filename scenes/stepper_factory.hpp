@@ -44,9 +44,6 @@ std::string default_weights(const std::string& stepper, const Model& model);
 /// own, else the shipped default (for the network steppers).
 nlohmann::json scene_stepper_options(const nlohmann::json& scene_stepper_options, const Model& model,
                                      const std::string& name, const std::string& weights_override = "");
-/// Whether `name` is one of the network steppers (momentum-gnn, mgn, mgn-vp).
-bool is_network_stepper(const std::string& name);
-
 /// Creates a stepper. `json_path` prefixes error messages (e.g. "steppers.ie").
 /// Network weights come from `weights` when given (read there once), else
 /// from the file directly.
