@@ -6,6 +6,8 @@
 namespace impulse {
 namespace {
 
+static_assert(kRowBlock % 2 == 0, "edge blocks must hold whole undirected edges (rows 2e and 2e + 1) for the pooling");
+
 /// Columns H .. 3H of the message MLP's first weight, W_r and W_t (each H x H),
 /// stacked into one 2H x H matrix, so that both node projections are one
 /// product (in bf16 when the layer's products are).
@@ -43,13 +45,13 @@ void GraphNetwork::encode(const MatrixF& node_features, const MatrixF& edge_feat
   flops_ += w_.node_encoder.flops(node_features.rows()) + w_.edge_encoder.flops(edge_features.rows());
 }
 
-void GraphNetwork::process(int l, const MatrixF& geometry) {
+void GraphNetwork::process(int l, const MatrixF& geometry, PooledEdges pooled) {
   const NetworkLayer& L = w_.layers[l];
   const int H = w_.latent, D = g_.directed_edge_count(), N = g_.nodes;
   const int gdim = L.edge.in() - 3 * H;
   flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim) + L.edge.output.flops(D) + L.node.flops(N);
   if (projected_layer_ != l) project_nodes(l);
-  send_messages(L, geometry);
+  send_messages(L, geometry, pooled);
   update_nodes(l);
 }
 
@@ -75,7 +77,7 @@ void GraphNetwork::project_rows(int l, long begin, long end, StageTimes& stages)
 // Eqs. 1/20 and 2, one fused pass per block of directed edges d = (i <- j):
 // h = s_d W_s^T + g_d W_g^T + [r_i W_r^T] + [r_j W_t^T], then the MLP's bias,
 // GELU, output product and LayerNorm give m_d, and s_d <- s_d + m_d.
-void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry) {
+void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry, PooledEdges pooled) {
   const long H = w_.latent, gdim = L.edge.in() - 3 * H;
   const Linear& W = L.edge.hidden;  // H x (3H + g): column blocks W_s, W_r, W_t, W_g
   auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
@@ -95,8 +97,11 @@ void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry)
     });
   };
   auto residual = [&](long begin, long end, StageTimes& stages) {
-    StageTimes::Scope scope(stages, StageTimes::Pointwise);
-    S_.middleRows(begin, end - begin) += message_.middleRows(begin, end - begin);  // eq. 2
+    {
+      StageTimes::Scope scope(stages, StageTimes::Pointwise);
+      S_.middleRows(begin, end - begin) += message_.middleRows(begin, end - begin);  // eq. 2
+    }
+    if (pooled) pool_rows(begin / 2, end / 2, pooled, stages);  // blocks start at even rows: whole edges
   };
   L.edge.apply_blocks(g_.directed_edge_count(), pre_activation, residual, &message_, &workspace_, times_);
 }
@@ -145,16 +150,25 @@ void GraphNetwork::update_nodes(int l) {
   projected_layer_ = project_next ? l + 1 : -1;
 }
 
-// max(s_ij, s_ji) for undirected edges [begin, end), eqs. 15 and 17.
-void GraphNetwork::pooled_rows(long begin, long end, MatrixF* out, StageTimes& stages) const {
-  StageTimes::Scope scope(stages, StageTimes::Gather);
+// max(s_ij, s_ji) for undirected edges [begin, end), eqs. 15 and 17, from
+// rows of S_ the calling block has just updated, handed to `pooled` from a
+// per-thread buffer: pooling in the decoder read all of S_ again per layer,
+// and writing the pooled rows out for it cost as much in its products
+// (docs/performance.md, "The decoder in the edge pass").
+void GraphNetwork::pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages) {
   const long H = w_.latent;
-  with_fixed_width(H, [&](auto width) {
-    constexpr int W = decltype(width)::value;
-    for (long e = begin; e < end; ++e)
-      RowArray<W>(out->data() + e * H, H) =
-          ConstRowArray<W>(S_.data() + 2 * e * H, H).max(ConstRowArray<W>(S_.data() + (2 * e + 1) * H, H));
-  });
+  std::vector<float>& buffer = pooled_block_.local();
+  buffer.resize(size_t(kRowBlock / 2) * size_t(H));  // once per thread: blocks are at most kRowBlock rows
+  {
+    StageTimes::Scope scope(stages, StageTimes::Gather);
+    with_fixed_width(H, [&](auto width) {
+      constexpr int W = decltype(width)::value;
+      for (long e = begin; e < end; ++e)
+        RowArray<W>(buffer.data() + (e - begin) * H, H) =
+            ConstRowArray<W>(S_.data() + 2 * e * H, H).max(ConstRowArray<W>(S_.data() + (2 * e + 1) * H, H));
+    });
+  }
+  pooled(begin, end, buffer.data(), stages);
 }
 
 }  // namespace impulse

@@ -9,6 +9,11 @@
 // first linear map of f_edge is split by input block (W_s s + W_r r_i + W_t r_j
 // + W_g g), which is the same product as on the concatenation, computed with the
 // node terms once per node instead of once per edge.
+#include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include "neural/function_ref.hpp"
 #include "neural/mesh_graph.hpp"
 #include "neural/network_weights.hpp"
 #include "sim/grouped_lists.hpp"
@@ -19,14 +24,18 @@ class GraphNetwork {
  public:
   GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph);
 
+  /// Receives max(s_ij, s_ji) of the undirected edges [e_begin, e_end) (rows
+  /// 2e and 2e + 1 of s; eqs. 15 and 17) as soon as a layer has updated them:
+  /// e_end - e_begin rows of H floats, valid during the call only. Called on
+  /// the edge block's thread, for fixed blocks of kRowBlock / 2 edges, while
+  /// those rows of s are still in cache (MomentumGNN decodes them there).
+  using PooledEdges = FunctionRef<void(long e_begin, long e_end, const float* pooled, StageTimes& stages)>;
+
   /// node_features: #V x n (normalized); edge_features: 2E x e (normalized, directed).
   void encode(const MatrixF& node_features, const MatrixF& edge_features);
-  /// Runs layer l; geometry: 2E x g extra edge inputs (empty for g = 0).
-  void process(int l, const MatrixF& geometry);
-  /// max(s_ij, s_ji) per undirected edge (eqs. 15 and 17), for edges [begin,
-  /// end) into those rows of *out (sized E x H by the caller), on the calling
-  /// thread (MomentumGNN's decoder runs it per block of its rows).
-  void pooled_rows(long begin, long end, MatrixF* out, StageTimes& stages) const;
+  /// Runs layer l; geometry: 2E x g extra edge inputs (empty for g = 0);
+  /// pooled, where given, receives the layer's pooled edge latents.
+  void process(int l, const MatrixF& geometry, PooledEdges pooled = {});
 
   const MatrixF& nodes() const { return R_; }
   const MatrixF& edges() const { return S_; }
@@ -39,8 +48,9 @@ class GraphNetwork {
  private:
   void project_nodes(int l);
   void project_rows(int l, long begin, long end, StageTimes& stages);
-  void send_messages(const NetworkLayer& L, const MatrixF& geometry);
+  void send_messages(const NetworkLayer& L, const MatrixF& geometry, PooledEdges pooled);
   void aggregate_rows(long begin, long end, StageTimes& stages);
+  void pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages);
   void update_nodes(int l);
 
   const NetworkWeights& w_;
@@ -49,6 +59,7 @@ class GraphNetwork {
   GroupedLists<int> incoming_;  // incoming directed edges per node, in increasing edge order
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF projection_, message_, aggregate_, node_out_;
+  tbb::enumerable_thread_specific<std::vector<float>> pooled_block_;  // per thread: one block's pooled rows
   MlpWorkspace workspace_;
   int projected_layer_ = -1;  // the layer whose node projection projection_ holds (-1: none)
   double flops_ = 0;

@@ -4,6 +4,10 @@
 #include <cstring>
 #include <future>
 
+#if defined(__AVX512BF16__)
+#include <immintrin.h>
+#endif
+
 #include <libxsmm.h>
 
 extern "C" void sgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
@@ -45,6 +49,29 @@ uint16_t to_bf16(float f) {
   return uint16_t(u >> 16);
 }
 
+/// n floats to bf16, round to nearest even. With AVX-512 BF16, vcvtne2ps2bf16
+/// 32 at a time and vcvtneps2bf16 on a masked tail, so that every element
+/// goes through the same instruction: it treats float denormals as zero and
+/// flushes bf16 denormals (|x| < 1.2e-38), where to_bf16 keeps them; the two
+/// agree everywhere else. The scalar loop it replaced took 16 % of the
+/// Armadillo's bf16 product time at latent 128 (docs/performance.md).
+void row_to_bf16(const float* x, long n, uint16_t* out) {
+#if defined(__AVX512BF16__)
+  long c = 0;
+  for (; c + 32 <= n; c += 32) {
+    const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_loadu_ps(x + c + 16), _mm512_loadu_ps(x + c));
+    _mm512_storeu_si512(out + c, reinterpret_cast<const __m512i&>(b));
+  }
+  for (; c < n; c += 16) {
+    const __mmask16 lanes = n - c >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - c)) - 1u);
+    const __m256bh b = _mm512_cvtneps_pbh(_mm512_maskz_loadu_ps(lanes, x + c));
+    _mm256_mask_storeu_epi16(out + c, lanes, reinterpret_cast<const __m256i&>(b));
+  }
+#else
+  for (long c = 0; c < n; ++c) out[c] = to_bf16(x[c]);
+#endif
+}
+
 }  // namespace
 
 void start_matrix_kernel_setup() { libxsmm_setup(); }
@@ -74,8 +101,7 @@ bool gemm_xwt_bf16(const float* X, long rows, long k, long ldx, const uint16_t* 
   // This block's X in bf16, rows of k (libxsmm's column-major B, k x rows).
   thread_local std::vector<uint16_t> xb;
   if (xb.size() < size_t(n) * size_t(kk)) xb.resize(size_t(n) * size_t(kk));
-  for (long r = 0; r < rows; ++r)
-    for (long c = 0; c < k; ++c) xb[r * k + c] = to_bf16(X[r * ldx + c]);
+  for (long r = 0; r < rows; ++r) row_to_bf16(X + r * ldx, k, xb.data() + r * k);
   kernel(reinterpret_cast<const libxsmm_bfloat16*>(Wb), reinterpret_cast<const libxsmm_bfloat16*>(xb.data()), Y);
   return true;
 }

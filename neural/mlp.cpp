@@ -190,13 +190,12 @@ float* MlpWorkspace::local(size_t n) {
   return buffer.data();
 }
 
-void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& stages) const {
+void Mlp::finish_block(long n, float* h, float* y_rows, StageTimes& stages) const {
   const long width = hidden.out(), m = out();
   {
     StageTimes::Scope scope(stages, StageTimes::Pointwise);
     bias_gelu_rows(hidden.bias, h, n);
   }
-  float* y_rows = y->data() + begin * m;
   {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
     output.product(h, n, width, 0, width, 0.0f, y_rows, m);
@@ -207,6 +206,15 @@ void Mlp::finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& sta
   } else {
     add_bias_rows(output.bias, y_rows, n);
   }
+}
+
+void Mlp::apply_rows(const float* x, long n, float* y, MlpWorkspace* ws, StageTimes& stages) const {
+  float* h = ws->local(size_t(kRowBlock) * size_t(hidden.out()));
+  {
+    StageTimes::Scope scope(stages, StageTimes::Matmul);
+    hidden.product(x, n, in(), 0, in(), 0.0f, h, hidden.out());
+  }
+  finish_block(n, h, y, stages);
 }
 
 void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times) const {

@@ -62,12 +62,18 @@ void add_bias_rows(const VectorF& bias, float* rows, long n);
 constexpr long kRowBlock = 128;
 
 /// Calls block(begin, end) for the fixed row blocks [k kRowBlock, (k + 1) kRowBlock)
-/// of rows [0, rows), in parallel (TBB), each block on one thread.
+/// of rows [0, rows), in parallel (TBB), each block on one thread; the stages
+/// of blocks k = 0, kTimedBlockEvery, ... are timed (neural/stage_times.hpp).
 template <class Block>
 void for_each_row_block(long rows, Block&& block) {
   const long blocks = (rows + kRowBlock - 1) / kRowBlock;
   tbb::parallel_for(tbb::blocked_range<long>(0, blocks, 1), [&](const tbb::blocked_range<long>& r) {
-    for (long k = r.begin(); k < r.end(); ++k) block(k * kRowBlock, std::min(rows, (k + 1) * kRowBlock));
+    const bool outer = t_stages_timed;
+    for (long k = r.begin(); k < r.end(); ++k) {
+      t_stages_timed = outer && k % kTimedBlockEvery == 0;
+      block(k * kRowBlock, std::min(rows, (k + 1) * kRowBlock));
+    }
+    t_stages_timed = outer;
   });
 }
 
@@ -111,10 +117,15 @@ struct Mlp {
   void apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epilogue, MatrixF* y, MlpWorkspace* ws,
                     NeuralPhaseTimes* times) const;
 
+  /// y = MLP(x) for n <= kRowBlock contiguous rows x (in() floats each) into
+  /// y (out() floats each), on the calling thread, the same computation as
+  /// one block of apply_blocks (for an MLP run inside another kernel's block).
+  void apply_rows(const float* x, long n, float* y, MlpWorkspace* ws, StageTimes& stages) const;
+
  private:
-  /// Bias + GELU on the hidden block h (n rows), the output product into rows
-  /// [begin, begin + n) of *y, bias and LayerNorm there.
-  void finish_block(long begin, long n, float* h, MatrixF* y, StageTimes& stages) const;
+  /// Bias + GELU on the hidden block h (n rows), the output product into the
+  /// n rows y_rows, bias and LayerNorm there.
+  void finish_block(long n, float* h, float* y_rows, StageTimes& stages) const;
 };
 
 template <class PreActivation, class Epilogue>
@@ -126,7 +137,7 @@ void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epi
   for_each_row_block(rows, [&](long begin, long end) {
     float* h = ws->local(block_floats);
     pre_activation(begin, end, h, stages);
-    finish_block(begin, end - begin, h, y, stages);
+    finish_block(end - begin, h, y->data() + begin * out(), stages);
     epilogue(begin, end, stages);
   });
 }

@@ -84,8 +84,7 @@ void MomentumGnnStepper::predict(const Model& model, const State& start,
   for (int l = 0; l < w.layer_count(); ++l) {
     PhaseClock layer_clock(&t->layer_ms[l]);
     if (l > 0) layer_geometry(*x, true);
-    network_->process(l, geometry_);
-    decoder_flops += decode(l, w.layers[l], w.rest_anchored, t);
+    decoder_flops += process_and_decode(l, w.rest_anchored, t);
     move(model, pinned, x);
   }
   flops_ = network_->flops() + decoder_flops;
@@ -119,8 +118,7 @@ void MomentumGnnStepper::update_rest_anchors(const Model& model, const std::vect
   rest_stretch_.assign(w.layer_count(), MatrixF());
   rest_bend_.assign(w.layer_count(), MatrixF());
   for (int l = 0; l < w.layer_count(); ++l) {
-    network_->process(l, geometry_);
-    decode(l, w.layers[l], false, nullptr);
+    process_and_decode(l, false, nullptr);
     rest_stretch_[l] = w_stretch_;
     rest_bend_[l] = w_bend_;
   }
@@ -157,18 +155,23 @@ void MomentumGnnStepper::fill_geometry(const std::vector<double>& strain, const 
   });
 }
 
-double MomentumGnnStepper::decode(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t) {
+// Layer l and its decoders. The stretch head runs inside the network's edge
+// pass, on each block's pooled rows while they are in cache (eqs. 15, 17);
+// where there are hinges, their pooled rows are kept for the bend head, which
+// runs after the pass.
+double MomentumGnnStepper::process_and_decode(int l, bool anchored, NeuralPhaseTimes* t) {
+  const NetworkLayer& L = weights().layers[l];
   const MeshGraph& g = graph();
-  const bool shell = weights().body == NetworkBody::Shell;
-  const int E = int(g.edges.size()), H = int(g.hinges.size());
-  decode_stretch(l, L, anchored, t);
+  const long E = long(g.edges.size()), H = long(g.hinges.size()), latent = weights().latent;
+  const bool bends = weights().body == NetworkBody::Shell && H > 0;
+  w_stretch_.resize(E, L.stretch.out());
+  if (bends) hinge_pooled_.resize(H, latent);
+  network_->process(l, geometry_, [&](long begin, long end, const float* pooled, StageTimes& stages) {
+    decode_stretch_rows(l, L, anchored, begin, end, pooled, stages);
+    if (bends) keep_hinge_rows(begin, end, pooled, stages);
+  });
   double flops = L.stretch.flops(E);
-  if (shell && H > 0) {
-    {
-      PhaseClock clock(t ? &t->gather_scatter_ms : nullptr);
-      hinge_pooled_.resize(H, weights().latent);
-      for (int h = 0; h < H; ++h) hinge_pooled_.row(h) = pooled_.row(g.hinge_edge[h]);
-    }
+  if (bends) {
     L.bend.apply(hinge_pooled_, &w_bend_, &workspace_, t);
     if (anchored) w_bend_ -= rest_bend_[l];
     flops += L.bend.flops(H);
@@ -176,24 +179,23 @@ double MomentumGnnStepper::decode(int l, const NetworkLayer& L, bool anchored, N
   return flops;
 }
 
-// The pooled edge latents (eqs. 15, 17), the stretch head on them and its rest
-// anchor, in one parallel pass over edge blocks (pooled_ is kept whole for
-// the bend head's hinges).
-void MomentumGnnStepper::decode_stretch(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t) {
-  const long E = long(graph().edges.size()), H = weights().latent;
-  const Linear& W = L.stretch.hidden;
-  pooled_.resize(E, H);
-  auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
-    network_->pooled_rows(begin, end, &pooled_, stages);
-    StageTimes::Scope scope(stages, StageTimes::Matmul);
-    W.product(pooled_.data() + begin * H, end - begin, H, 0, H, 0.0f, h, W.out());
-  };
-  auto anchor = [&](long begin, long end, StageTimes& stages) {
-    if (!anchored) return;
-    StageTimes::Scope scope(stages, StageTimes::Pointwise);
-    w_stretch_.middleRows(begin, end - begin) -= rest_stretch_[l].middleRows(begin, end - begin);
-  };
-  L.stretch.apply_blocks(E, pre_activation, anchor, &w_stretch_, &workspace_, t);
+// The stretch head and its rest anchor on undirected edges [begin, end).
+void MomentumGnnStepper::decode_stretch_rows(int l, const NetworkLayer& L, bool anchored, long begin, long end,
+                                             const float* pooled, StageTimes& stages) {
+  L.stretch.apply_rows(pooled, end - begin, w_stretch_.data() + begin * w_stretch_.cols(), &workspace_, stages);
+  if (!anchored) return;
+  StageTimes::Scope scope(stages, StageTimes::Pointwise);
+  w_stretch_.middleRows(begin, end - begin) -= rest_stretch_[l].middleRows(begin, end - begin);
+}
+
+// The pooled rows of edges [begin, end) that are hinge edges, into hinge_pooled_.
+void MomentumGnnStepper::keep_hinge_rows(long begin, long end, const float* pooled, StageTimes& stages) {
+  StageTimes::Scope scope(stages, StageTimes::Gather);
+  const long latent = hinge_pooled_.cols();
+  const std::vector<int>& edge_hinge = graph().edge_hinge;
+  for (long e = begin; e < end; ++e)
+    if (const int h = edge_hinge[size_t(e)]; h >= 0)
+      std::memcpy(hinge_pooled_.data() + h * latent, pooled + (e - begin) * latent, sizeof(float) * size_t(latent));
 }
 
 void MomentumGnnStepper::move(const Model& model, const std::vector<char>& pinned, Positions* x) {

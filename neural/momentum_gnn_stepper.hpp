@@ -47,11 +47,16 @@ class MomentumGnnStepper final : public NeuralStepper {
   /// geometry_ from raw per-edge strain, dihedral deviation and volume ratio.
   void fill_geometry(const std::vector<double>& strain, const std::vector<double>& dihedral,
                      const std::vector<double>& ratio);
-  /// Layer L's decoders on the pooled edge latents (kept in pooled_) into
-  /// w_stretch_ (E x 1) and w_bend_ (H x 1), less layer l's rest outputs when
-  /// anchored; times added to *t unless null. Returns their floating-point operations.
-  double decode(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
-  void decode_stretch(int l, const NetworkLayer& L, bool anchored, NeuralPhaseTimes* t);
+  /// Layer l of the network on geometry_, and its decoders on the pooled
+  /// edge latents into w_stretch_ (E x 1) and w_bend_ (H x 1), less layer l's
+  /// rest outputs when anchored; times added to *t unless null. Returns the
+  /// decoders' floating-point operations.
+  double process_and_decode(int l, bool anchored, NeuralPhaseTimes* t);
+  /// Rows [begin, end) of w_stretch_ from those edges' pooled rows (GraphNetwork::PooledEdges).
+  void decode_stretch_rows(int l, const NetworkLayer& L, bool anchored, long begin, long end, const float* pooled,
+                           StageTimes& stages);
+  /// The pooled rows of the hinge edges among [begin, end), into hinge_pooled_.
+  void keep_hinge_rows(long begin, long end, const float* pooled, StageTimes& stages);
   /// The impulses of w_stretch_, w_bend_ and the move of the free vertices of *x (eq. 19).
   void move(const Model& model, const std::vector<char>& pinned, Positions* x);
   /// RestInputTest at (x_m, x_start), timed as input preparation: true skips
@@ -68,7 +73,7 @@ class MomentumGnnStepper final : public NeuralStepper {
   std::unique_ptr<GraphNetwork> network_;
   std::unique_ptr<ImpulseAssembly> assembly_;
   std::vector<double> edge_mass_, hinge_mass_, strain_, dihedral_, volume_ratio_;
-  MatrixF geometry_, pooled_, hinge_pooled_, w_stretch_, w_bend_;
+  MatrixF geometry_, hinge_pooled_, w_stretch_, w_bend_;
   MlpWorkspace workspace_;
   std::vector<HingeGradient> hinge_gradient_;  // d theta / dx at x^(l-1), per hinge
   std::vector<double> hinge_weight_;           // w_h of eq. 18, per hinge

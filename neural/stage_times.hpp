@@ -16,6 +16,20 @@
 
 namespace impulse {
 
+/// Stages are timed in one row block of every kTimedBlockEvery (blocks 0,
+/// kTimedBlockEvery, ...; for_each_row_block in neural/mlp.hpp marks them),
+/// and the kernel's wall time is split by those blocks' shares. Timing every
+/// block took two clock reads and an atomic add on a line both cores write
+/// per stage, about 8 per block: 12 % of the shipped network's Armadillo step
+/// and 8 % of a 514-vertex cloth's (docs/performance.md, "Stage times from
+/// one block in 32"). The blocks of a kernel do the same work on
+/// different rows, so a sample of them gives the same shares.
+constexpr long kTimedBlockEvery = 32;
+
+/// Whether the calling thread is in a row block whose stages are timed (true
+/// outside any block).
+inline thread_local bool t_stages_timed = true;
+
 class StageTimes {
  public:
   enum Stage { Matmul, Pointwise, Gather, StageCount };
@@ -35,11 +49,11 @@ class StageTimes {
   /// Times one stage of one block, on the calling thread.
   class Scope {
    public:
-    Scope(StageTimes& owner, Stage stage) : owner_(owner), stage_(stage) {
-      if (owner_.enabled()) start_ = std::chrono::steady_clock::now();
+    Scope(StageTimes& owner, Stage stage) : owner_(owner), stage_(stage), on_(owner.enabled() && t_stages_timed) {
+      if (on_) start_ = std::chrono::steady_clock::now();
     }
     ~Scope() {
-      if (owner_.enabled()) owner_.add(stage_, std::chrono::steady_clock::now() - start_);
+      if (on_) owner_.add(stage_, std::chrono::steady_clock::now() - start_);
     }
     Scope(const Scope&) = delete;
     Scope& operator=(const Scope&) = delete;
@@ -47,6 +61,7 @@ class StageTimes {
    private:
     StageTimes& owner_;
     Stage stage_;
+    bool on_;
     std::chrono::steady_clock::time_point start_{};
   };
 

@@ -240,7 +240,7 @@ float bf16_rounded(float f) {
 TEST(NetworkKernels, Bf16ProductsComputeTheProductOfRoundedInputs) {
   if (!bf16_products_supported()) GTEST_SKIP() << "this CPU has no AVX-512 BF16";
   for (long rows : {kRowBlock, 45L})
-    for (long k : {32L, 64L})
+    for (long k : {2L, 18L, 32L, 64L})  // 2 and 18: rows that end in a partial 16- or 32-float conversion
       for (long out : {32L, 128L})
         for (float beta : {0.0f, 1.0f}) {
           const MatrixF x = random_matrix(rows, k, 1);
@@ -281,6 +281,51 @@ TEST(NetworkKernels, Bf16StepsAreDeterministicAndCloseToFloat32) {
   EXPECT_LT((one - f32).cwiseAbs().maxCoeff(), 0.05 * motion);
 }
 
+// The pooled edge latents a layer hands out (GraphNetwork::PooledEdges, which
+// MomentumGNN's stretch head reads in the edge pass) are max(s_2e, s_2e+1) of
+// the layer's output edge latents, every edge exactly once, in blocks of
+// kRowBlock / 2 edges.
+TEST(NetworkKernels, EachLayerHandsOutEveryEdgesPooledLatentsOnce) {
+  const BuiltScene scene = fine_twisted_box();
+  const NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 32, 2, 5, 0.3);
+  const MeshGraph graph = build_mesh_graph(scene.model);
+  const long E = long(graph.edges.size()), H = w.latent;
+  ASSERT_GT(E, 3 * kRowBlock);
+  GraphNetwork network(w, graph);
+  const int gdim = w.layers[0].edge.in() - 3 * w.latent;
+  network.encode(random_matrix(graph.nodes, w.node_encoder.in(), 1),
+                 random_matrix(graph.directed_edge_count(), w.edge_encoder.in(), 2));
+  const MatrixF geometry = random_matrix(graph.directed_edge_count(), gdim, 3);
+  for (int l = 0; l < w.layer_count(); ++l) {
+    MatrixF pooled = MatrixF::Constant(E, H, std::nanf(""));
+    std::vector<std::atomic<int>> seen(static_cast<size_t>(E));
+    std::atomic<bool> block_ok{true};
+    network.process(l, geometry, [&](long begin, long end, const float* rows, StageTimes&) {
+      if (begin % (kRowBlock / 2) != 0 || end - begin > kRowBlock / 2 || end <= begin) block_ok = false;
+      std::memcpy(pooled.data() + begin * H, rows, sizeof(float) * size_t((end - begin) * H));
+      for (long e = begin; e < end; ++e) ++seen[size_t(e)];
+    });
+    EXPECT_TRUE(block_ok) << "blocks of kRowBlock / 2 edges at multiples of it";
+    for (long e = 0; e < E; ++e) ASSERT_EQ(seen[size_t(e)].load(), 1) << "edge " << e << ", layer " << l;
+    const MatrixF& s = network.edges();
+    MatrixF expected(E, H);
+    for (long e = 0; e < E; ++e) expected.row(e) = s.row(2 * e).cwiseMax(s.row(2 * e + 1));
+    ASSERT_GT(expected.cwiseAbs().maxCoeff(), 0.1f);
+    EXPECT_EQ(pooled, expected) << "layer " << l;
+  }
+}
+
+// One row block in kTimedBlockEvery times its stages, the first always, so
+// that a kernel of any size reports its split; outside the blocks stages are
+// timed as before.
+TEST(NetworkKernels, StagesAreTimedInEveryKthRowBlock) {
+  const long blocks = 3 * kTimedBlockEvery + 5;
+  std::vector<char> timed(size_t(blocks), 2);
+  for_each_row_block(blocks * kRowBlock - 7, [&](long begin, long) { timed[size_t(begin / kRowBlock)] = t_stages_timed; });
+  for (long k = 0; k < blocks; ++k) EXPECT_EQ(timed[size_t(k)], k % kTimedBlockEvery == 0) << "block " << k;
+  EXPECT_TRUE(t_stages_timed) << "the calling thread times its stages again after the kernel";
+}
+
 TEST(NetworkKernels, TheNetworkAllocatesNothingAfterItsFirstPass) {
   const BuiltScene scene = fine_twisted_box();
   const NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 32, 3, 5, 0.3);
@@ -292,9 +337,18 @@ TEST(NetworkKernels, TheNetworkAllocatesNothingAfterItsFirstPass) {
   const MatrixF geometry = random_matrix(graph.directed_edge_count(), gdim, 3);
   NeuralPhaseTimes times;
   network.set_times(&times);
+  MatrixF pooled(graph.edges.size(), w.latent);
   auto pass = [&] {
     network.encode(nodes, edges);
-    for (int l = 0; l < w.layer_count(); ++l) network.process(l, geometry);
+    for (int l = 0; l < w.layer_count(); ++l) {
+      // A callback that captures more than two words: PooledEdges must not copy it.
+      const long H = w.latent;
+      int calls = 0;
+      network.process(l, geometry, [&, H](long begin, long end, const float* rows, StageTimes&) {
+        std::memcpy(pooled.data() + begin * H, rows, sizeof(float) * size_t((end - begin) * H));
+        if (l == 0) ++calls;
+      });
+    }
   };
   pass();
   const MatrixF first = network.nodes();
