@@ -6,6 +6,9 @@
 namespace impulse {
 namespace {
 
+/// How many nodes ahead aggregate_rows asks for the message rows it will sum.
+constexpr long kPrefetchNodesAhead = 2;
+
 static_assert(kRowBlock % 2 == 0, "edge blocks must hold whole undirected edges (rows 2e and 2e + 1) for the pooling");
 
 /// Columns H .. 3H of the message MLP's first weight, W_r and W_t (each H x H),
@@ -106,6 +109,18 @@ void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry,
   L.edge.apply_blocks(g_.directed_edge_count(), pre_activation, residual, &message_, &workspace_, times_);
 }
 
+// The message rows node i will read, requested from memory ahead of its
+// sum: half of a node's incoming edges (those (c, i), c < i, of the
+// lexicographic order) lie anywhere in message_, and without the hint each
+// such row waited for memory in turn (docs/performance.md, "Prefetched message rows").
+void GraphNetwork::prefetch_messages(int i) const {
+  const long H = w_.latent;
+  for (const int* d = incoming_.begin(i); d != incoming_.end(i); ++d) {
+    const char* row = reinterpret_cast<const char*>(message_.data() + *d * H);
+    for (long byte = 0; byte < H * long(sizeof(float)); byte += 64) __builtin_prefetch(row + byte);
+  }
+}
+
 // sum_j m_ij at receivers [begin, end) (rows of aggregate_), each node over
 // its incoming edges in edge order.
 void GraphNetwork::aggregate_rows(long begin, long end, StageTimes& stages) {
@@ -114,6 +129,7 @@ void GraphNetwork::aggregate_rows(long begin, long end, StageTimes& stages) {
   with_fixed_width(H, [&](auto width) {
     constexpr int W = decltype(width)::value;
     for (long i = begin; i < end; ++i) {
+      if (i + kPrefetchNodesAhead < end) prefetch_messages(int(i + kPrefetchNodesAhead));
       RowArray<W> sum(aggregate_.data() + i * H, H);
       sum.setZero();
       for (const int* d = incoming_.begin(int(i)); d != incoming_.end(int(i)); ++d)

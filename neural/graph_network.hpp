@@ -49,6 +49,7 @@ class GraphNetwork {
   void project_nodes(int l);
   void project_rows(int l, long begin, long end, StageTimes& stages);
   void send_messages(const NetworkLayer& L, const MatrixF& geometry, PooledEdges pooled);
+  void prefetch_messages(int i) const;
   void aggregate_rows(long begin, long end, StageTimes& stages);
   void pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages);
   void update_nodes(int l);
