@@ -44,7 +44,9 @@ const char* stop_reason_name(StopReason r);
 
 /// Where a network step's time goes (ms; the neural steppers fill it, zero
 /// otherwise). The network's own work is split by kind over all its layers and
-/// passes (matmul + pointwise + gather_scatter), and per layer in layer_ms.
+/// passes (matmul + pointwise + gather_scatter; each kernel's wall time split
+/// by the stage shares of a sample of its row blocks, neural/stage_times.hpp),
+/// and per layer in layer_ms.
 struct NeuralPhaseTimes {
   double momentum_step_ms = 0.0;  ///< x_m with pins and the first contact solve
   double features_ms = 0.0;       ///< input features and eq. 20's per-layer geometry
