@@ -112,7 +112,8 @@ void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry,
 // The message rows node i will read, requested from memory ahead of its
 // sum: half of a node's incoming edges (those (c, i), c < i, of the
 // lexicographic order) lie anywhere in message_, and without the hint each
-// such row waited for memory in turn (docs/performance.md, "Prefetched message rows").
+// such row waited for memory in turn (docs/performance.md, "Stage times from
+// one block in 32 ...", "Message rows prefetched").
 void GraphNetwork::prefetch_messages(int i) const {
   const long H = w_.latent;
   for (const int* d = incoming_.begin(i); d != incoming_.end(i); ++d) {
@@ -170,7 +171,8 @@ void GraphNetwork::update_nodes(int l) {
 // rows of S_ the calling block has just updated, handed to `pooled` from a
 // per-thread buffer: pooling in the decoder read all of S_ again per layer,
 // and writing the pooled rows out for it cost as much in its products
-// (docs/performance.md, "The decoder in the edge pass").
+// (docs/performance.md, "Stage times from one block in 32, the stretch head
+// in the edge pass").
 void GraphNetwork::pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages) {
   const long H = w_.latent;
   std::vector<float>& buffer = pooled_block_.local();
