@@ -13,11 +13,7 @@ const void* load_module_table(const std::filesystem::path& file, const char* ent
   }
   using Entry = const void* (*)();
   const auto function = reinterpret_cast<Entry>(::dlsym(handle, entry));
-  if (function == nullptr) {
-    *why = std::string("has no ") + entry;
-    return nullptr;
-  }
-  return function();
+  return function ? function() : nullptr;
 }
 
 }  // namespace impulse

@@ -14,8 +14,9 @@ namespace impulse {
 
 /// dlopen(file, RTLD_NOW | RTLD_LOCAL) (the module's libraries stay out of the
 /// process's global scope) and the table its `entry` returns; the module stays
-/// loaded for the life of the process. Null, with *why set to dlerror's reason
-/// or to "has no <entry>", when it cannot be loaded.
+/// loaded for the life of the process. Null with *why set to dlerror's reason
+/// where the file cannot be opened; null with *why untouched where it opens
+/// but has no `entry` (or the entry returns null).
 const void* load_module_table(const std::filesystem::path& file, const char* entry, std::string* why);
 
 /// What a module is called in errors, where it was looked for, and the
@@ -35,7 +36,7 @@ const T& load_checked_module(const std::filesystem::path& file, const std::strin
   if (file.empty()) throw Error(spec.what + ": " + search_note);
   std::string why;
   const auto* table = static_cast<const T*>(load_module_table(file, spec.entry, &why));
-  if (table == nullptr && why.rfind("has no ", 0) != 0)
+  if (table == nullptr && !why.empty())
     throw Error(spec.what + " " + file.string() + " could not be loaded: " + why);
   if (table == nullptr || table->version != spec.version || table->struct_size != int(sizeof(T)))
     throw Error(spec.what + " " + file.string() + " is from another build of impulse (rebuild it with this one, or set " +
@@ -51,18 +52,14 @@ class ModuleSlot {
   template <class Load>
   const T& get(Load load) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (table_ == nullptr) {
-      table_ = &load();
-      loaded_ = true;
-    }
-    return *table_;
+    if (table_.load() == nullptr) table_ = &load();
+    return *table_.load();
   }
-  bool loaded() const { return loaded_; }
+  bool loaded() const { return table_.load() != nullptr; }
 
  private:
   std::mutex mutex_;
-  const T* table_ = nullptr;
-  std::atomic<bool> loaded_{false};
+  std::atomic<const T*> table_{nullptr};
 };
 
 }  // namespace impulse

@@ -53,8 +53,9 @@ uint16_t to_bf16(float f) {
 /// 32 at a time and vcvtneps2bf16 on a masked tail, so that every element
 /// goes through the same instruction: it treats float denormals as zero and
 /// flushes bf16 denormals (|x| < 1.2e-38), where to_bf16 keeps them; the two
-/// agree everywhere else. The scalar loop it replaced took 16 % of the
-/// Armadillo's bf16 product time at latent 128 (docs/performance.md).
+/// agree everywhere else. to_bf16 in a loop (vectorized by the compiler into
+/// shifts, masks and permutes) took 16 % of the Armadillo's bf16 product time
+/// at latent 128 (docs/performance.md).
 void row_to_bf16(const float* x, long n, uint16_t* out) {
 #if defined(__AVX512BF16__)
   long c = 0;

@@ -341,13 +341,15 @@ TEST(NetworkKernels, TheNetworkAllocatesNothingAfterItsFirstPass) {
   auto pass = [&] {
     network.encode(nodes, edges);
     for (int l = 0; l < w.layer_count(); ++l) {
-      // A callback that captures more than two words: PooledEdges must not copy it.
+      // A callback that captures more than two words (std::function would put
+      // it on the heap): PooledEdges must not copy it.
       const long H = w.latent;
-      int calls = 0;
+      std::atomic<long> edges_seen{0};
       network.process(l, geometry, [&, H](long begin, long end, const float* rows, StageTimes&) {
         std::memcpy(pooled.data() + begin * H, rows, sizeof(float) * size_t((end - begin) * H));
-        if (l == 0) ++calls;
+        edges_seen += end - begin;
       });
+      EXPECT_EQ(edges_seen.load(), long(graph.edges.size())) << "layer " << l;
     }
   };
   pass();
