@@ -29,6 +29,8 @@ target_include_directories(impulse_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(impulse_gmsh INTERFACE ${GMSH_LIBRARY})
 
 find_package(nlohmann_json 3 REQUIRED)
+# Boost.Graph's reverse Cuthill-McKee order (header-only; libboost-dev), neural/vertex_order.hpp.
+find_package(Boost 1.74 REQUIRED)
 find_package(assimp REQUIRED)
 # OpenVDB: Debian's FindOpenVDB.cmake drags in Boost components we do not use;
 # the library and its headers are all we need.

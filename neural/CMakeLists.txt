@@ -16,11 +16,12 @@ add_library(impulse_neural
   neural_stepper.cpp
   rest_input_test.cpp
   velocity_projection.cpp
+  vertex_order.cpp
 )
 add_library(impulse::neural ALIAS impulse_neural)
 target_include_directories(impulse_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(impulse_neural PUBLIC impulse::sim nlohmann_json::nlohmann_json PRIVATE ${BLAS_LIBRARIES}
-                      PkgConfig::LIBXSMM mvec)
+                      PkgConfig::LIBXSMM mvec Boost::headers)
 # The hinge batches' square roots vectorize only without errno (their
 # arguments are squared norms); libmvec gives the vector atan2.
 set_source_files_properties(hinge_batch.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

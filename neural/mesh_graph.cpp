@@ -12,9 +12,8 @@ namespace {
 
 /// The tets of the solids, their signed rest volumes, and each edge's tets
 /// (in increasing tet order).
-void add_edge_tets(const Model& model, const EdgeIndex& index, MeshGraph* g) {
-  const Positions& X = model.rest_positions();
-  for (const Body& b : model.bodies())
+void add_edge_tets(const std::vector<Body>& bodies, const Positions& X, const EdgeIndex& index, MeshGraph* g) {
+  for (const Body& b : bodies)
     for (int t = 0; t < b.tets.rows(); ++t) {
       const std::array<int, 4> v{b.tets(t, 0), b.tets(t, 1), b.tets(t, 2), b.tets(t, 3)};
       g->tets.push_back(v);
@@ -54,21 +53,24 @@ double signed_tet_volume(const Positions& x, const std::array<int, 4>& t) {
   return (x.row(t[1]).transpose() - a).cross(x.row(t[2]).transpose() - a).dot(x.row(t[3]).transpose() - a) / 6.0;
 }
 
-MeshGraph build_mesh_graph(const Model& model) {
+namespace {
+
+/// The graph of these bodies (tets and triangles in the graph's vertex
+/// numbers) with rest positions X and body_of_node in the same numbers.
+MeshGraph build_graph(const std::vector<Body>& bodies, const Positions& X, std::vector<int> body_of_node) {
   MeshGraph g;
-  g.nodes = model.vertex_count();
-  g.body_of_node = model.body_of_vertex();
+  g.nodes = int(X.rows());
+  g.body_of_node = std::move(body_of_node);
   // Edges in lexicographic (a, b) order (EdgeIndex): the receivers of the
   // directed edges 2e then ascend with e, and so do the senders of 2e + 1, so
   // that the network's gathers of node rows onto edges, and its sums of
   // messages at the receivers, read memory mostly in order
   // (docs/performance.md, "libxsmm products, serial CHOLMOD teams, edges in vertex order").
-  const EdgeIndex index(model.bodies());
+  const EdgeIndex index(bodies);
   g.edges = index.edges();
-  const Positions& X = model.rest_positions();
   for (const auto& e : g.edges) g.rest_length.push_back((X.row(e[0]) - X.row(e[1])).norm());
   g.edge_hinge.assign(g.edges.size(), -1);
-  for (const Body& b : model.bodies()) {
+  for (const Body& b : bodies) {
     if (b.kind != BodyKind::Shell) continue;
     for (const Hinge& h : find_hinges(b.triangles)) {
       const auto& v = h.vertices;
@@ -89,9 +91,23 @@ MeshGraph build_mesh_graph(const Model& model) {
       count[v]++;
     }
   for (int v = 0; v < g.nodes; ++v) g.mean_rest_length[v] /= std::max(count[v], 1);
-  add_edge_tets(model, index, &g);
+  add_edge_tets(bodies, X, index, &g);
   add_edge_volume_factors(&g);
   return g;
+}
+
+}  // namespace
+
+MeshGraph build_mesh_graph(const Model& model) {
+  return build_graph(model.bodies(), model.rest_positions(), model.body_of_vertex());
+}
+
+MeshGraph build_mesh_graph(const Model& model, const VertexOrder& order) {
+  Positions rest;
+  order.to_network(model.rest_positions(), &rest);
+  std::vector<int> body_of_node(model.body_of_vertex().size());
+  for (int n = 0; n < order.size(); ++n) body_of_node[size_t(n)] = model.body_of_vertex()[size_t(order.model_of(n))];
+  return build_graph(order.to_network(model.bodies()), rest, std::move(body_of_node));
 }
 
 }  // namespace impulse

@@ -7,6 +7,7 @@
 #include <array>
 #include <vector>
 
+#include "neural/vertex_order.hpp"
 #include "sim/model.hpp"
 
 namespace impulse {
@@ -39,6 +40,10 @@ struct MeshGraph {
 };
 
 MeshGraph build_mesh_graph(const Model& model);
+/// The graph with its nodes numbered in `order` (node order.network_of(v) is
+/// model vertex v; neural/vertex_order.hpp): edges, hinges and tets in those
+/// numbers, edges again in lexicographic order.
+MeshGraph build_mesh_graph(const Model& model, const VertexOrder& order);
 
 /// ((x1 - x0) x (x2 - x0)) . (x3 - x0) / 6 of tet t (m^3).
 double signed_tet_volume(const Positions& x, const std::array<int, 4>& t);

@@ -28,7 +28,7 @@ void MeshGraphNetStepper::predict(const Model& model, const State& start,
   {
     PhaseClock clock(&t->features_ms);
     node_features = mgn_node_features(model, w, pinned, start.v);
-    edge_features = mgn_edge_features(g, w, model.rest_positions(), *x);
+    edge_features = mgn_edge_features(g, w, rest_positions(), *x);
   }
   network_->encode(node_features, edge_features);
   for (int l = 0; l < w.layer_count(); ++l) {

@@ -32,7 +32,7 @@ void MomentumGnnStepper::bind(const Model& model) {
   edge_features_ = std::make_unique<MomentumGnnEdgeFeatures>(g, weights());
   rest_input_test_ = std::make_unique<RestInputTest>(g, weights());
   node_features_.resize(0, 0);  // a new model: its node features are computed again
-  const Eigen::VectorXd& m = model.masses();
+  const Eigen::VectorXd& m = masses();
   edge_mass_.resize(g.edges.size());
   for (size_t e = 0; e < g.edges.size(); ++e) edge_mass_[e] = 0.5 * (m[g.edges[e][0]] + m[g.edges[e][1]]);
   rest_stretch_.clear();  // a new model: the rest anchors are computed again
@@ -221,7 +221,7 @@ void MomentumGnnStepper::move(const Model& model, const std::vector<char>& pinne
   });
   // x^(l) = x^(l-1) + dt^2 a, a_i = impulse_i / (m_i dt)  (eq. 19); pins stay.
   // Each vertex's impulse is summed and applied in one parallel pass.
-  const Eigen::VectorXd& m = model.masses();
+  const Eigen::VectorXd& m = masses();
   assembly_->for_each_vertex_sum(edge_impulse_, hinge_weight_, hinge_gradient_,
                                  [&](size_t i, const Eigen::RowVector3d& impulse) {
                                    if (!pinned[i]) x->row(Eigen::Index(i)) += (dt / m[Eigen::Index(i)]) * impulse;

@@ -108,8 +108,20 @@ void NeuralStepper::predict_and_search(const Model& model, const State& start,
                                        const std::vector<char>& pinned, const Positions& x_m,
                                        Positions* x) {
   skipped_network_ = false;
-  predict(model, start, pinned, x);
-  if (skipped_network_) return;
+  {
+    PhaseClock clock(&times_->features_ms);  // the renumbering is input preparation
+    order_.to_network(start.x, &start_in_network_order_.x);
+    order_.to_network(start.v, &start_in_network_order_.v);
+    start_in_network_order_.t = start.t;
+    pinned_in_network_order_ = order_.to_network(pinned);
+    order_.to_network(*x, &x_in_network_order_);
+  }
+  predict(model, start_in_network_order_, pinned_in_network_order_, &x_in_network_order_);
+  if (skipped_network_) return;  // *x is x_m, as predict() left it
+  {
+    PhaseClock clock(&times_->impulse_ms);
+    order_.to_model(x_in_network_order_, x);
+  }
   ++network_passes_;
   if (!line_search_) return;
   PhaseClock clock(&times_->line_search_ms);
@@ -119,11 +131,15 @@ void NeuralStepper::predict_and_search(const Model& model, const State& start,
 void NeuralStepper::do_prepare(const Model& model) {
   if (bound_ == model.id()) return;
   bound_ = 0;  // until this model is bound: a refused one leaves no half-bound state
-  graph_ = build_mesh_graph(model);
+  order_ = VertexOrder::bandwidth_reducing(model);
+  graph_ = build_mesh_graph(model, order_);
   for (const auto& warning : check_model(model, graph_)) report_warning(name(), warning);
+  order_.to_network(model.masses(), &masses_);
+  order_.to_network(model.rest_positions(), &rest_);
   contact_ = model.contact() ? model.contact()->make_momentum_step_contact(model) : nullptr;
-  spread_ = contact_ && options_.contact_spread_rings > 0
-                ? std::make_unique<ContactImpulseSpread>(graph_, model.masses(), options_.contact_spread_rings)
+  spread_ = contact_ && options_.contact_spread_rings > 0  // in the model's order, as the contact it spreads
+                ? std::make_unique<ContactImpulseSpread>(build_mesh_graph(model), model.masses(),
+                                                         options_.contact_spread_rings)
                 : nullptr;
   compliance_ = contact_ && options_.contact_compliance ? std::make_unique<ContactCompliance>(model) : nullptr;
   line_search_ = options_.line_search ? std::make_unique<NetworkLineSearch>(model) : nullptr;

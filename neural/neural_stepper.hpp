@@ -25,6 +25,11 @@
 // gravity and contact impulses of the momentum step (x_m there includes the
 // displacement of the second contact solve, so its impulse is kept too).
 //
+// The network runs on the model's vertices renumbered in bandwidth order
+// (neural/vertex_order.hpp): predict() and everything the derived steppers
+// hold (graph(), masses(), rest_positions()) are in that order; the momentum
+// step, contact, line search, refinement and projection stay in the model's.
+//
 // A scene outside the ranges the weights were trained on is refused, saying
 // which quantity is outside and by how much, unless allow_out_of_range is set
 // (then a warning is printed once).
@@ -34,6 +39,7 @@
 #include "neural/mesh_graph.hpp"
 #include "neural/network_line_search.hpp"
 #include "neural/network_weights.hpp"
+#include "neural/vertex_order.hpp"
 #include "sim/quasi_newton_stepper.hpp"
 #include "sim/stepper.hpp"
 
@@ -106,11 +112,17 @@ class NeuralStepper : public Stepper {
   void do_step(const Model& model, const State& state, State* next, StepStats* stats) final;
   void do_prepare(const Model& model) final;
   /// Predicts end-of-step positions into *x (holding x_m on entry); pinned
-  /// vertices must be left unchanged.
+  /// vertices must be left unchanged. start, pinned and *x are in network
+  /// vertex order (order()); model's per-body data reads the same in both.
   virtual void predict(const Model& model, const State& start, const std::vector<char>& pinned,
                        Positions* x) = 0;
   virtual void bind(const Model& model) = 0;
+  /// The bound model's graph, lumped masses (kg) and rest positions (m), in
+  /// network vertex order.
   const MeshGraph& graph() const { return graph_; }
+  const Eigen::VectorXd& masses() const { return masses_; }
+  const Positions& rest_positions() const { return rest_; }
+  const VertexOrder& order() const { return order_; }
   /// The running step's phase times, for predict() to add its parts to.
   NeuralPhaseTimes* times() const { return times_; }
   double flops_ = 0;
@@ -132,7 +144,13 @@ class NeuralStepper : public Stepper {
   std::shared_ptr<const NetworkWeights> weights_;
   NeuralOptions options_;
   std::uint64_t bound_ = 0;  ///< Model::id() of the model the graph and caches are for
-  MeshGraph graph_;
+  VertexOrder order_;        ///< the network's vertex numbers for the bound model
+  MeshGraph graph_;          ///< in network order
+  Eigen::VectorXd masses_;   ///< in network order
+  Positions rest_;           ///< in network order
+  State start_in_network_order_;   ///< predict()'s start of this step
+  Positions x_in_network_order_;   ///< predict()'s positions
+  std::vector<char> pinned_in_network_order_;
   std::unique_ptr<class MomentumStepContact> contact_;
   std::unique_ptr<ContactImpulseSpread> spread_;
   std::unique_ptr<class ContactCompliance> compliance_;  ///< with contact_compliance and colliders

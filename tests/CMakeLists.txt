@@ -99,6 +99,7 @@ add_executable(test_neural
   neural/test_rest_input_test.cpp
   neural/test_skip_at_rest.cpp
   neural/test_step_phases.cpp
+  neural/test_vertex_order.cpp
   sim/test_constrained_implicit_euler.cpp
 )
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural impulse::io GTest::gtest_main hdf5::hdf5)

@@ -10,6 +10,7 @@ packages=(
   libhdf5-dev hdf5-tools libassimp-dev libopenvdb-dev coinor-libipopt-dev
   libgmsh-dev gmsh python3-gmsh
   nlohmann-json3-dev libcli11-dev libssl-dev
+  libboost-dev  # Boost.Graph's reverse Cuthill-McKee order, header-only (neural/vertex_order.hpp)
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-torch python3-h5py python3-numpy
   python3-matplotlib python3-pytest
