@@ -2,6 +2,7 @@ add_library(impulse_neural
   contact_compliance.cpp
   contact_impulse_spread.cpp
   features.cpp
+  gelu.cpp
   graph_network.cpp
   hinge_batch.cpp
   impulse_assembly.cpp

@@ -7,9 +7,8 @@
 #include <immintrin.h>
 #endif
 
-#include <unsupported/Eigen/SpecialFunctions>
-
 #include "neural/fixed_width.hpp"
+#include "neural/gelu.hpp"
 
 namespace impulse {
 
@@ -151,36 +150,6 @@ void add_bias_rows(const VectorF& bias, float* rows, long n) {
     constexpr int W = decltype(width)::value;
     const ConstRowArray<W> b(bias.data(), d);
     for (long i = 0; i < n; ++i) RowArray<W>(rows + i * d, d) += b;
-  });
-}
-
-// GELU(x) = x Phi(x) = x (1 + erf(x / sqrt 2)) / 2 [Hendrycks & Gimpel 2016],
-// PyTorch's default (exact) form. erf is Eigen's vectorized rational
-// approximation (unsupported/Eigen/SpecialFunctions, "accurate up to a couple of
-// ulp in [-4, 4]"); libm's scalar erff, with the expf it calls, took half of a
-// MomentumGNN step on the Armadillo (perf, docs/performance.md "GELU").
-void gelu_inplace(float* p, long n) {
-  Eigen::Map<Eigen::ArrayXf> a(p, n);
-  a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
-}
-
-void bias_gelu_rows(const VectorF& bias, float* rows, long n) {
-  const long d = bias.size();
-  with_fixed_width(d, [&](auto width) {
-    constexpr int W = decltype(width)::value;
-    if constexpr (W == Eigen::Dynamic) {
-      // Any other width: the two passes (Eigen's erf on a row with a scalar
-      // remainder need not round as on whole packets).
-      add_bias_rows(bias, rows, n);
-      gelu_inplace(rows, n * d);
-    } else {
-      const ConstRowArray<W> b(bias.data(), d);
-      for (long i = 0; i < n; ++i) {
-        RowArray<W> row(rows + i * d, d);
-        const Eigen::Array<float, W, 1> a = row + b;
-        row = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
-      }
-    }
   });
 }
 

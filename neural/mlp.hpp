@@ -11,6 +11,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "neural/gelu.hpp"
 #include "neural/matrix_product.hpp"
 #include "neural/stage_times.hpp"
 #include "sim/stepper.hpp"
@@ -141,11 +142,5 @@ void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epi
     epilogue(begin, end, stages);
   });
 }
-
-/// GELU in place on n floats, exact erf form (PyTorch's default), vectorized, on the calling thread.
-void gelu_inplace(float* p, long n);
-/// rows[i] = GELU(rows[i] + bias) for n contiguous rows of bias.size() floats:
-/// one pass, bitwise add_bias_rows and gelu_inplace one after the other.
-void bias_gelu_rows(const VectorF& bias, float* rows, long n);
 
 }  // namespace impulse

@@ -119,6 +119,32 @@ TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {
     }
 }
 
+TEST(NetworkKernels, GeluIsWithin4e7OfTheExactOne) {
+  // Against GELU in double precision on 2M + 1 points of [-8, 8], the vector
+  // path (gelu_inplace) and the scalar table (erf_from_table) alike; the
+  // table's erf is odd, 0 at 0 and 1 from 4 on (neural/gelu.hpp).
+  const long n = 2000001;
+  std::vector<float> x(static_cast<size_t>(n));
+  for (long i = 0; i < n; ++i) x[size_t(i)] = float(-8.0 + 16.0 * double(i) / double(n - 1));
+  std::vector<float> y = x;
+  gelu_inplace(y.data(), n);
+  double worst = 0, worst_scalar = 0, largest = 0;
+  for (long i = 0; i < n; ++i) {
+    const double xi = x[size_t(i)], exact = 0.5 * xi * (1.0 + std::erf(xi * M_SQRT1_2));
+    const double scalar = 0.5 * xi + 0.5 * xi * double(erf_from_table(x[size_t(i)] * float(M_SQRT1_2)));
+    worst = std::max(worst, std::abs(double(y[size_t(i)]) - exact));
+    worst_scalar = std::max(worst_scalar, std::abs(scalar - exact));
+    largest = std::max(largest, std::abs(double(y[size_t(i)])));
+  }
+  EXPECT_GT(largest, 7.9) << "GELU(8) is 8";
+  EXPECT_LT(worst, 4e-7);
+  EXPECT_LT(worst_scalar, 4e-7);
+  EXPECT_EQ(erf_from_table(0.0f), 0.0f);
+  EXPECT_EQ(erf_from_table(4.0f), 1.0f);
+  EXPECT_EQ(erf_from_table(-30.0f), -1.0f);
+  for (float z : {0.01f, 0.3f, 1.7f, 3.2f}) EXPECT_EQ(erf_from_table(-z), -erf_from_table(z)) << z;
+}
+
 TEST(NetworkKernels, FusedBiasPassesAreBitwiseTheTwoPassesAndRowsDoNotDependOnTheirPlace) {
   // GELU(x + b) and LayerNorm(x + b) in one pass over each row, against the
   // bias add and then the pointwise pass; 20: the run-time-width path.

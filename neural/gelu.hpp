@@ -1,0 +1,30 @@
+#pragma once
+// GELU(x) = x Phi(x) = x (1 + erf(x / sqrt 2)) / 2 [Hendrycks & Gimpel 2016],
+// PyTorch's default (exact, erf) form, on float32.
+//
+// erf comes from a table of 32 cubics on [0, 4) (neural/erf_table.inc,
+// written by tools/fit_erf_table.py): interval k = floor(8 |z|), t = 8 |z| - k,
+// erf(z) = sign(z) min(1, c0[k] + t (c1[k] + t (c2[k] + t c3[k]))), and 1 at
+// and beyond |z| = 4 (erf(4) = 1 - 1.5e-8). With AVX-512 each coefficient of 16
+// elements is one two-table permute (vpermt2ps), three FMAs evaluate the
+// cubic, and there is no division. Against GELU in double precision on
+// [-8, 8] it is within 3.7e-7 (Eigen's rational erf, used before: 1.5e-6;
+// libm's erff: 4.5e-7) and 25 % faster than Eigen's on a 128 x 128 block
+// (docs/performance.md, "GELU from a table of cubics").
+//
+// Every element goes through the same instructions wherever it lies in the
+// array (tails are masked, not a scalar loop), so equal inputs give bitwise
+// equal outputs.
+#include <Eigen/Core>
+
+namespace impulse {
+
+/// GELU in place on n floats, on the calling thread.
+void gelu_inplace(float* p, long n);
+/// rows[i] = GELU(rows[i] + bias) for n contiguous rows of bias.size() floats:
+/// one pass, bitwise add_bias_rows and gelu_inplace one after the other.
+void bias_gelu_rows(const Eigen::VectorXf& bias, float* rows, long n);
+/// erf(z) from the same table, one float at a time (tests, the build without AVX-512).
+float erf_from_table(float z);
+
+}  // namespace impulse
