@@ -1,5 +1,7 @@
 #include "neural/graph_network.hpp"
 
+#include <algorithm>
+
 #include "neural/fixed_width.hpp"
 #include "sim/library_threads.hpp"
 
@@ -39,6 +41,32 @@ GraphNetwork::GraphNetwork(const NetworkWeights& weights, const MeshGraph& graph
   // loop over the edges would, whatever the thread count (sim/grouped_lists.hpp).
   incoming_ = group_by_key<int>(
       g_.nodes, g_.directed_edge_count(), [&](int d) { return g_.receiver(d); }, [](int d) { return d; });
+  find_block_dependencies();
+}
+
+// Node block j (nodes [j kRowBlock, (j + 1) kRowBlock)) waits on the edge
+// blocks (directed edges [k kRowBlock, (k + 1) kRowBlock)) that hold one of
+// its incoming edges: edge_blocks_before_[j] of them, listed in
+// node_blocks_after_ under each such k.
+void GraphNetwork::find_block_dependencies() {
+  const long node_blocks = (g_.nodes + kRowBlock - 1) / kRowBlock;
+  std::vector<std::pair<int, int>> waits;  // (edge block, node block), each once
+  edge_blocks_before_.assign(size_t(node_blocks), 0);
+  for (long j = 0; j < node_blocks; ++j) {
+    std::vector<int> blocks;
+    for (long i = j * kRowBlock; i < std::min<long>(g_.nodes, (j + 1) * kRowBlock); ++i)
+      for (const int* d = incoming_.begin(int(i)); d != incoming_.end(int(i)); ++d) blocks.push_back(int(*d / kRowBlock));
+    std::sort(blocks.begin(), blocks.end());
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    edge_blocks_before_[size_t(j)] = int(blocks.size());
+    for (int k : blocks) waits.push_back({k, int(j)});
+    if (blocks.empty()) unfed_node_blocks_.push_back(j);
+  }
+  const long edge_blocks = (g_.directed_edge_count() + kRowBlock - 1) / kRowBlock;
+  node_blocks_after_ = group_by_key<int>(
+      int(edge_blocks), int(waits.size()), [&](int w) { return waits[size_t(w)].first; },
+      [&](int w) { return waits[size_t(w)].second; });
+  waiting_ = std::vector<std::atomic<int>>(size_t(node_blocks));
 }
 
 void GraphNetwork::encode(const MatrixF& node_features, const MatrixF& edge_features) {
@@ -54,33 +82,44 @@ void GraphNetwork::process(int l, const MatrixF& geometry, PooledEdges pooled) {
   const int gdim = L.edge.in() - 3 * H;
   flops_ += 2.0 * N * H * 2 * H + 2.0 * D * H * (H + gdim) + L.edge.output.flops(D) + L.node.flops(N);
   if (projected_layer_ != l) project_nodes(l);
-  send_messages(L, geometry, pooled);
-  update_nodes(l);
+  aggregate_.resize(N, H);
+  node_out_.resize(N, L.node.out());
+  const bool project_next = l + 1 < int(w_.layers.size());
+  if (project_next) next_projection_.resize(N, 2 * H);
+  for (size_t j = 0; j < waiting_.size(); ++j) waiting_[j].store(edge_blocks_before_[j], std::memory_order_relaxed);
+  send_messages(l, geometry, pooled);  // and, as their edges finish, every node block with incoming edges
+  StageTimes stages(times_);
+  tbb::parallel_for(size_t(0), unfed_node_blocks_.size(), [&](size_t u) {
+    const long j = unfed_node_blocks_[u];
+    update_node_rows(l, j * kRowBlock, std::min<long>(N, (j + 1) * kRowBlock), stages);
+  });
+  if (project_next) std::swap(projection_, next_projection_);
+  projected_layer_ = project_next ? l + 1 : -1;
 }
 
 // [r_i W_r^T | r_i W_t^T] for every node i (N x 2H), in parallel row blocks.
 void GraphNetwork::project_nodes(int l) {
   projection_.resize(g_.nodes, 2 * w_.latent);
   StageTimes stages(times_);
-  for_each_row_block(g_.nodes, [&](long begin, long end) { project_rows(l, begin, end, stages); });
+  for_each_row_block(g_.nodes, [&](long begin, long end) { project_rows(l, begin, end, &projection_, stages); });
   projected_layer_ = l;
 }
 
-// Rows [begin, end) of layer l's node projection, from the same rows of R.
-// Called on the fixed kRowBlock blocks only (by project_nodes, and by the
-// previous layer's node update as soon as a block of R is final), so that the
-// products, and their rounding, are the same either way.
-void GraphNetwork::project_rows(int l, long begin, long end, StageTimes& stages) {
+// Rows [begin, end) of layer l's node projection into *into, from the same
+// rows of R. Called on the fixed kRowBlock blocks only (by project_nodes, and
+// by the previous layer's node update as soon as a block of R is final), so
+// that the products, and their rounding, are the same either way.
+void GraphNetwork::project_rows(int l, long begin, long end, MatrixF* into, StageTimes& stages) {
   StageTimes::Scope scope(stages, StageTimes::Matmul);
   const long H = w_.latent;
-  node_projection_[l].product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f,
-                              projection_.data() + begin * 2 * H, 2 * H);
+  node_projection_[l].product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f, into->data() + begin * 2 * H, 2 * H);
 }
 
 // Eqs. 1/20 and 2, one fused pass per block of directed edges d = (i <- j):
 // h = s_d W_s^T + g_d W_g^T + [r_i W_r^T] + [r_j W_t^T], then the MLP's bias,
 // GELU, output product and LayerNorm give m_d, and s_d <- s_d + m_d.
-void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry, PooledEdges pooled) {
+void GraphNetwork::send_messages(int l, const MatrixF& geometry, PooledEdges pooled) {
+  const NetworkLayer& L = w_.layers[l];
   const long H = w_.latent, gdim = L.edge.in() - 3 * H;
   const Linear& W = L.edge.hidden;  // H x (3H + g): column blocks W_s, W_r, W_t, W_g
   auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
@@ -105,8 +144,17 @@ void GraphNetwork::send_messages(const NetworkLayer& L, const MatrixF& geometry,
       S_.middleRows(begin, end - begin) += message_.middleRows(begin, end - begin);  // eq. 2
     }
     if (pooled) pool_rows(begin / 2, end / 2, pooled, stages);  // blocks start at even rows: whole edges
+    edge_block_done(l, begin / kRowBlock, stages);
   };
   L.edge.apply_blocks(g_.directed_edge_count(), pre_activation, residual, &message_, &workspace_, times_);
+}
+
+// The thread whose edge block brings a node block's count to zero updates it:
+// the acquire-release decrement makes every other block's messages visible.
+void GraphNetwork::edge_block_done(int l, long k, StageTimes& stages) {
+  for (const int* j = node_blocks_after_.begin(int(k)); j != node_blocks_after_.end(int(k)); ++j)
+    if (waiting_[size_t(*j)].fetch_sub(1, std::memory_order_acq_rel) == 1)
+      update_node_rows(l, long(*j) * kRowBlock, std::min<long>(g_.nodes, long(*j + 1) * kRowBlock), stages);
 }
 
 // The message rows node i will read, requested from memory ahead of its
@@ -139,32 +187,27 @@ void GraphNetwork::aggregate_rows(long begin, long end, StageTimes& stages) {
   });
 }
 
-// Eq. 3: r_i <- r_i + f_vertex(r_i, sum_j m_ij), the concatenation's product
-// as the sum of its two column blocks. One parallel pass over node blocks:
-// each block sums its messages, runs the node MLP, adds the residual and, as
-// its rows of R are then final, computes them for the next layer's node
-// projection (one parallel region for what were three).
-void GraphNetwork::update_nodes(int l) {
+// Eq. 3 on one node block: r_i <- r_i + f_vertex(r_i, sum_j m_ij), the
+// concatenation's product as the sum of its two column blocks; then, as these
+// rows of R are final, the same rows of the next layer's node projection.
+void GraphNetwork::update_node_rows(int l, long begin, long end, StageTimes& stages) {
   const NetworkLayer& L = w_.layers[l];
-  const long H = w_.latent;
-  const bool project_next = l + 1 < int(w_.layers.size());
+  const long H = w_.latent, n = end - begin;
   const Linear& W = L.node.hidden;  // H x 2H: column blocks for r_i and for the sum
-  aggregate_.resize(g_.nodes, H);
-  auto pre_activation = [&](long begin, long end, float* h, StageTimes& stages) {
-    aggregate_rows(begin, end, stages);
-    StageTimes::Scope scope(stages, StageTimes::Matmul);
-    W.product(R_.data() + begin * H, end - begin, H, 0, H, 0.0f, h, H);
-    W.product(aggregate_.data() + begin * H, end - begin, H, H, H, 1.0f, h, H);
-  };
-  auto residual = [&](long begin, long end, StageTimes& stages) {
-    {
-      StageTimes::Scope scope(stages, StageTimes::Pointwise);
-      R_.middleRows(begin, end - begin) += node_out_.middleRows(begin, end - begin);
-    }
-    if (project_next) project_rows(l + 1, begin, end, stages);
-  };
-  L.node.apply_blocks(g_.nodes, pre_activation, residual, &node_out_, &workspace_, times_);
-  projected_layer_ = project_next ? l + 1 : -1;
+  L.node.apply_block(
+      n,
+      [&](float* h) {
+        aggregate_rows(begin, end, stages);
+        StageTimes::Scope scope(stages, StageTimes::Matmul);
+        W.product(R_.data() + begin * H, n, H, 0, H, 0.0f, h, H);
+        W.product(aggregate_.data() + begin * H, n, H, H, H, 1.0f, h, H);
+      },
+      node_out_.data() + begin * node_out_.cols(), &workspace_, stages);
+  {
+    StageTimes::Scope scope(stages, StageTimes::Pointwise);
+    R_.middleRows(begin, n) += node_out_.middleRows(begin, n);
+  }
+  if (l + 1 < int(w_.layers.size())) project_rows(l + 1, begin, end, &next_projection_, stages);
 }
 
 // max(s_ij, s_ji) for undirected edges [begin, end), eqs. 15 and 17, from

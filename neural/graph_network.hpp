@@ -9,6 +9,16 @@
 // first linear map of f_edge is split by input block (W_s s + W_r r_i + W_t r_j
 // + W_g g), which is the same product as on the concatenation, computed with the
 // node terms once per node instead of once per edge.
+//
+// A layer is one parallel pass over blocks of directed edges. Each node
+// block's update (its message sums, the node MLP, the residual and the next
+// layer's node projection) runs on the thread that finishes the last edge
+// block holding one of its incoming edges, right after it, while those
+// messages are still in cache (with the nodes in bandwidth order,
+// neural/vertex_order.hpp, they are a few MB behind the edge front). The
+// node block's computation is the same whoever runs it and whenever, so the
+// results are bitwise those of an edge pass followed by a node pass.
+#include <atomic>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -47,12 +57,18 @@ class GraphNetwork {
 
  private:
   void project_nodes(int l);
-  void project_rows(int l, long begin, long end, StageTimes& stages);
-  void send_messages(const NetworkLayer& L, const MatrixF& geometry, PooledEdges pooled);
+  void project_rows(int l, long begin, long end, MatrixF* into, StageTimes& stages);
+  /// Which node blocks wait on which edge blocks (from the graph, once).
+  void find_block_dependencies();
+  void send_messages(int l, const MatrixF& geometry, PooledEdges pooled);
+  /// After edge block k of layer l: the node blocks whose last edge block it was.
+  void edge_block_done(int l, long k, StageTimes& stages);
   void prefetch_messages(int i) const;
   void aggregate_rows(long begin, long end, StageTimes& stages);
   void pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages);
-  void update_nodes(int l);
+  /// Eq. 3 on node rows [begin, end) (one node block), and those rows of the
+  /// next layer's node projection.
+  void update_node_rows(int l, long begin, long end, StageTimes& stages);
 
   const NetworkWeights& w_;
   const MeshGraph& g_;
@@ -60,6 +76,11 @@ class GraphNetwork {
   GroupedLists<int> incoming_;  // incoming directed edges per node, in increasing edge order
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF projection_, message_, aggregate_, node_out_;
+  MatrixF next_projection_;  // the next layer's, written by the node updates while the edges read projection_
+  std::vector<int> edge_blocks_before_;     // per node block: the edge blocks holding its incoming edges
+  GroupedLists<int> node_blocks_after_;     // per edge block: the node blocks waiting on it
+  std::vector<std::atomic<int>> waiting_;   // per node block: its edge blocks this layer has still to finish
+  std::vector<long> unfed_node_blocks_;     // node blocks without incoming edges, updated after the pass
   tbb::enumerable_thread_specific<std::vector<float>> pooled_block_;  // per thread: one block's pooled rows
   MlpWorkspace workspace_;
   int projected_layer_ = -1;  // the layer whose node projection projection_ holds (-1: none)

@@ -178,12 +178,13 @@ void Mlp::finish_block(long n, float* h, float* y_rows, StageTimes& stages) cons
 }
 
 void Mlp::apply_rows(const float* x, long n, float* y, MlpWorkspace* ws, StageTimes& stages) const {
-  float* h = ws->local(size_t(kRowBlock) * size_t(hidden.out()));
-  {
-    StageTimes::Scope scope(stages, StageTimes::Matmul);
-    hidden.product(x, n, in(), 0, in(), 0.0f, h, hidden.out());
-  }
-  finish_block(n, h, y, stages);
+  apply_block(
+      n,
+      [&](float* h) {
+        StageTimes::Scope scope(stages, StageTimes::Matmul);
+        hidden.product(x, n, in(), 0, in(), 0.0f, h, hidden.out());
+      },
+      y, ws, stages);
 }
 
 void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times) const {

@@ -117,6 +117,16 @@ struct Mlp {
   template <class PreActivation, class Epilogue>
   void apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epilogue, MatrixF* y, MlpWorkspace* ws,
                     NeuralPhaseTimes* times) const;
+  /// One block of apply_blocks on the calling thread, for a kernel that
+  /// decides itself when a block's inputs are ready: `pre_activation(h)`
+  /// writes the block's n <= kRowBlock rows of x W_hidden^T into h; the rest of
+  /// the MLP writes the n rows y_rows.
+  template <class PreActivation>
+  void apply_block(long n, PreActivation&& pre_activation, float* y_rows, MlpWorkspace* ws, StageTimes& stages) const {
+    float* h = ws->local(size_t(kRowBlock) * size_t(hidden.out()));
+    pre_activation(h);
+    finish_block(n, h, y_rows, stages);
+  }
 
   /// y = MLP(x) for n <= kRowBlock contiguous rows x (in() floats each) into
   /// y (out() floats each), on the calling thread, the same computation as
@@ -134,11 +144,9 @@ void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epi
                        MlpWorkspace* ws, NeuralPhaseTimes* times) const {
   y->resize(rows, out());
   StageTimes stages(times);
-  const size_t block_floats = size_t(kRowBlock) * size_t(hidden.out());
   for_each_row_block(rows, [&](long begin, long end) {
-    float* h = ws->local(block_floats);
-    pre_activation(begin, end, h, stages);
-    finish_block(end - begin, h, y->data() + begin * out(), stages);
+    apply_block(end - begin, [&](float* h) { pre_activation(begin, end, h, stages); }, y->data() + begin * out(), ws,
+                stages);
     epilogue(begin, end, stages);
   });
 }
