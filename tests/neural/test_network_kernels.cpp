@@ -341,6 +341,48 @@ TEST(NetworkKernels, EachLayerHandsOutEveryEdgesPooledLatentsOnce) {
   }
 }
 
+// Every layer equals eqs. 1-3 written out on whole matrices (the
+// concatenated inputs through plain_mlp, messages summed at the receivers
+// after all edges), whatever order the node blocks' updates run in after
+// their edges (neural/graph_network.hpp), including node blocks without any
+// incoming edge: 300 isolated nodes appended to the box's graph.
+TEST(NetworkKernels, LayersEqualTheEquationsWrittenOutWithIsolatedNodes) {
+  const BuiltScene scene = fine_twisted_box();
+  const NetworkWeights w = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 32, 3, 5, 0.3);
+  MeshGraph graph = build_mesh_graph(scene.model);
+  const int box_nodes = graph.nodes;
+  graph.nodes += 300;
+  const long N = graph.nodes, D = graph.directed_edge_count(), H = w.latent;
+  ASSERT_GT(D, 4 * kRowBlock);
+  GraphNetwork network(w, graph);
+  const int gdim = w.layers[0].edge.in() - 3 * w.latent;
+  const MatrixF node_features = random_matrix(N, w.node_encoder.in(), 1);
+  const MatrixF edge_features = random_matrix(D, w.edge_encoder.in(), 2);
+  const MatrixF geometry = random_matrix(D, gdim, 3);
+  network.encode(node_features, edge_features);
+  MatrixF r = network.nodes(), s = network.edges();
+  const MatrixF encoded = r;
+  for (int l = 0; l < w.layer_count(); ++l) {
+    network.process(l, geometry);
+    MatrixF edge_in(D, 3 * H + gdim);
+    for (long d = 0; d < D; ++d)
+      edge_in.row(d) << s.row(d), r.row(graph.receiver(int(d))), r.row(graph.sender(int(d))), geometry.row(d);
+    const MatrixF m = plain_mlp(w.layers[size_t(l)].edge, edge_in);
+    s += m;
+    MatrixF node_in = MatrixF::Zero(N, 2 * H);
+    node_in.leftCols(H) = r;
+    for (long d = 0; d < D; ++d) node_in.row(graph.receiver(int(d))).rightCols(H) += m.row(d);
+    r += plain_mlp(w.layers[size_t(l)].node, node_in);
+    const float scale = r.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 0.1f);
+    EXPECT_LT((network.nodes() - r).cwiseAbs().maxCoeff(), 2e-5f * scale) << "layer " << l;
+    EXPECT_LT((network.edges() - s).cwiseAbs().maxCoeff(), 2e-5f * s.cwiseAbs().maxCoeff()) << "layer " << l;
+  }
+  const long isolated = N - box_nodes;
+  EXPECT_GT((network.nodes().bottomRows(isolated) - encoded.bottomRows(isolated)).cwiseAbs().maxCoeff(), 0.01f)
+      << "the isolated nodes were updated too";
+}
+
 // One row block in kTimedBlockEvery times its stages, the first always, so
 // that a kernel of any size reports its split; outside the blocks stages are
 // timed as before.
