@@ -131,7 +131,9 @@ TriList tet_boundary_faces(const TetList& tets) {
 }
 
 EdgeIndex::EdgeIndex(const std::vector<Body>& bodies) {
-  auto add = [&](int a, int b) { id_.emplace(std::pair{std::min(a, b), std::max(a, b)}, 0); };
+  // Every element edge as (min, max), then grouped by min (a counting sort).
+  std::vector<std::array<int, 2>> pairs;
+  auto add = [&](int a, int b) { pairs.push_back({std::min(a, b), std::max(a, b)}); };
   for (const Body& b : bodies) {
     for (int t = 0; t < b.tets.rows(); ++t)
       for (int i = 0; i < 4; ++i)
@@ -139,10 +141,32 @@ EdgeIndex::EdgeIndex(const std::vector<Body>& bodies) {
     for (int t = 0; t < b.triangles.rows(); ++t)
       for (int i = 0; i < 3; ++i) add(b.triangles(t, i), b.triangles(t, (i + 1) % 3));
   }
-  for (auto& [key, id] : id_) {
-    id = int(edges_.size());
-    edges_.push_back({key.first, key.second});
+  int vertices = 0;
+  for (const auto& p : pairs) vertices = std::max(vertices, p[1] + 1);
+  std::vector<int> start(size_t(vertices) + 1, 0);
+  for (const auto& p : pairs) ++start[size_t(p[0]) + 1];
+  for (int v = 0; v < vertices; ++v) start[size_t(v) + 1] += start[size_t(v)];
+  std::vector<int> b_of(pairs.size()), next(start.begin(), start.end() - 1);
+  for (const auto& p : pairs) b_of[size_t(next[size_t(p[0])]++)] = p[1];
+  // Each vertex's partners sorted and made unique, in place of the pairs.
+  first_.assign(size_t(vertices) + 1, 0);
+  for (int a = 0; a < vertices; ++a) {
+    const auto begin = b_of.begin() + start[size_t(a)], end = b_of.begin() + start[size_t(a) + 1];
+    std::sort(begin, end);
+    for (auto it = begin; it != end; ++it)
+      if (it == begin || *it != *(it - 1)) edges_.push_back({a, *it});
+    first_[size_t(a) + 1] = int(edges_.size());
   }
+}
+
+int EdgeIndex::id(int a, int b) const {
+  if (a > b) std::swap(a, b);
+  if (a >= 0 && size_t(a) + 1 < first_.size()) {
+    const auto begin = edges_.begin() + first_[size_t(a)], end = edges_.begin() + first_[size_t(a) + 1];
+    const auto it = std::lower_bound(begin, end, std::array<int, 2>{a, b});
+    if (it != end && (*it)[1] == b) return int(it - edges_.begin());
+  }
+  throw std::out_of_range("EdgeIndex: (" + std::to_string(a) + ", " + std::to_string(b) + ") is no edge");
 }
 
 }  // namespace impulse

@@ -58,6 +58,10 @@ TriList tet_boundary_faces(const TetList& tets);
 
 /// The undirected edges (a, b), a < b, of tets and triangles, in
 /// lexicographic order, each with its id (its position in that order).
+/// Built by a counting sort on a and a sort of each vertex's few b; the
+/// edges of vertex a are ids first_[a] .. first_[a + 1]. (A std::map of the
+/// pairs, used before, made a one-step momentum-gnn run of the Armadillo,
+/// which builds two indices, 0.17 s longer: docs/performance.md.)
 class EdgeIndex {
  public:
   /// The edges of every body's tets and triangles (global vertex indices).
@@ -65,10 +69,10 @@ class EdgeIndex {
 
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }
   /// The id of edge (a, b) or (b, a); throws std::out_of_range if it is none.
-  int id(int a, int b) const { return id_.at({std::min(a, b), std::max(a, b)}); }
+  int id(int a, int b) const;
 
  private:
-  std::map<std::pair<int, int>, int> id_;
+  std::vector<int> first_;  ///< per vertex a: the id of its first edge (a, b); size vertices + 1
   std::vector<std::array<int, 2>> edges_;
 };
 

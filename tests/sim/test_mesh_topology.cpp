@@ -116,6 +116,9 @@ TEST(MeshTopology, EdgeIndexNumbersTheEdgesOfTetsAndTrianglesInOrder) {
     EXPECT_EQ(index.id(expected[e][1], expected[e][0]), int(e));
   }
   EXPECT_THROW(index.id(0, 4), std::out_of_range);
+  EXPECT_THROW(index.id(7, 9), std::out_of_range) << "a vertex beyond the last";
+  EXPECT_THROW(index.id(-1, 2), std::out_of_range);
+  EXPECT_THROW(index.id(3, 3), std::out_of_range);
 }
 
 TEST(GroupedLists, GroupByKeyKeepsEachListInItemOrder) {
