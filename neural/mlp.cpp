@@ -97,7 +97,49 @@ void layer_norm_16_rows(const LayerNorm& norm, const float* bias, float* rows) {
     }
   }
 }
+
+/// y[i] = h_i . w for 16 contiguous rows h_i of W floats (W a multiple of 16):
+/// per row 16 lane sums in column order, then lane_sums' fixed tree.
+template <int W>
+void row_dots_16(const float* h, const float* w, float* y) {
+  __m512 s[16];
+  for (int i = 0; i < 16; ++i) {
+    __m512 acc = _mm512_setzero_ps();
+    for (int p = 0; p < W / 16; ++p) acc = _mm512_fmadd_ps(_mm512_loadu_ps(h + i * W + 16 * p), _mm512_loadu_ps(w + 16 * p), acc);
+    s[i] = acc;
+  }
+  _mm512_storeu_ps(y, lane_sums(s));
+}
 #endif
+
+/// Y (n x 1) = H w^T for a layer of one output, H n rows of `width` floats,
+/// w the weight's row. At the networks' widths with AVX-512, 16 rows at a
+/// time (the last group padded with zero rows, so that each row's sum is the
+/// same wherever it lies); false elsewhere, for the general product. As a
+/// product of one output column per 64-row block, libxsmm's kernel took 14 ms
+/// of a 593 ms step at the paper's size (MomentumGNN's stretch head;
+/// docs/performance.md, "One-output layers as dot products"). In float32 also
+/// where the products run in bf16.
+bool one_output_rows(const float* h, long n, long width, const float* w, float* y) {
+  return with_fixed_width(width, [&](auto fixed) {
+    constexpr int W = decltype(fixed)::value;
+#if defined(__AVX512F__)
+    if constexpr (W != Eigen::Dynamic) {
+      const long full = n - n % 16;
+      for (long i = 0; i < full; i += 16) row_dots_16<W>(h + i * W, w, y + i);
+      if (full < n) {
+        alignas(64) float padded[16 * W] = {};
+        alignas(64) float sums[16];
+        std::memcpy(padded, h + full * W, sizeof(float) * size_t((n - full) * W));
+        row_dots_16<W>(padded, w, sums);
+        std::memcpy(y + full, sums, sizeof(float) * size_t(n - full));
+      }
+      return true;
+    }
+#endif
+    return false;
+  });
+}
 
 // y = (x - mean) / sqrt(var + eps) * gamma + beta per row, var the biased
 // variance (PyTorch's nn.LayerNorm); with a bias, x = row + bias, added in the
@@ -167,7 +209,8 @@ void Mlp::finish_block(long n, float* h, float* y_rows, StageTimes& stages) cons
   }
   {
     StageTimes::Scope scope(stages, StageTimes::Matmul);
-    output.product(h, n, width, 0, width, 0.0f, y_rows, m);
+    if (m != 1 || !one_output_rows(h, n, width, output.weight.data(), y_rows))
+      output.product(h, n, width, 0, width, 0.0f, y_rows, m);
   }
   StageTimes::Scope scope(stages, StageTimes::Pointwise);
   if (has_norm) {

@@ -119,6 +119,25 @@ TEST(NetworkKernels, BlockedMlpEqualsThePlainMlp) {
     }
 }
 
+TEST(NetworkKernels, OneOutputMlpsEqualThePlainMlpAndRowsDoNotDependOnTheirPlace) {
+  // The decoders' one-output layer as dot products (neural/mlp.cpp,
+  // one_output_rows): 300 rows (a partial last group of 16), and rows 5 ..
+  // 299 on their own bitwise as among all 300; 20: the general product.
+  for (int width : {16, 20, 32, 128}) {
+    const Mlp mlp = random_mlp(7, width, 1, false, 13);
+    const MatrixF x = random_matrix(300, 7, 4);
+    MatrixF y, tail;
+    MlpWorkspace ws;
+    mlp.apply(x, &y, &ws);
+    const MatrixF expected = plain_mlp(mlp, x);
+    ASSERT_EQ(y.cols(), 1);
+    ASSERT_GT(expected.cwiseAbs().maxCoeff(), 0.1f) << "outputs must not vanish";
+    EXPECT_LE((y - expected).cwiseAbs().maxCoeff(), 2e-5f * expected.cwiseAbs().maxCoeff()) << "width " << width;
+    mlp.apply(MatrixF(x.bottomRows(295)), &tail, &ws);
+    if (width != 20) EXPECT_EQ(tail, MatrixF(y.bottomRows(295))) << "width " << width;
+  }
+}
+
 TEST(NetworkKernels, GeluIsWithin4e7OfTheExactOne) {
   // Against GELU in double precision on 2M + 1 points of [-8, 8], the vector
   // path (gelu_inplace) and the scalar table (erf_from_table) alike; the
