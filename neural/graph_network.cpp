@@ -60,7 +60,6 @@ void GraphNetwork::find_block_dependencies() {
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
     edge_blocks_before_[size_t(j)] = int(blocks.size());
     for (int k : blocks) waits.push_back({k, int(j)});
-    if (blocks.empty()) unfed_node_blocks_.push_back(j);
   }
   const long edge_blocks = (g_.directed_edge_count() + kRowBlock - 1) / kRowBlock;
   node_blocks_after_ = group_by_key<int>(
@@ -89,9 +88,8 @@ void GraphNetwork::process(int l, const MatrixF& geometry, PooledEdges pooled) {
   for (size_t j = 0; j < waiting_.size(); ++j) waiting_[j].store(edge_blocks_before_[j], std::memory_order_relaxed);
   send_messages(l, geometry, pooled);  // and, as their edges finish, every node block with incoming edges
   StageTimes stages(times_);
-  tbb::parallel_for(size_t(0), unfed_node_blocks_.size(), [&](size_t u) {
-    const long j = unfed_node_blocks_[u];
-    update_node_rows(l, j * kRowBlock, std::min<long>(N, (j + 1) * kRowBlock), stages);
+  tbb::parallel_for(size_t(0), edge_blocks_before_.size(), [&](size_t j) {  // node blocks without incoming edges
+    if (edge_blocks_before_[j] == 0) update_node_block(l, long(j), stages);
   });
   if (project_next) std::swap(projection_, next_projection_);
   projected_layer_ = project_next ? l + 1 : -1;
@@ -153,13 +151,13 @@ void GraphNetwork::send_messages(int l, const MatrixF& geometry, PooledEdges poo
 // the acquire-release decrement makes every other block's messages visible.
 void GraphNetwork::edge_block_done(int l, long k, StageTimes& stages) {
   for (const int* j = node_blocks_after_.begin(int(k)); j != node_blocks_after_.end(int(k)); ++j)
-    if (waiting_[size_t(*j)].fetch_sub(1, std::memory_order_acq_rel) == 1)
-      update_node_rows(l, long(*j) * kRowBlock, std::min<long>(g_.nodes, long(*j + 1) * kRowBlock), stages);
+    if (waiting_[size_t(*j)].fetch_sub(1, std::memory_order_acq_rel) == 1) update_node_block(l, *j, stages);
 }
 
 // The message rows node i will read, requested from memory ahead of its
 // sum: half of a node's incoming edges (those (c, i), c < i, of the
-// lexicographic order) lie anywhere in message_, and without the hint each
+// lexicographic order) lie anywhere in message_ in a mesh's own numbering
+// (within the bandwidth in the network's order), and without the hint each
 // such row waited for memory in turn (docs/performance.md, "Stage times from
 // one block in 32 ...", "Message rows prefetched").
 void GraphNetwork::prefetch_messages(int i) const {
@@ -190,8 +188,9 @@ void GraphNetwork::aggregate_rows(long begin, long end, StageTimes& stages) {
 // Eq. 3 on one node block: r_i <- r_i + f_vertex(r_i, sum_j m_ij), the
 // concatenation's product as the sum of its two column blocks; then, as these
 // rows of R are final, the same rows of the next layer's node projection.
-void GraphNetwork::update_node_rows(int l, long begin, long end, StageTimes& stages) {
+void GraphNetwork::update_node_block(int l, long j, StageTimes& stages) {
   const NetworkLayer& L = w_.layers[l];
+  const long begin = j * kRowBlock, end = std::min<long>(g_.nodes, begin + kRowBlock);
   const long H = w_.latent, n = end - begin;
   const Linear& W = L.node.hidden;  // H x 2H: column blocks for r_i and for the sum
   L.node.apply_block(

@@ -66,9 +66,9 @@ class GraphNetwork {
   void prefetch_messages(int i) const;
   void aggregate_rows(long begin, long end, StageTimes& stages);
   void pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages);
-  /// Eq. 3 on node rows [begin, end) (one node block), and those rows of the
-  /// next layer's node projection.
-  void update_node_rows(int l, long begin, long end, StageTimes& stages);
+  /// Eq. 3 on node block j (nodes [j kRowBlock, (j + 1) kRowBlock)), and
+  /// those rows of the next layer's node projection.
+  void update_node_block(int l, long j, StageTimes& stages);
 
   const NetworkWeights& w_;
   const MeshGraph& g_;
@@ -77,10 +77,9 @@ class GraphNetwork {
   MatrixF R_, S_;                        // node and directed-edge latents
   MatrixF projection_, message_, aggregate_, node_out_;
   MatrixF next_projection_;  // the next layer's, written by the node updates while the edges read projection_
-  std::vector<int> edge_blocks_before_;     // per node block: the edge blocks holding its incoming edges
+  std::vector<int> edge_blocks_before_;     // per node block: the edge blocks holding its incoming edges (0: updated after the pass)
   GroupedLists<int> node_blocks_after_;     // per edge block: the node blocks waiting on it
   std::vector<std::atomic<int>> waiting_;   // per node block: its edge blocks this layer has still to finish
-  std::vector<long> unfed_node_blocks_;     // node blocks without incoming edges, updated after the pass
   tbb::enumerable_thread_specific<std::vector<float>> pooled_block_;  // per thread: one block's pooled rows
   MlpWorkspace workspace_;
   int projected_layer_ = -1;  // the layer whose node projection projection_ holds (-1: none)

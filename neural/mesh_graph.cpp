@@ -105,9 +105,7 @@ MeshGraph build_mesh_graph(const Model& model) {
 MeshGraph build_mesh_graph(const Model& model, const VertexOrder& order) {
   Positions rest;
   order.to_network(model.rest_positions(), &rest);
-  std::vector<int> body_of_node(model.body_of_vertex().size());
-  for (int n = 0; n < order.size(); ++n) body_of_node[size_t(n)] = model.body_of_vertex()[size_t(order.model_of(n))];
-  return build_graph(order.to_network(model.bodies()), rest, std::move(body_of_node));
+  return build_graph(order.to_network(model.bodies()), rest, order.to_network(model.body_of_vertex()));
 }
 
 }  // namespace impulse

@@ -104,16 +104,18 @@ void NeuralStepper::refine(const Model& model, const State& state, Positions* x,
   stats->newton_trace = std::move(r.newton_trace);
 }
 
-void NeuralStepper::predict_and_search(const Model& model, const State& start,
-                                       const std::vector<char>& pinned, const Positions& x_m,
-                                       Positions* x) {
+void NeuralStepper::order_step_inputs(const State& start, const std::vector<char>& pinned) {
+  PhaseClock clock(&times_->features_ms);  // the renumbering is input preparation
+  order_.to_network(start.x, &start_in_network_order_.x);
+  order_.to_network(start.v, &start_in_network_order_.v);
+  start_in_network_order_.t = start.t;
+  pinned_in_network_order_ = order_.to_network(pinned);
+}
+
+void NeuralStepper::predict_and_search(const Model& model, const Positions& x_m, Positions* x) {
   skipped_network_ = false;
   {
-    PhaseClock clock(&times_->features_ms);  // the renumbering is input preparation
-    order_.to_network(start.x, &start_in_network_order_.x);
-    order_.to_network(start.v, &start_in_network_order_.v);
-    start_in_network_order_.t = start.t;
-    pinned_in_network_order_ = order_.to_network(pinned);
+    PhaseClock clock(&times_->features_ms);
     order_.to_network(*x, &x_in_network_order_);
   }
   predict(model, start_in_network_order_, pinned_in_network_order_, &x_in_network_order_);
@@ -164,7 +166,7 @@ void NeuralStepper::separate_in_passes(const Model& model, const State& state, c
     }
     *x_m += spread_ ? spread_->spread(displacement, pinned) : displacement;
     *x = *x_m;
-    predict_and_search(model, state, pinned, *x_m, x);
+    predict_and_search(model, *x_m, x);
   }
 }
 
@@ -189,7 +191,8 @@ void NeuralStepper::do_step(const Model& model, const State& state, State* next,
     x_m = next->x;
   }
   // 2. Network, and 2a. its line search.
-  predict_and_search(model, state, pinned, x_m, &next->x);
+  order_step_inputs(state, pinned);
+  predict_and_search(model, x_m, &next->x);
   // 2b. Contact again on the network's output; its displacement is a contact
   //     impulse, so it joins the momentum step's for the projection's targets.
   //     With contact_iterations > 1 the network runs again from the momentum

@@ -132,9 +132,12 @@ class NeuralStepper : public Stepper {
   bool skipped_network_ = false;
 
  private:
-  /// Step 2 and 2a: the prediction from x_m (in *x), then its line search.
-  void predict_and_search(const Model& model, const State& start, const std::vector<char>& pinned,
-                          const Positions& x_m, Positions* x);
+  /// The step's start and pin mask in network order, once per step (every
+  /// pass of the step reads them).
+  void order_step_inputs(const State& start, const std::vector<char>& pinned);
+  /// Step 2 and 2a: the prediction from x_m (in *x), then its line search;
+  /// the start and pins from order_step_inputs.
+  void predict_and_search(const Model& model, const Positions& x_m, Positions* x);
   /// Step 2b by the coupled passes (contact_iterations).
   void separate_in_passes(const Model& model, const State& state, const std::vector<char>& pinned,
                          Positions* x_m, Positions* x);
@@ -148,7 +151,7 @@ class NeuralStepper : public Stepper {
   MeshGraph graph_;          ///< in network order
   Eigen::VectorXd masses_;   ///< in network order
   Positions rest_;           ///< in network order
-  State start_in_network_order_;   ///< predict()'s start of this step
+  State start_in_network_order_;   ///< predict()'s start of this step (order_step_inputs)
   Positions x_in_network_order_;   ///< predict()'s positions
   std::vector<char> pinned_in_network_order_;
   std::unique_ptr<class MomentumStepContact> contact_;

@@ -52,12 +52,6 @@ VertexOrder VertexOrder::bandwidth_reducing(const Model& model) {
   return VertexOrder(std::move(network_of_model));
 }
 
-std::vector<char> VertexOrder::to_network(const std::vector<char>& per_vertex) const {
-  std::vector<char> out(per_vertex.size());
-  for (int n = 0; n < size(); ++n) out[size_t(n)] = per_vertex[size_t(model_of(n))];
-  return out;
-}
-
 std::vector<Body> VertexOrder::to_network(const std::vector<Body>& bodies) const {
   std::vector<Body> out = bodies;
   for (Body& b : out) {

@@ -48,7 +48,13 @@ class VertexOrder {
     out->resize(x.rows(), x.cols());
     for (int v = 0; v < size(); ++v) out->row(v) = x.row(network_of(v));
   }
-  std::vector<char> to_network(const std::vector<char>& per_vertex) const;
+  /// Entry network_of(v) of the result = entry v of per_vertex.
+  template <class T>
+  std::vector<T> to_network(const std::vector<T>& per_vertex) const {
+    std::vector<T> out(per_vertex.size());
+    for (int n = 0; n < size(); ++n) out[size_t(n)] = per_vertex[size_t(model_of(n))];
+    return out;
+  }
   /// The bodies with their tets and triangles in network vertex numbers.
   std::vector<Body> to_network(const std::vector<Body>& bodies) const;
 

@@ -1,5 +1,7 @@
 #include "sim/mesh_topology.hpp"
 
+#include "sim/grouped_lists.hpp"
+
 #include <algorithm>
 #include <queue>
 #include <stdexcept>
@@ -143,15 +145,13 @@ EdgeIndex::EdgeIndex(const std::vector<Body>& bodies) {
   }
   int vertices = 0;
   for (const auto& p : pairs) vertices = std::max(vertices, p[1] + 1);
-  std::vector<int> start(size_t(vertices) + 1, 0);
-  for (const auto& p : pairs) ++start[size_t(p[0]) + 1];
-  for (int v = 0; v < vertices; ++v) start[size_t(v) + 1] += start[size_t(v)];
-  std::vector<int> b_of(pairs.size()), next(start.begin(), start.end() - 1);
-  for (const auto& p : pairs) b_of[size_t(next[size_t(p[0])]++)] = p[1];
-  // Each vertex's partners sorted and made unique, in place of the pairs.
+  GroupedLists<int> partners = group_by_key<int>(
+      vertices, int(pairs.size()), [&](int i) { return pairs[size_t(i)][0]; }, [&](int i) { return pairs[size_t(i)][1]; });
+  // Each vertex's partners sorted and made unique.
   first_.assign(size_t(vertices) + 1, 0);
   for (int a = 0; a < vertices; ++a) {
-    const auto begin = b_of.begin() + start[size_t(a)], end = b_of.begin() + start[size_t(a) + 1];
+    const auto begin = partners.items.begin() + partners.offset[size_t(a)];
+    const auto end = partners.items.begin() + partners.offset[size_t(a) + 1];
     std::sort(begin, end);
     for (auto it = begin; it != end; ++it)
       if (it == begin || *it != *(it - 1)) edges_.push_back({a, *it});
