@@ -1,4 +1,5 @@
 add_library(impulse_neural
+  bf16.cpp
   contact_compliance.cpp
   contact_impulse_spread.cpp
   features.cpp
@@ -9,6 +10,7 @@ add_library(impulse_neural
   mesh_graph.cpp
   matrix_product.cpp
   mesh_graph_net_stepper.cpp
+  message_blocks.cpp
   mlp.cpp
   stage_times.cpp
   momentum_gnn_stepper.cpp

@@ -25,6 +25,7 @@
 
 #include "neural/function_ref.hpp"
 #include "neural/mesh_graph.hpp"
+#include "neural/message_blocks.hpp"
 #include "neural/network_weights.hpp"
 #include "sim/grouped_lists.hpp"
 
@@ -48,7 +49,9 @@ class GraphNetwork {
   void process(int l, const MatrixF& geometry, PooledEdges pooled = {});
 
   const MatrixF& nodes() const { return R_; }
-  const MatrixF& edges() const { return S_; }
+  /// The directed edges' latents s (2E x H), in float32 (a copy: with bf16
+  /// products they are stored in bf16, see below).
+  MatrixF edges() const;
   /// Floating-point operations of encode + all layers (matrix products only).
   double flops() const { return flops_; }
   void reset_flops() { flops_ = 0; }
@@ -64,8 +67,18 @@ class GraphNetwork {
   /// After edge block k of layer l: the node blocks whose last edge block it was.
   void edge_block_done(int l, long k, StageTimes& stages);
   void prefetch_messages(int i) const;
+  /// Message m_d of directed edge d (H floats), while its block is alive.
+  const float* message_row(long d) const {
+    return messages_.block(d / kRowBlock) + (d % kRowBlock) * w_.latent;
+  }
+  int edge_blocks_of(long j) const {
+    return int(edge_blocks_before_.end(int(j)) - edge_blocks_before_.begin(int(j)));
+  }
   void aggregate_rows(long begin, long end, StageTimes& stages);
   void pool_rows(long begin, long end, PooledEdges pooled, StageTimes& stages);
+  void encode_edges_in_bf16(const MatrixF& edge_features);
+  /// This thread's buffer of at least `floats` floats.
+  float* block_buffer(long floats);
   /// Eq. 3 on node block j (nodes [j kRowBlock, (j + 1) kRowBlock)), and
   /// those rows of the next layer's node projection.
   void update_node_block(int l, long j, StageTimes& stages);
@@ -74,13 +87,22 @@ class GraphNetwork {
   const MeshGraph& g_;
   std::vector<Linear> node_projection_;  // per layer: [W_r; W_t] (2H x H)
   GroupedLists<int> incoming_;  // incoming directed edges per node, in increasing edge order
+  /// Where the products run in bf16, the edge latents are kept in bf16
+  /// (S16_, 2E x H, row-major; S_ unused): the first product of each layer
+  /// reads them as they are, and eq. 2 rounds s + m once to bf16. They were
+  /// the largest memory traffic at the paper's size (2E x H x 4 bytes read
+  /// and written per layer); docs/performance.md, "Edge latents in bf16".
+  const bool bf16_edges_;
   MatrixF R_, S_;                        // node and directed-edge latents
-  MatrixF projection_, message_, aggregate_, node_out_;
+  std::vector<uint16_t> S16_;
+  MatrixF projection_, aggregate_, node_out_;
+  MessageBlocks messages_;  // this layer's m_d, a block per edge block
   MatrixF next_projection_;  // the next layer's, written by the node updates while the edges read projection_
-  std::vector<int> edge_blocks_before_;     // per node block: the edge blocks holding its incoming edges (0: updated after the pass)
+  GroupedLists<int> edge_blocks_before_;    // per node block: the edge blocks holding its incoming edges (none: updated after the pass)
   GroupedLists<int> node_blocks_after_;     // per edge block: the node blocks waiting on it
+  std::vector<int> readers_;                // per edge block: how many node blocks wait on it
   std::vector<std::atomic<int>> waiting_;   // per node block: its edge blocks this layer has still to finish
-  tbb::enumerable_thread_specific<std::vector<float>> pooled_block_;  // per thread: one block's pooled rows
+  tbb::enumerable_thread_specific<std::vector<float>> block_buffer_;  // per thread: a block's pooled or encoded edge rows
   MlpWorkspace workspace_;
   int projected_layer_ = -1;  // the layer whose node projection projection_ holds (-1: none)
   double flops_ = 0;

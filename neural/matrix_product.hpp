@@ -24,8 +24,11 @@ namespace impulse {
 /// product waits for it. Calling it again, or never, is fine.
 void start_matrix_kernel_setup();
 
+/// With next_X, libxsmm's kernel also asks for the next call's X (the same
+/// shape) to be brought into L2 as it runs (its BL2_VIA_C prefetch): the
+/// edge latents each layer's first product reads come from memory.
 void gemm_xwt(const float* X, long rows, long k, long ldx, const float* W, long out, long ldw, float beta, float* Y,
-              long ldy);
+              long ldy, const float* next_X = nullptr);
 
 // Optional bfloat16 products (NeuralOptions::bf16, off by default): X is
 // rounded to bf16 (round to nearest even) block by block, W is a bf16 copy made
@@ -49,6 +52,12 @@ std::vector<uint16_t> pack_bf16_vnni(const float* W, long out, long in, long ldw
 /// 0 or 1, a CPU without AVX-512 BF16); the caller then uses gemm_xwt.
 bool gemm_xwt_bf16(const float* X, long rows, long k, long ldx, const uint16_t* Wb, long out, float beta, float* Y,
                    long ldy);
+
+/// gemm_xwt_bf16 on an X already in bf16 (rows x k, leading dimension ldx);
+/// with next_X, the kernel also asks for the next call's X (the same shape)
+/// to be brought into L2 as it runs (libxsmm's BL2_VIA_C prefetch).
+bool gemm_bf16_xwt(const uint16_t* Xb, long rows, long k, long ldx, const uint16_t* Wb, long out, float beta, float* Y,
+                   long ldy, const uint16_t* next_X = nullptr);
 
 /// Which kernel gemm_xwt uses (for the benchmarks and the tests).
 enum class ProductKernel { Libxsmm, Blas };

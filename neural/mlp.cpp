@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -18,11 +19,19 @@ void Linear::apply(const MatrixF& x, MatrixF* y) const {
   add_bias_rows(bias, y->data(), y->rows());
 }
 
-void Linear::product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy) const {
+void Linear::product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy,
+                     const float* next_X) const {
   if (!weight_bf16.empty() && first % 2 == 0 &&
       gemm_xwt_bf16(X, rows, k, ldx, weight_bf16.data() + first * out(), out(), beta, Y, ldy))
     return;
-  gemm_xwt(X, rows, k, ldx, weight.data() + first * weight.rows(), out(), weight.rows(), beta, Y, ldy);
+  gemm_xwt(X, rows, k, ldx, weight.data() + first * weight.rows(), out(), weight.rows(), beta, Y, ldy, next_X);
+}
+
+void Linear::product(const uint16_t* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy,
+                     const uint16_t* next_X) const {
+  if (weight_bf16.empty() || first % 2 != 0 ||
+      !gemm_bf16_xwt(X, rows, k, ldx, weight_bf16.data() + first * out(), out(), beta, Y, ldy, next_X))
+    throw std::logic_error("Linear::product: a bf16 input needs the layer's bf16 weight and a CPU with AVX-512 BF16");
 }
 
 void Linear::use_bf16() { weight_bf16 = pack_bf16_vnni(weight.data(), out(), in(), weight.rows()); }

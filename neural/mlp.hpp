@@ -37,7 +37,13 @@ struct Linear {
   /// Y (rows x out, leading dimension ldy) = beta Y + X W[:, first, first + k)^T,
   /// X rows x k with leading dimension ldx: in bf16 where this layer holds a bf16
   /// copy and the block allows it (even first and k), else in float32.
-  void product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy) const;
+  void product(const float* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy,
+               const float* next_X = nullptr) const;
+  /// product() on an X already in bf16 (neural/bf16.hpp), for a layer that
+  /// holds a bf16 copy, on a CPU that runs bf16 products (even first and k);
+  /// throws std::logic_error elsewhere.
+  void product(const uint16_t* X, long rows, long ldx, long first, long k, float beta, float* Y, long ldy,
+               const uint16_t* next_X = nullptr) const;
   /// Fills weight_bf16 (on CPUs without AVX-512 BF16 the products stay float32).
   void use_bf16();
   double flops(long rows) const { return 2.0 * rows * in() * out(); }

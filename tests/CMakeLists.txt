@@ -86,10 +86,12 @@ target_compile_definitions(test_contact PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_AS
 gtest_discover_tests(test_contact DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(test_neural
+  neural/test_bf16.cpp
   neural/test_contact_compliance.cpp
   neural/test_contact_impulse_spread.cpp
   neural/test_hinge_batch.cpp
   neural/test_impulse_assembly.cpp
+  neural/test_message_blocks.cpp
   neural/test_model_caches.cpp
   neural/test_momentum_conservation.cpp
   neural/test_network_line_search.cpp

@@ -402,6 +402,35 @@ TEST(NetworkKernels, LayersEqualTheEquationsWrittenOutWithIsolatedNodes) {
       << "the isolated nodes were updated too";
 }
 
+// With bf16 products the network keeps its edge latents in bf16
+// (neural/graph_network.hpp): after every layer each latent is a bf16 number,
+// and the layers follow the float32 network's to bf16's precision.
+TEST(NetworkKernels, Bf16EdgeLatentsAreBf16NumbersAndFollowTheFloat32Network) {
+  if (!bf16_products_supported()) GTEST_SKIP() << "this CPU has no AVX-512 BF16";
+  const BuiltScene scene = fine_twisted_box();
+  const NetworkWeights w32 = random_weights(NetworkKind::MomentumGnn, NetworkBody::Solid, 32, 3, 5, 0.3);
+  const NetworkWeights w16 = with_bf16_products(w32);
+  const MeshGraph graph = build_mesh_graph(scene.model);
+  GraphNetwork f32(w32, graph), b16(w16, graph);
+  const MatrixF node_features = random_matrix(graph.nodes, w32.node_encoder.in(), 1);
+  const MatrixF edge_features = random_matrix(graph.directed_edge_count(), w32.edge_encoder.in(), 2);
+  const MatrixF geometry = random_matrix(graph.directed_edge_count(), w32.layers[0].edge.in() - 3 * w32.latent, 3);
+  f32.encode(node_features, edge_features);
+  b16.encode(node_features, edge_features);
+  for (int l = 0; l < w32.layer_count(); ++l) {
+    f32.process(l, geometry);
+    b16.process(l, geometry);
+    const MatrixF s = b16.edges(), s32 = f32.edges();
+    EXPECT_EQ(s, s.unaryExpr(&bf16_rounded)) << "layer " << l << ": stored in bf16";
+    const float scale = s32.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 0.1f);
+    EXPECT_GT((s - s32).cwiseAbs().maxCoeff(), 0.0f) << "layer " << l;
+    EXPECT_LT((s - s32).cwiseAbs().maxCoeff(), 0.03f * scale) << "layer " << l;
+    EXPECT_LT((b16.nodes() - f32.nodes()).cwiseAbs().maxCoeff(), 0.03f * f32.nodes().cwiseAbs().maxCoeff())
+        << "layer " << l;
+  }
+}
+
 // One row block in kTimedBlockEvery times its stages, the first always, so
 // that a kernel of any size reports its split; outside the blocks stages are
 // timed as before.
