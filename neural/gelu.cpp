@@ -116,4 +116,23 @@ void bias_gelu_rows(const Eigen::VectorXf& bias, float* rows, long n) {
   }
 }
 
+bool bias_gelu_rows_to_bf16(const Eigen::VectorXf& bias, const float* rows, long n, uint16_t* out) {
+  const long d = bias.size();
+#if defined(__AVX512BF16__)
+  if (d % 16 != 0) return false;
+  const float* b = bias.data();
+  const ErfRegisters table;
+  for (long i = 0; i < n; ++i)
+    for (long c = 0; c < d; c += 16) {
+      const __m512 x = _mm512_add_ps(_mm512_loadu_ps(rows + i * d + c), _mm512_loadu_ps(b + c));
+      const __m256bh g = _mm512_cvtneps_pbh(gelu16(x, table));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i * d + c), reinterpret_cast<const __m256i&>(g));
+    }
+  return true;
+#else
+  (void)d, (void)rows, (void)n, (void)out;
+  return false;
+#endif
+}
+
 }  // namespace impulse

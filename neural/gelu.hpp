@@ -15,6 +15,8 @@
 // Every element goes through the same instructions wherever it lies in the
 // array (tails are masked, not a scalar loop), so equal inputs give bitwise
 // equal outputs.
+#include <cstdint>
+
 #include <Eigen/Core>
 
 namespace impulse {
@@ -24,6 +26,12 @@ void gelu_inplace(float* p, long n);
 /// rows[i] = GELU(rows[i] + bias) for n contiguous rows of bias.size() floats:
 /// one pass, bitwise add_bias_rows and gelu_inplace one after the other.
 void bias_gelu_rows(const Eigen::VectorXf& bias, float* rows, long n);
+/// out[i] = bf16(GELU(rows[i] + bias)) for n contiguous rows of bias.size()
+/// floats (a multiple of 16), rounded as floats_to_bf16 rounds
+/// (neural/bf16.hpp): bitwise bias_gelu_rows and then floats_to_bf16, in one
+/// pass, for a product that takes its input in bf16. Returns false, writing
+/// nothing, without AVX-512 BF16 or for other widths.
+bool bias_gelu_rows_to_bf16(const Eigen::VectorXf& bias, const float* rows, long n, uint16_t* out);
 /// erf(z) from the same table, one float at a time (tests, the build without AVX-512).
 float erf_from_table(float z);
 

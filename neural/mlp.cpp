@@ -34,6 +34,8 @@ void Linear::product(const uint16_t* X, long rows, long ldx, long first, long k,
     throw std::logic_error("Linear::product: a bf16 input needs the layer's bf16 weight and a CPU with AVX-512 BF16");
 }
 
+bool Linear::takes_bf16_input() const { return !weight_bf16.empty() && bf16_products_supported(); }
+
 void Linear::use_bf16() { weight_bf16 = pack_bf16_vnni(weight.data(), out(), in(), weight.rows()); }
 
 namespace {
@@ -210,8 +212,30 @@ float* MlpWorkspace::local(size_t n) {
   return buffer.data();
 }
 
-void Mlp::finish_block(long n, float* h, float* y_rows, StageTimes& stages) const {
+uint16_t* MlpWorkspace::local_bf16(size_t n) {
+  std::vector<uint16_t>& buffer = hidden_bf16.local();
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.data();
+}
+
+void Mlp::finish_block(long n, float* h, float* y_rows, MlpWorkspace* ws, StageTimes& stages) const {
   const long width = hidden.out(), m = out();
+  if (m != 1 && output.takes_bf16_input()) {  // GELU's output rounded as it is written (bias_gelu_rows_to_bf16)
+    uint16_t* hb = ws->local_bf16(size_t(kRowBlock) * size_t(width));
+    bool fused;
+    {
+      StageTimes::Scope scope(stages, StageTimes::Pointwise);
+      fused = bias_gelu_rows_to_bf16(hidden.bias, h, n, hb);
+    }
+    if (fused) {
+      {
+        StageTimes::Scope scope(stages, StageTimes::Matmul);
+        output.product(hb, n, width, 0, width, 0.0f, y_rows, m);
+      }
+      finish_output(n, y_rows, stages);
+      return;
+    }
+  }
   {
     StageTimes::Scope scope(stages, StageTimes::Pointwise);
     bias_gelu_rows(hidden.bias, h, n);
@@ -221,6 +245,10 @@ void Mlp::finish_block(long n, float* h, float* y_rows, StageTimes& stages) cons
     if (m != 1 || !one_output_rows(h, n, width, output.weight.data(), y_rows))
       output.product(h, n, width, 0, width, 0.0f, y_rows, m);
   }
+  finish_output(n, y_rows, stages);
+}
+
+void Mlp::finish_output(long n, float* y_rows, StageTimes& stages) const {
   StageTimes::Scope scope(stages, StageTimes::Pointwise);
   if (has_norm) {
     norm.apply_rows_after_bias(output.bias, y_rows, n);

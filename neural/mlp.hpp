@@ -46,6 +46,8 @@ struct Linear {
                const uint16_t* next_X = nullptr) const;
   /// Fills weight_bf16 (on CPUs without AVX-512 BF16 the products stay float32).
   void use_bf16();
+  /// Whether product() takes a bf16 X here (a bf16 copy, on a CPU that runs it).
+  bool takes_bf16_input() const;
   double flops(long rows) const { return 2.0 * rows * in() * out(); }
 };
 
@@ -88,8 +90,11 @@ void for_each_row_block(long rows, Block&& block) {
 /// steps, so that a step allocates nothing once each thread has its buffer.
 struct MlpWorkspace {
   tbb::enumerable_thread_specific<std::vector<float>> hidden;
+  tbb::enumerable_thread_specific<std::vector<uint16_t>> hidden_bf16;  // GELU's output, for bf16 products
   /// This thread's buffer, grown (never shrunk) to at least n floats.
   float* local(size_t n);
+  /// This thread's bf16 buffer, grown (never shrunk) to at least n numbers.
+  uint16_t* local_bf16(size_t n);
 };
 
 /// Linear -> GELU -> Linear [-> LayerNorm]: the 2-layer MLP of the paper (sec. 5.1).
@@ -131,7 +136,7 @@ struct Mlp {
   void apply_block(long n, PreActivation&& pre_activation, float* y_rows, MlpWorkspace* ws, StageTimes& stages) const {
     float* h = ws->local(size_t(kRowBlock) * size_t(hidden.out()));
     pre_activation(h);
-    finish_block(n, h, y_rows, stages);
+    finish_block(n, h, y_rows, ws, stages);
   }
 
   /// y = MLP(x) for n <= kRowBlock contiguous rows x (in() floats each) into
@@ -142,7 +147,9 @@ struct Mlp {
  private:
   /// Bias + GELU on the hidden block h (n rows), the output product into the
   /// n rows y_rows, bias and LayerNorm there.
-  void finish_block(long n, float* h, float* y_rows, StageTimes& stages) const;
+  void finish_block(long n, float* h, float* y_rows, MlpWorkspace* ws, StageTimes& stages) const;
+  /// The output's bias and LayerNorm on the n rows y_rows.
+  void finish_output(long n, float* y_rows, StageTimes& stages) const;
 };
 
 template <class PreActivation, class Epilogue>

@@ -17,6 +17,7 @@
 #include <tbb/task_arena.h>
 #include <unsupported/Eigen/SpecialFunctions>
 
+#include "neural/bf16.hpp"
 #include "neural/graph_network.hpp"
 #include "neural/mesh_graph_net_stepper.hpp"
 #include "neural/momentum_gnn_stepper.hpp"
@@ -181,6 +182,15 @@ TEST(NetworkKernels, FusedBiasPassesAreBitwiseTheTwoPassesAndRowsDoNotDependOnTh
     ASSERT_GT(fused.cwiseAbs().maxCoeff(), 0.5f) << "outputs must not vanish";
     EXPECT_EQ(0, std::memcmp(fused.data(), two_passes.data(), sizeof(float) * size_t(fused.size())))
         << "bias + GELU, width " << width;
+    // With AVX-512 BF16, GELU's output rounded to bf16 as it is written is
+    // bitwise the GELU pass and then the rounding pass of a bf16 product.
+    std::vector<uint16_t> in_one(size_t(x.size())), rounded(size_t(x.size()));
+    if (bias_gelu_rows_to_bf16(bias, x.data(), rows, in_one.data())) {
+      floats_to_bf16(two_passes.data(), two_passes.size(), rounded.data());
+      EXPECT_EQ(in_one, rounded) << "bias + GELU to bf16, width " << width;
+    } else {
+      EXPECT_TRUE(width % 16 != 0 || !bf16_products_supported()) << "width " << width;
+    }
     fused = x, two_passes = x;
     norm.apply_rows_after_bias(bias, fused.data(), rows);
     add_bias_rows(bias, two_passes.data(), rows);
