@@ -88,7 +88,7 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
   State state = model.rest_state(), next;
   s->step(model, state, &next);  // binds: graph, buffers
   const double peak_before = matmul_peak_gflops(H);
-  std::vector<double> ms, matmul, pointwise, gather;
+  std::vector<double> ms, matmul, pointwise, gather, momentum, features, impulses, search, rest;
   for (int n = 0; n < steps; ++n) {
     s->step(model, state, &next);
     const NeuralPhaseTimes& t = s->last_stats().neural;
@@ -96,6 +96,11 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
     matmul.push_back(t.matmul_ms);
     pointwise.push_back(t.pointwise_ms);
     gather.push_back(t.gather_scatter_ms);
+    momentum.push_back(t.momentum_step_ms);
+    features.push_back(t.features_ms);
+    impulses.push_back(t.impulse_ms);
+    search.push_back(t.line_search_ms);
+    rest.push_back(t.contact_ms + t.refine_ms + t.projection_ms);
   }
   const double peak = std::max(peak_before, matmul_peak_gflops(H));
   const double m = median(ms), mm = median(matmul), network = mm + median(pointwise) + median(gather);
@@ -107,6 +112,9 @@ void run(const char* label, const Model& model, NetworkKind kind, NetworkBody bo
               " network / matmul %.2f\n",
               "", network, mm, matmul_gflops, 100 * matmul_gflops / peak, median(pointwise), median(gather),
               network / mm);
+  std::printf("%-28s outside it: momentum step %.1f, features %.1f, impulses %.1f, line search %.1f, contact,"
+              " refinement and projection %.1f ms\n",
+              "", median(momentum), median(features), median(impulses), median(search), median(rest));
 }
 
 }  // namespace
