@@ -146,11 +146,12 @@ void store(const std::filesystem::path& file, const std::string& bytes) {
   }
 }
 
-template <typename Mesh, typename Generate>
-Mesh cached(const char* what, const PrimitiveSpec& spec, Generate generate) {
+/// The mesh of the entry for key() in the cache, else make()'s, stored there.
+template <typename Mesh, typename Key, typename Make>
+Mesh cached(Key key_of, Make make) {
   const std::filesystem::path dir = mesh_cache_dir();
-  if (dir.empty()) return generate(spec);
-  const std::string key = request_key(what, spec);
+  if (dir.empty()) return make();
+  const std::string key = key_of();
   const std::filesystem::path file = entry_path(dir, key);
   Mesh mesh;
   {
@@ -161,7 +162,7 @@ Mesh cached(const char* what, const PrimitiveSpec& spec, Generate generate) {
       if (decode(bytes.str(), key, &mesh)) return mesh;
     }
   }
-  mesh = generate(spec);
+  mesh = make();
   store(file, encode(key, mesh));
   return mesh;
 }
@@ -179,11 +180,22 @@ std::filesystem::path mesh_cache_dir() {
 }
 
 TetMesh cached_tet_primitive(const PrimitiveSpec& spec) {
-  return cached<TetMesh>("tet", spec, [](const PrimitiveSpec& s) { return generate_tet_primitive(s); });
+  return cached<TetMesh>([&] { return request_key("tet", spec); }, [&] { return generate_tet_primitive(spec); });
 }
 
 TriMesh cached_surface_primitive(const PrimitiveSpec& spec) {
-  return cached<TriMesh>("surface", spec, [](const PrimitiveSpec& s) { return generate_surface_primitive(s); });
+  return cached<TriMesh>([&] { return request_key("surface", spec); },
+                         [&] { return generate_surface_primitive(spec); });
+}
+
+// The key: the file (path, size, modification time) and the reader that read
+// it (the program and the Gmsh library, as for the mesher).
+TetMesh cached_msh_tet_mesh(const std::filesystem::path& path) {
+  auto key = [&] {
+    return "msh " + file_identity(path) + "; reader " + file_identity(file_reader_program("msh")) + "; gmsh " +
+           file_identity(IMPULSE_GMSH_LIBRARY);
+  };
+  return cached<TetMesh>(key, [&] { return read_msh_tet_mesh(path); });
 }
 
 }  // namespace impulse

@@ -1,7 +1,8 @@
 #pragma once
-// Generated primitive meshes kept on disk, so that a scene meshed once is read
-// back on its next run without loading the mesher module, and so Gmsh (0.2 s
-// of start-up, docs/performance.md, "A mesh cache").
+// Generated primitive meshes, and tet meshes read from MSH files, kept on
+// disk, so that a scene meshed or read once is read back on its next run
+// without loading the mesher module or starting the MSH reader program, and
+// so Gmsh (0.2 s of start-up, docs/performance.md, "A mesh cache").
 //
 // Where: $IMPULSE_MESH_CACHE (a directory; "off" turns the cache off), else
 // $XDG_CACHE_HOME/impulse/meshes, else $HOME/.cache/impulse/meshes. Deleting
@@ -31,5 +32,14 @@ std::filesystem::path mesh_cache_dir();
 /// through the cache.
 TetMesh cached_tet_primitive(const PrimitiveSpec& spec);
 TriMesh cached_surface_primitive(const PrimitiveSpec& spec);
+
+/// read_msh_tet_mesh (mesh/tet_mesh_io.hpp) through the cache: an MSH file
+/// read once (by the reader process, io/guarded_read.hpp) is read back from
+/// its entry until the file, the reader program or Gmsh changes (path, size,
+/// modification time). A file that does not read is not stored: its error
+/// comes every time. Without it every run of the Armadillo started a reader
+/// process that loads Gmsh (docs/performance.md, "The Armadillo's mesh from
+/// the cache").
+TetMesh cached_msh_tet_mesh(const std::filesystem::path& path);
 
 }  // namespace impulse

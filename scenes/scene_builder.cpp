@@ -43,7 +43,7 @@ void load_mesh(const SceneSpec& scene, const BodySpec& b, Positions* vertices, T
     }
     const bool msh = lower_extension(b.mesh.file) == ".msh";
     if (b.kind == BodyKind::Solid && msh) {
-      const TetMesh m = read_msh_tet_mesh(b.mesh.file);
+      const TetMesh m = cached_msh_tet_mesh(b.mesh.file);
       *vertices = m.vertices;
       *tets = m.tets;
     } else if (b.kind == BodyKind::Solid) {

@@ -1,7 +1,7 @@
 // The mesh cache (mesh/mesh_cache.hpp): an entry is read back without the
 // mesher, equal to a fresh mesh; a broken entry is a miss and is written again;
-// another request is another entry; a cache that cannot be written costs one
-// warning and still meshes.
+// another request is another entry; an MSH file is read by the reader program
+// once; a cache that cannot be written costs one warning and still meshes.
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -9,8 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "io/install_layout.hpp"
 #include "mesh/mesh_cache.hpp"
 #include "mesh/mesh_generation.hpp"
+#include "mesh/tet_mesh_io.hpp"
 #include "mesh/mesher_module.hpp"
 #include "scene_format/scene_spec.hpp"
 #include "sim/warnings.hpp"
@@ -101,6 +103,49 @@ TEST(MeshCache, AnotherRequestIsAnotherEntry) {
   sheet.kind = "sheet";
   EXPECT_GT(cached_surface_primitive(sheet).triangles.rows(), 0);
   EXPECT_EQ(entries(dir).size(), 3u);
+}
+
+// An MSH file read once is read back from its entry without the reader
+// program, until the file changes; a file that does not read is not stored.
+// The reader is a script that logs each run and then runs the real one.
+TEST(MeshCache, AnMshFileIsReadByTheReaderOnceAndThenFromItsEntryUntilItChanges) {
+  const auto dir = fresh_directory();
+  const ScopedVariable cache("IMPULSE_MESH_CACHE", (dir / "cache").string());
+  const std::filesystem::path real = file_reader_program("msh");
+  ASSERT_FALSE(real.empty());
+  const auto log = dir / "runs.log";
+  const auto logging = write_file(dir / "logging_reader.sh",
+                                  "#!/bin/sh\necho run >> '" + log.string() + "'\nexec '" + real.string() + "' \"$@\"\n");
+  std::filesystem::permissions(logging, std::filesystem::perms::owner_all);
+  const ScopedVariable reader("IMPULSE_FILE_READER", logging.string());
+  auto runs = [&] {
+    std::ifstream in(log);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  const auto file = write_file(dir / "tet.msh",
+                               "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n"
+                               "3 0 1 0\n4 0 0 1\n$EndNodes\n$Elements\n1\n1 4 2 0 1 1 3 2 4\n$EndElements\n");
+  const TetMesh first = cached_msh_tet_mesh(file);
+  ASSERT_EQ(first.tets.rows(), 1);
+  EXPECT_EQ(runs(), 1);
+  ASSERT_EQ(entries(dir / "cache").size(), 1u);
+  expect_same(cached_msh_tet_mesh(file), first);
+  EXPECT_EQ(runs(), 1) << "read back from its entry, without the reader";
+
+  write_file(file, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n5\n1 0 0 0\n2 1 0 0\n"
+                   "3 0 1 0\n4 0 0 1\n5 1 1 1\n$EndNodes\n$Elements\n2\n1 4 2 0 1 1 3 2 4\n"
+                   "2 4 2 0 1 3 2 4 5\n$EndElements\n");
+  EXPECT_EQ(cached_msh_tet_mesh(file).tets.rows(), 2) << "a changed file is read again";
+  EXPECT_EQ(runs(), 2);
+  EXPECT_EQ(entries(dir / "cache").size(), 2u);
+
+  const auto bad = write_file(dir / "bad.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 1 2\ntruncated");
+  EXPECT_THROW(cached_msh_tet_mesh(bad), MeshError);
+  EXPECT_THROW(cached_msh_tet_mesh(bad), MeshError);
+  EXPECT_EQ(runs(), 4) << "a file that does not read is read, and fails, every time";
+  EXPECT_EQ(entries(dir / "cache").size(), 2u);
 }
 
 TEST(MeshCache, AnUnwritableCacheWarnsOnceAndStillMeshes) {
