@@ -13,13 +13,21 @@ turn R times and each figure is the median over the R runs.
 
     PYTHONPATH=python /usr/bin/python3 benchmarks/whole_scenes.py \
         [--scenes tennis_ball,basket] [--steppers ie,momentum-gnn] [--steps N] [--repeats R]
+        [--network 128:20] [--bf16]
 
 --steps N caps each scene at N steps (for a quick look; the default is the
-scene's duration / dt). Output: a markdown table on stdout, progress on stderr.
+scene's duration / dt). --network LATENT:LAYERS runs the network steppers with
+random weights of that size instead of the shipped ones (`impulse weights
+init ... --seed 1 --scale 1e-3`, as benchmarks/neural_steppers does: a speed
+measurement only, the paper's size is 128:20), and --bf16 sets their `bf16`
+option; both go through a copy of the scene beside it (so that its relative
+paths hold), removed afterwards. Output: a markdown table on stdout, progress on stderr.
 Exit 0, 2 on bad arguments, 1 if a run failed (its error is printed).
 """
 import argparse
 import csv
+import json
+import os
 import statistics
 import subprocess
 import sys
@@ -29,18 +37,27 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 IMPULSE = ROOT / "build" / "bin" / "impulse"
 PAPER = ROOT / "scenes" / "paper"
+NETWORK_MODELS = {"momentum-gnn": "momentum-gnn", "mgn": "mgn", "mgn-vp": "mgn"}
 
 
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--scenes", default=",".join(sorted(s.stem for s in PAPER.glob("*.json"))),
+    p.add_argument("--scenes", default=",".join(sorted(s.stem for s in PAPER.glob("*.json") if not s.name.startswith("."))),
                    help="comma-separated scene names in scenes/paper/ (default: all)")
     p.add_argument("--steppers", default="ie,momentum-gnn",
                    help="comma-separated steppers; ratios are the first's time over each other's")
     p.add_argument("--steps", type=int, default=0, help="cap on the steps per scene (default: its duration)")
     p.add_argument("--repeats", type=int, default=1, help="runs per scene and stepper, in turn (default 1)")
     p.add_argument("--impulse", default=str(IMPULSE), help="the impulse program (default build/bin/impulse)")
+    p.add_argument("--network", default="", help="LATENT:LAYERS: the network steppers with random weights of that size")
+    p.add_argument("--bf16", action="store_true", help="the network steppers' products in bf16")
     a = p.parse_args(argv)
+    if a.network:
+        try:
+            a.network = tuple(int(v) for v in a.network.split(":"))
+            assert len(a.network) == 2 and min(a.network) >= 1
+        except (ValueError, AssertionError):
+            p.error(f"--network: expected LATENT:LAYERS, two positive integers, got {a.network!r}")
     if a.repeats < 1 or a.steps < 0:
         p.error("--repeats must be >= 1 and --steps >= 0")
     a.scenes = a.scenes.split(",")
@@ -65,17 +82,60 @@ def step_times(impulse, scene, stepper, steps, out):
         return [float(row["ms"]) for row in csv.DictReader(f) if int(row["step"]) > 0]
 
 
+def random_weights(args, model, body, out):
+    """Random weights of --network's size for `model` on `body` ("solid", "shell"), written to out."""
+    latent, layers = args.network
+    cmd = [args.impulse, "weights", "init", "--model", model, "--body", body, "--latent", str(latent),
+           "--layers", str(layers), "--seed", "1", "--scale", "1e-3", "--out", str(out), "--force"]
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited {run.returncode}:\n{run.stderr.strip()}")
+    return out
+
+
+def scene_with_network_options(args, scene, tmp):
+    """The scene, or with --network / --bf16 a copy beside it (removed by the caller) whose
+    network steppers get those weights and options."""
+    if not args.network and not args.bf16:
+        return scene
+    spec = json.loads(scene.read_text())
+    body = "shell" if any(b.get("type") == "shell" for b in spec.get("bodies", [])) else "solid"
+    steppers = spec.setdefault("steppers", {})
+    for stepper in args.steppers:
+        if stepper not in NETWORK_MODELS:
+            continue
+        options = steppers.setdefault(stepper, {})
+        said = []
+        if args.network:
+            options["weights"] = str(random_weights(args, NETWORK_MODELS[stepper], body,
+                                                    Path(tmp) / f"{stepper}_{body}.h5"))
+            said.append("random weights, latent {}, {} layers".format(*args.network))
+        if args.bf16:
+            options["bf16"] = True
+            said.append("bf16")
+        print(f"{scene.stem}: {stepper} with " + ", ".join(said), file=sys.stderr, flush=True)
+    copy = scene.with_name(f".whole_scenes_{os.getpid()}_{scene.name}")
+    copy.write_text(json.dumps(spec, indent=1))
+    return copy
+
+
 def measure(args):
     """{(scene, stepper): (steps, median ms, mean ms)}, each the median over the repeats."""
     results = {}
     with tempfile.TemporaryDirectory(prefix="whole_scenes_") as tmp:
         for name in args.scenes:
             runs = {s: [] for s in args.steppers}
-            for r in range(args.repeats):
-                for stepper in args.steppers:
-                    print(f"{name}: {stepper}, run {r + 1}/{args.repeats}", file=sys.stderr, flush=True)
-                    ms = step_times(args.impulse, PAPER / f"{name}.json", stepper, args.steps, Path(tmp) / "run")
-                    runs[stepper].append((statistics.median(ms), statistics.fmean(ms), len(ms)))
+            original = PAPER / f"{name}.json"
+            scene = scene_with_network_options(args, original, tmp)
+            try:
+                for r in range(args.repeats):
+                    for stepper in args.steppers:
+                        print(f"{name}: {stepper}, run {r + 1}/{args.repeats}", file=sys.stderr, flush=True)
+                        ms = step_times(args.impulse, scene, stepper, args.steps, Path(tmp) / "run")
+                        runs[stepper].append((statistics.median(ms), statistics.fmean(ms), len(ms)))
+            finally:
+                if scene != original:
+                    scene.unlink(missing_ok=True)
             for stepper, rs in runs.items():
                 results[name, stepper] = (rs[0][2], statistics.median(r[0] for r in rs),
                                           statistics.median(r[1] for r in rs))

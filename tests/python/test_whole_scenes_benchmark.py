@@ -1,6 +1,7 @@
 """benchmarks/whole_scenes.py: each stepper's step times from diagnostics.csv,
-one table row per scene with the first stepper's time over the others', and
-bad arguments or a failing run refused with the documented exit codes."""
+one table row per scene with the first stepper's time over the others', random
+weights of a given size through a scene copy that does not outlive the run,
+and bad arguments or a failing run refused with the documented exit codes."""
 import os
 import subprocess
 import sys
@@ -31,11 +32,25 @@ def test_a_short_run_gives_one_row_per_scene_with_positive_times_and_their_ratio
     assert "run 1/1" in r.stderr  # progress
 
 
+def test_random_weights_of_a_given_size_run_through_a_scene_copy_that_is_removed_afterwards():
+    r = run("--scenes", "tennis_ball", "--steppers", "ie,momentum-gnn", "--steps", "2", "--network", "16:2")
+    assert r.returncode == 0, r.stderr
+    row = [line for line in r.stdout.splitlines() if line.startswith("| tennis_ball")]
+    assert len(row) == 1, r.stdout
+    gnn_median = float(row[0].strip("|").split("|")[3].split(" / ")[0])
+    assert gnn_median > 0, row
+    assert "tennis_ball: momentum-gnn with random weights, latent 16, 2 layers" in r.stderr, r.stderr
+    paper = os.path.join(ROOT, "scenes", "paper")
+    assert not [f for f in os.listdir(paper) if f.startswith(".whole_scenes_")], "the scene copy was removed"
+
+
 def test_bad_arguments_exit_2_naming_the_problem():
     r = run("--scenes", "no_such_scene")
     assert r.returncode == 2 and "no_such_scene" in r.stderr
     r = run("--steppers", "ie")
     assert r.returncode == 2 and "at least two" in r.stderr
+    r = run("--network", "128")
+    assert r.returncode == 2 and "LATENT:LAYERS" in r.stderr
 
 
 def test_a_failing_run_exits_1_with_its_error():
