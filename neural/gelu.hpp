@@ -12,6 +12,9 @@
 // libm's erff: 4.5e-7) and 25 % faster than Eigen's on a 128 x 128 block
 // (docs/performance.md, "GELU from a table of cubics").
 //
+// In a build without AVX-512 (IMPULSE_NATIVE=OFF) the same table runs one
+// float at a time, h erf and h + (h erf) rounded apart: within 4.8e-7.
+//
 // Every element goes through the same instructions wherever it lies in the
 // array (tails are masked, not a scalar loop), so equal inputs give bitwise
 // equal outputs.
@@ -30,7 +33,8 @@ void bias_gelu_rows(const Eigen::VectorXf& bias, float* rows, long n);
 /// floats (a multiple of 16), rounded as floats_to_bf16 rounds
 /// (neural/bf16.hpp): bitwise bias_gelu_rows and then floats_to_bf16, in one
 /// pass, for a product that takes its input in bf16. Returns false, writing
-/// nothing, without AVX-512 BF16 or for other widths.
+/// nothing, in a build without AVX-512 BF16 (IMPULSE_NATIVE=OFF, or another
+/// CPU) or for other widths: the caller then runs the two passes.
 bool bias_gelu_rows_to_bf16(const Eigen::VectorXf& bias, const float* rows, long n, uint16_t* out);
 /// erf(z) from the same table, one float at a time (tests, the build without AVX-512).
 float erf_from_table(float z);
