@@ -268,12 +268,15 @@ void Mlp::apply_rows(const float* x, long n, float* y, MlpWorkspace* ws, StageTi
 }
 
 void Mlp::apply(const MatrixF& x, MatrixF* y, MlpWorkspace* ws, NeuralPhaseTimes* times) const {
-  const long k = in();
-  auto input_product = [&](long begin, long end, float* h, StageTimes& stages) {
-    StageTimes::Scope scope(stages, StageTimes::Matmul);
-    hidden.product(x.data() + begin * x.cols(), end - begin, x.cols(), 0, k, 0.0f, h, hidden.out());
-  };
-  apply_blocks(x.rows(), input_product, [](long, long, StageTimes&) {}, y, ws, times);
+  y->resize(x.rows(), out());
+  StageTimes stages(times);
+  for_each_row_block(x.rows(), [&](long begin, long end) {
+    auto input_product = [&](float* h) {
+      StageTimes::Scope scope(stages, StageTimes::Matmul);
+      hidden.product(x.data() + begin * x.cols(), end - begin, x.cols(), 0, in(), 0.0f, h, hidden.out());
+    };
+    apply_block(end - begin, input_product, y->data() + begin * out(), ws, stages);
+  });
 }
 
 }  // namespace impulse

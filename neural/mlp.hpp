@@ -118,20 +118,13 @@ struct Mlp {
     output.use_bf16();
   }
 
-  /// The general form, for inputs that are not one matrix (the split first
-  /// layer of the message MLP, neural/graph_network.hpp):
-  /// `pre_activation(begin, end, h, stages)` writes rows [begin, end) of the
-  /// hidden layer's input product x W_hidden^T, without the bias, into h
-  /// (row-major, hidden width per row); `epilogue(begin, end, stages)` runs
-  /// once rows [begin, end) of *y are final. Both run on the block's thread and
-  /// time their work with StageTimes::Scope.
-  template <class PreActivation, class Epilogue>
-  void apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epilogue, MatrixF* y, MlpWorkspace* ws,
-                    NeuralPhaseTimes* times) const;
-  /// One block of apply_blocks on the calling thread, for a kernel that
-  /// decides itself when a block's inputs are ready: `pre_activation(h)`
-  /// writes the block's n <= kRowBlock rows of x W_hidden^T into h; the rest of
-  /// the MLP writes the n rows y_rows.
+  /// One block of apply() on the calling thread, for inputs that are not
+  /// one matrix (the split first layer of the message MLP,
+  /// neural/graph_network.hpp) or a kernel that decides itself when a block's
+  /// inputs are ready: `pre_activation(h)` writes the block's n <= kRowBlock
+  /// rows of x W_hidden^T, without the bias, into h (row-major, hidden width
+  /// per row; timed with StageTimes::Scope); the rest of the MLP writes the n
+  /// rows y_rows.
   template <class PreActivation>
   void apply_block(long n, PreActivation&& pre_activation, float* y_rows, MlpWorkspace* ws, StageTimes& stages) const {
     float* h = ws->local(size_t(kRowBlock) * size_t(hidden.out()));
@@ -141,7 +134,7 @@ struct Mlp {
 
   /// y = MLP(x) for n <= kRowBlock contiguous rows x (in() floats each) into
   /// y (out() floats each), on the calling thread, the same computation as
-  /// one block of apply_blocks (for an MLP run inside another kernel's block).
+  /// one block of apply() (for an MLP run inside another kernel's block).
   void apply_rows(const float* x, long n, float* y, MlpWorkspace* ws, StageTimes& stages) const;
 
  private:
@@ -151,17 +144,5 @@ struct Mlp {
   /// The output's bias and LayerNorm on the n rows y_rows.
   void finish_output(long n, float* y_rows, StageTimes& stages) const;
 };
-
-template <class PreActivation, class Epilogue>
-void Mlp::apply_blocks(long rows, PreActivation&& pre_activation, Epilogue&& epilogue, MatrixF* y,
-                       MlpWorkspace* ws, NeuralPhaseTimes* times) const {
-  y->resize(rows, out());
-  StageTimes stages(times);
-  for_each_row_block(rows, [&](long begin, long end) {
-    apply_block(end - begin, [&](float* h) { pre_activation(begin, end, h, stages); }, y->data() + begin * out(), ws,
-                stages);
-    epilogue(begin, end, stages);
-  });
-}
 
 }  // namespace impulse
