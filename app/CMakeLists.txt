@@ -3,6 +3,7 @@ add_executable(impulse
   dataset_command.cpp
   info_command.cpp
   main.cpp
+  process_times.cpp
   progress.cpp
   recover_command.cpp
   run_command.cpp

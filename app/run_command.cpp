@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "app/commands.hpp"
+#include "app/process_times.hpp"
 #include "app/progress.hpp"
 #include "io/json_reader.hpp"
 #include "io/output_error.hpp"
@@ -218,6 +219,8 @@ int run_command(const RunArgs& a) {
   std::vector<int> iterations;
   std::vector<long> unconverged;
   NeuralPhaseTimes phases;
+  RunTimes times;
+  times.first_step = times.second_step = process_times_now();
   for (long n = 1; n <= spec.steps; ++n) {
     try {
       stepper->step(model, state, &next);
@@ -248,6 +251,7 @@ int run_command(const RunArgs& a) {
       return output_failed(e, *rec);
     }
     progress.update(n);
+    if (n == 1) times.second_step = process_times_now();
     if (const int sig = g_signal.load()) {
       progress.finish();
       try {
@@ -266,7 +270,9 @@ int run_command(const RunArgs& a) {
   } catch (const OutputError& e) {
     return output_failed(e, *rec);
   }
+  times.end = process_times_now();
   print_summary(spec.steps, ms, iterations, unconverged, drift.drift(), *rec);
+  std::fputs(describe_run_times(times).c_str(), stdout);
   print_phases(spec.steps, phases);
   return kOk;
 }

@@ -303,6 +303,34 @@ TEST(Cli, ANetworkRunPrintsItsPhasesEvenWhenTheNetworkSkippedEveryPass) {
   EXPECT_EQ(ie.output.find("network step phases"), std::string::npos) << ie.output;
 }
 
+/// The number printed right after `label` in `text`, or -1 when the label is missing.
+double number_after(const std::string& text, const std::string& label) {
+  const size_t at = text.find(label);
+  return at == std::string::npos ? -1.0 : std::stod(text.substr(at + label.size()));
+}
+
+// `impulse run` splits the process's CPU time at the first step and after it:
+// what starting the program cost (the loader runs before main, so its user
+// time is never zero), what the first step's set-up cost, and the other
+// steps with their system time's share of their wall time.
+TEST(Cli, ARunPrintsTheProcessTimesBeforeTheFirstStepInItAndAfterIt) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(12));
+  const Result r = run("run " + scene.string() + " --out " + (dir / "out").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const size_t block = r.output.find("process times       before the first step: user ");
+  ASSERT_NE(block, std::string::npos) << r.output;
+  const std::string times = r.output.substr(block);
+  EXPECT_GT(number_after(times, "before the first step: user "), 0.0) << times;
+  EXPECT_GE(number_after(times, "s, system "), 0.0) << times;
+  EXPECT_GT(number_after(times, "the first step: wall "), 0.0) << times;
+  const double wall = number_after(times, "the other steps: wall ");
+  EXPECT_GT(wall, 0.0) << times;
+  const double user = number_after(times.substr(times.find("the other steps")), "user ");
+  EXPECT_GT(user, 0.0) << times;
+  EXPECT_NE(times.find("% of wall)"), std::string::npos) << times;
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   for (const std::string sub : {"", "run ", "validate ", "info ", "weights ", "weights init ", "weights info ", "dataset ", "dataset merge ", "compare "}) {
     const Result r = run(sub + "--help");
