@@ -8,8 +8,11 @@ median and the mean ms per step over all of the scene's steps (the first, with
 its set-up, included) and their sum, and per scene the ratio of the first
 stepper's to each other's, by median and by mean (the mean is the ratio of the
 whole runs' step times). The per-step times are the `ms` column of
-`diagnostics.csv` (docs/file-formats.md). With --repeats R the steppers run in
-turn R times and each figure is the median over the R runs.
+`diagnostics.csv` (docs/file-formats.md). The last columns give each whole
+process's system CPU time as a share of its wall time (all threads, from the
+start of the program to its exit: getrusage's RUSAGE_CHILDREN around each run).
+With --repeats R the steppers run in turn R times and each figure is the median
+over the R runs.
 
     PYTHONPATH=python /usr/bin/python3 benchmarks/whole_scenes.py \
         [--scenes tennis_ball,basket] [--steppers ie,momentum-gnn] [--steps N] [--repeats R]
@@ -28,10 +31,12 @@ import argparse
 import csv
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -71,15 +76,20 @@ def parse_args(argv):
 
 
 def step_times(impulse, scene, stepper, steps, out):
-    """ms of every step of one run (diagnostics.csv's row 0 is the initial state)."""
+    """(ms of every step of one run, the process's system time / its wall time).
+    diagnostics.csv's row 0 is the initial state; the runs are one at a time, so
+    the children's CPU time before and after is this run's."""
     cmd = [impulse, "run", str(scene), "--stepper", stepper, "--out", str(out), "--force"]
     if steps:
         cmd += ["--steps", str(steps)]
+    before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     run = subprocess.run(cmd, capture_output=True, text=True)
+    wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
     if run.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} exited {run.returncode}:\n{run.stderr.strip()}")
     with open(out / "diagnostics.csv", newline="") as f:
-        return [float(row["ms"]) for row in csv.DictReader(f) if int(row["step"]) > 0]
+        ms = [float(row["ms"]) for row in csv.DictReader(f) if int(row["step"]) > 0]
+    return ms, (after.ru_stime - before.ru_stime) / wall
 
 
 def random_weights(args, model, body, out):
@@ -120,7 +130,7 @@ def scene_with_network_options(args, scene, tmp):
 
 
 def measure(args):
-    """{(scene, stepper): (steps, median ms, mean ms)}, each the median over the repeats."""
+    """{(scene, stepper): (steps, median ms, mean ms, system share)}, each the median over the repeats."""
     results = {}
     with tempfile.TemporaryDirectory(prefix="whole_scenes_") as tmp:
         for name in args.scenes:
@@ -131,14 +141,14 @@ def measure(args):
                 for r in range(args.repeats):
                     for stepper in args.steppers:
                         print(f"{name}: {stepper}, run {r + 1}/{args.repeats}", file=sys.stderr, flush=True)
-                        ms = step_times(args.impulse, scene, stepper, args.steps, Path(tmp) / "run")
-                        runs[stepper].append((statistics.median(ms), statistics.fmean(ms), len(ms)))
+                        ms, system = step_times(args.impulse, scene, stepper, args.steps, Path(tmp) / "run")
+                        runs[stepper].append((statistics.median(ms), statistics.fmean(ms), len(ms), system))
             finally:
                 if scene != original:
                     scene.unlink(missing_ok=True)
             for stepper, rs in runs.items():
                 results[name, stepper] = (rs[0][2], statistics.median(r[0] for r in rs),
-                                          statistics.median(r[1] for r in rs))
+                                          statistics.median(r[1] for r in rs), statistics.median(r[3] for r in rs))
     return results
 
 
@@ -146,6 +156,7 @@ def table(args, results):
     base = args.steppers[0]
     head = ["scene", "steps"] + [f"{s} median / mean ms" for s in args.steppers]
     head += [f"{base} / {s}, median / mean" for s in args.steppers[1:]]
+    head += [f"{s} system % of wall" for s in args.steppers]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for name in args.scenes:
         steps = results[name, base][0]
@@ -153,6 +164,7 @@ def table(args, results):
         cells += [f"{results[name, s][1]:.3g} / {results[name, s][2]:.3g}" for s in args.steppers]
         b = results[name, base]
         cells += [f"{b[1] / results[name, s][1]:.2f}x / {b[2] / results[name, s][2]:.2f}x" for s in args.steppers[1:]]
+        cells += [f"{100 * results[name, s][3]:.1f}" for s in args.steppers]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

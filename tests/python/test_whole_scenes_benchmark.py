@@ -1,5 +1,6 @@
 """benchmarks/whole_scenes.py: each stepper's step times from diagnostics.csv,
-one table row per scene with the first stepper's time over the others', random
+one table row per scene with the first stepper's time over the others' and
+each process's system time, random
 weights of a given size through a scene copy that does not outlive the run,
 and bad arguments or a failing run refused with the documented exit codes."""
 import os
@@ -29,6 +30,9 @@ def test_a_short_run_gives_one_row_per_scene_with_positive_times_and_their_ratio
         gnn_median = float(cells[3].split(" / ")[0])
         ratio = float(cells[4].split(" / ")[0].rstrip("x"))
         assert abs(ratio - ie_median / gnn_median) <= 0.02 * ratio + 0.01, row
+        for system in cells[5:7]:  # each whole process's system time, % of its wall time
+            assert 0 <= float(system) < 100, row
+        assert float(cells[5]) + float(cells[6]) > 0, "a process starts in the kernel: " + row
     assert "run 1/1" in r.stderr  # progress
 
 
