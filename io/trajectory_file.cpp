@@ -19,7 +19,13 @@ using h5::check;
 using h5::Handle;
 
 constexpr const char* kFormat = "impulse.trajectory";
-constexpr long kFormatVersion = 1;
+// Version 2 keeps the diagnostics in one (S, C) dataset, /diagnostics/values:
+// version 1's one dataset per column cost each frame's flush a chunk and an
+// object header per column, 48 of its 59 writes (docs/performance.md, "Process
+// times"). Version 1 files are still read.
+constexpr long kFormatVersion = 2;
+/// Rows per chunk of /diagnostics/values: each flush writes the last chunk whole.
+constexpr hsize_t kDiagnosticChunkRows = 32;
 
 /// Dataset of shape (0, row...) growing along the first axis.
 Handle create_extendable(hid_t parent, const std::string& name, hid_t type,
@@ -91,7 +97,7 @@ struct TrajectoryWriter::Impl {
   std::filesystem::path path;
   Handle file, positions, velocities, steps, times, committed;
   std::vector<std::string> columns;
-  std::vector<Handle> diagnostics;
+  Handle diagnostics;  ///< /diagnostics/values, (rows, columns)
   hsize_t vertices = 0, diagnostic_rows = 0;
   int writer_lock = -1;  ///< our own descriptor of the file, holding the live-writer lock
   unsigned long device = 0, inode = 0;
@@ -100,8 +106,7 @@ struct TrajectoryWriter::Impl {
   /// Leaves the file as it was after its last successful flush (Handle::release).
   void abandon() {
     faulted = true;
-    for (Handle& h : diagnostics) h.release();
-    for (Handle* h : {&positions, &velocities, &steps, &times, &committed, &file}) h->release();
+    for (Handle* h : {&diagnostics, &positions, &velocities, &steps, &times, &committed, &file}) h->release();
     release_writer_lock();
   }
   void release_writer_lock() {
@@ -187,8 +192,9 @@ TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Mode
     nlohmann::json order = diagnostic_columns;
     h5::write_string_attribute(diag, "columns", order.dump());
     s.columns = diagnostic_columns;
-    for (const auto& c : diagnostic_columns)
-      s.diagnostics.push_back(create_extendable(diag, c, H5T_IEEE_F64LE, {}, 256));
+    if (!diagnostic_columns.empty())
+      s.diagnostics = create_extendable(diag, "values", H5T_IEEE_F64LE, {hsize_t(diagnostic_columns.size())},
+                                        kDiagnosticChunkRows);
     check(H5Fstart_swmr_write(s.file), "start SWMR writing");
   } catch (const std::runtime_error& e) {
     s.abandon();
@@ -229,8 +235,8 @@ void TrajectoryWriter::append_diagnostics(const std::vector<double>& row) {
     throw TrajectoryError("diagnostics row has " + std::to_string(row.size()) + " values, expected " +
                           std::to_string(s.columns.size()));
   s.guarded("writing the diagnostics of step " + std::to_string(long(row[0])), [&] {
-    for (size_t c = 0; c < row.size(); ++c)
-      append_row(s.diagnostics[c], s.diagnostic_rows, H5T_NATIVE_DOUBLE, &row[c], {});
+    if (!row.empty())
+      append_row(s.diagnostics, s.diagnostic_rows, H5T_NATIVE_DOUBLE, row.data(), {hsize_t(row.size())});
   });
   ++s.diagnostic_rows;
 }
@@ -250,8 +256,7 @@ void TrajectoryWriter::close() {
   s.guarded("closing", [&] {
     const long counts[2] = {frames_, long(s.diagnostic_rows)};
     check(H5Dwrite(s.committed, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, counts), "mark the rows written");
-    s.diagnostics.clear();
-    for (Handle* h : {&s.positions, &s.velocities, &s.steps, &s.times, &s.committed}) h->reset();
+    for (Handle* h : {&s.diagnostics, &s.positions, &s.velocities, &s.steps, &s.times, &s.committed}) h->reset();
     const hid_t file = s.file.get();
     s.file.release();
     check(H5Fclose(file), "close");
@@ -259,6 +264,38 @@ void TrajectoryWriter::close() {
   s.release_writer_lock();
   remember_known_good(s.path);  // written by this process: read once (io/guarded_read.hpp)
 }
+
+namespace {
+
+/// The diagnostics columns of t.diagnostic_columns into t.diagnostics, at most
+/// `committed` rows: from /diagnostics/values (format version 2) or from one
+/// dataset per column (version 1, and files written by other programs).
+void read_diagnostics(hid_t diag, size_t committed, Trajectory* t) {
+  const size_t columns = t->diagnostic_columns.size();
+  size_t rows = committed;
+  if (h5::exists(diag, "values")) {
+    std::vector<double> values;
+    std::vector<hsize_t> dims;
+    h5::read_doubles(diag, "values", &values, &dims);
+    if (dims.size() != 2 || dims[1] != columns)
+      throw std::runtime_error("diagnostics/values must be (rows, " + std::to_string(columns) +
+                               "), one column per name in its attribute 'columns'");
+    rows = std::min<size_t>(rows, dims[0]);
+    for (size_t c = 0; c < columns; ++c) {
+      std::vector<double>& column = t->diagnostics[t->diagnostic_columns[c]];
+      column.resize(rows);
+      for (size_t r = 0; r < rows; ++r) column[r] = values[r * columns + c];
+    }
+    return;
+  }
+  for (const auto& c : t->diagnostic_columns) {
+    h5::read_doubles(diag, c, &t->diagnostics[c]);
+    rows = std::min(rows, t->diagnostics[c].size());
+  }
+  for (auto& [c, v] : t->diagnostics) v.resize(rows);
+}
+
+}  // namespace
 
 Trajectory read_trajectory_in_process(const std::filesystem::path& path) {
   h5::QuietErrors quiet;
@@ -330,12 +367,7 @@ Trajectory read_trajectory_in_process(const std::filesystem::path& path) {
     Handle diag(check(H5Gopen2(file, "diagnostics", H5P_DEFAULT), "open /diagnostics"), H5Gclose);
     t.diagnostic_columns = nlohmann::json::parse(h5::read_string_attribute(diag, "columns"))
                                .get<std::vector<std::string>>();
-    size_t rows = size_t(committed[1]);
-    for (const auto& c : t.diagnostic_columns) {
-      h5::read_doubles(diag, c, &t.diagnostics[c]);
-      rows = std::min(rows, t.diagnostics[c].size());
-    }
-    for (auto& [c, v] : t.diagnostics) v.resize(rows);
+    read_diagnostics(diag, size_t(committed[1]), &t);
   } catch (const TrajectoryError&) {
     throw;
   } catch (const std::exception& e) {

@@ -43,6 +43,57 @@ TEST(TrajectoryFile, FramesAndDiagnosticsRoundTrip) {
   EXPECT_EQ(t.attributes.at("scene_json"), "{\"a\":1}");
   EXPECT_EQ(t.tets.rows(), model.bodies()[0].tets.rows());
   EXPECT_EQ(t.diagnostics.at("t").size(), 5u);
+  EXPECT_DOUBLE_EQ(t.diagnostics.at("t")[3], 0.03);
+  EXPECT_EQ(t.diagnostics.at("step")[4], 4.0);
+  EXPECT_EQ(t.attributes.at("format_version"), "2");
+}
+
+// Format version 2 stores the diagnostics as one (rows, columns) dataset; a
+// version 1 file, one dataset per column, still reads the same. The version 1
+// file is the version 2 one rewritten in place the old way.
+TEST(TrajectoryFile, DiagnosticsAreOneTableAndAVersion1FileWithAColumnPerDatasetReadsTheSame) {
+  const auto dir = fresh_directory();
+  const Model model = cube_model(1, 0.1, {}, 0.01, Vec3::Zero());
+  const std::vector<std::string> columns{"step", "t", "kinetic"};
+  {
+    TrajectoryWriter w(dir / "t.h5", model, {}, columns);
+    State s = model.rest_state();
+    for (int f = 0; f < 40; ++f) {  // more rows than a chunk holds
+      s.t = 0.01 * f;
+      w.append_frame(f, s);
+      w.append_diagnostics({double(f), s.t, 0.5 * f * f});
+    }
+  }
+  std::vector<double> values;
+  std::vector<hsize_t> dims;
+  {
+    h5::QuietErrors quiet;
+    const hid_t f = H5Fopen((dir / "t.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_EQ(h5::read_int_attribute(f, "format_version"), 2);
+    h5::read_doubles(f, "diagnostics/values", &values, &dims);
+    ASSERT_EQ(dims, (std::vector<hsize_t>{40, 3}));
+    const hid_t diag = H5Gopen2(f, "diagnostics", H5P_DEFAULT);
+    ASSERT_GE(H5Ldelete(diag, "values", H5P_DEFAULT), 0);
+    for (size_t c = 0; c < columns.size(); ++c) {
+      std::vector<double> column;
+      for (size_t r = 0; r < 40; ++r) column.push_back(values[r * 3 + c]);
+      h5::write_dataset(diag, columns[c], H5T_IEEE_F64LE, {column.size()}, column.data());
+    }
+    H5Gclose(diag);
+    H5Adelete(f, "format_version");
+    h5::write_int_attribute(f, "format_version", 1);
+    H5Fclose(f);
+  }
+  const Trajectory t = read_trajectory(dir / "t.h5");
+  EXPECT_EQ(t.attributes.at("format_version"), "1");
+  ASSERT_EQ(t.diagnostic_columns, columns);
+  ASSERT_EQ(t.diagnostics.at("kinetic").size(), 40u);
+  for (size_t r = 0; r < 40; ++r) {
+    EXPECT_EQ(t.diagnostics.at("step")[r], double(r));
+    EXPECT_EQ(t.diagnostics.at("kinetic")[r], 0.5 * double(r * r));
+    EXPECT_EQ(t.diagnostics.at("t")[r], values[r * 3 + 1]);
+  }
 }
 
 TEST(TrajectoryFile, NotATrajectoryIsAClearError) {
