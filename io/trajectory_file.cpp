@@ -22,7 +22,8 @@ constexpr const char* kFormat = "impulse.trajectory";
 // Version 2 keeps the diagnostics in one (S, C) dataset, /diagnostics/values:
 // version 1's one dataset per column cost each frame's flush a chunk and an
 // object header per column, 48 of its 59 writes (docs/performance.md, "Process
-// times"). Version 1 files are still read.
+// times of a run, and the trajectory's diagnostics in one dataset"). Version 1
+// files are still read.
 constexpr long kFormatVersion = 2;
 /// Rows per chunk of /diagnostics/values: each flush writes the last chunk whole.
 constexpr hsize_t kDiagnosticChunkRows = 32;

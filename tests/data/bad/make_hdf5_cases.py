@@ -76,6 +76,8 @@ trajectory = os.path.join(tmp, "run", "trajectory.h5")
 variant(trajectory, "trajectory_missing_positions.h5", lambda f: f.__delitem__("frames/positions"))
 variant(trajectory, "trajectory_tet_index_out_of_range.h5",
         lambda f: f["topology/tets"].__setitem__((0, 1), -3))
+variant(trajectory, "trajectory_diagnostics_wrong_shape.h5",
+        lambda f: replace(f, "diagnostics/values", np.zeros((3, 5))))
 seeds = os.path.join(here, "..", "..", "..", "fuzz", "seeds")
 shutil.copy(weights, os.path.join(seeds, "weights_reader", "valid.h5"))
 shutil.copy(dataset, os.path.join(seeds, "dataset_reader", "valid.h5"))
