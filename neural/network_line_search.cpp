@@ -15,21 +15,37 @@ NetworkLineSearch::NetworkLineSearch(const Model& model, double slope_tolerance,
     energies_.push_back(e.get());
     values_.emplace_back(e->stencil_count());
     slopes_.emplace_back(e->stencil_count());
+    end_values_.emplace_back(e->stencil_count());
+    end_slopes_.emplace_back(e->stencil_count());
   }
+}
+
+NetworkLineSearch::Point NetworkLineSearch::sum(double alpha, const std::vector<std::vector<double>>& values,
+                                                const std::vector<std::vector<double>>& slopes) const {
+  double phi = 0.5 * alpha * alpha * inertia_curvature_, slope = alpha * inertia_curvature_;
+  for (size_t t = 0; t < energies_.size(); ++t) {
+    for (size_t st = 0; st < values[t].size(); ++st) {  // serial: the same sum for any thread count
+      phi += values[t][st];
+      slope += slopes[t][st];
+    }
+  }
+  return {alpha, phi, slope};
 }
 
 NetworkLineSearch::Point NetworkLineSearch::evaluate(double alpha) {
   trial_ = x_m_ + alpha * d_;
   ++evaluations_;
-  double phi = 0.5 * alpha * alpha * inertia_curvature_, slope = alpha * inertia_curvature_;
-  for (size_t t = 0; t < energies_.size(); ++t) {
+  for (size_t t = 0; t < energies_.size(); ++t)
     energies_[t]->evaluate_values_and_slopes(trial_, d_, values_[t].data(), slopes_[t].data());
-    for (size_t st = 0; st < values_[t].size(); ++st) {  // serial: the same sum for any thread count
-      phi += values_[t][st];
-      slope += slopes_[t][st];
-    }
-  }
-  return {alpha, phi, slope};
+  return sum(alpha, values_, slopes_);
+}
+
+std::pair<NetworkLineSearch::Point, NetworkLineSearch::Point> NetworkLineSearch::evaluate_both_ends() {
+  evaluations_ += 2;
+  for (size_t t = 0; t < energies_.size(); ++t)
+    energies_[t]->evaluate_values_and_slopes_at_both_ends(x_m_, d_, values_[t].data(), slopes_[t].data(),
+                                                          end_values_[t].data(), end_slopes_[t].data());
+  return {sum(0.0, values_, slopes_), sum(1.0, end_values_, end_slopes_)};
 }
 
 LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, Positions* x) {
@@ -37,7 +53,7 @@ LineSearchOutcome NetworkLineSearch::search(const Positions& x_m, Positions* x) 
   d_ = *x - x_m;
   inertia_curvature_ = (masses_.array() * d_.rowwise().squaredNorm().array()).sum() / (dt_ * dt_);
   evaluations_ = 0;
-  const Point start = evaluate(0.0), network = evaluate(1.0);
+  const auto [start, network] = evaluate_both_ends();
   // A non-finite prediction is left as it is, for the stepper's own check to
   // report (never hidden behind the momentum step).
   if (!std::isfinite(network.phi) || !std::isfinite(network.slope)) return {1.0, evaluations_, network.phi, network.phi};

@@ -19,6 +19,7 @@
 // pairwise, central impulses stay pairwise and central and the step keeps its
 // linear and angular momentum (the velocity projection follows as before).
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "sim/energy.hpp"
@@ -59,6 +60,11 @@ class NetworkLineSearch {
     double alpha, phi, slope;
   };
   Point evaluate(double alpha);
+  /// evaluate(0.0) and evaluate(1.0), bitwise, in one pass over the stencils.
+  std::pair<Point, Point> evaluate_both_ends();
+  /// phi and phi' from per-stencil values and slopes, summed in stencil order.
+  Point sum(double alpha, const std::vector<std::vector<double>>& values,
+            const std::vector<std::vector<double>>& slopes) const;
 
   double slope_tolerance_;
   int max_evaluations_;
@@ -69,6 +75,7 @@ class NetworkLineSearch {
   Eigen::VectorXd masses_;
   double dt_;
   std::vector<std::vector<double>> values_, slopes_;  // per energy, per stencil
+  std::vector<std::vector<double>> end_values_, end_slopes_;  // the same at alpha = 1
   Positions x_m_, d_, trial_;
   double inertia_curvature_ = 0;  // ||d||_M^2 / dt^2
   int evaluations_ = 0;

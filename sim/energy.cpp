@@ -4,6 +4,13 @@
 
 namespace impulse {
 
+void Energy::evaluate_values_and_slopes_at_both_ends(const Positions& x, const Positions& d, double* values0,
+                                                     double* slopes0, double* values1, double* slopes1) const {
+  evaluate_values_and_slopes(x, d, values0, slopes0);
+  const Positions end = x + d;
+  evaluate_values_and_slopes(end, d, values1, slopes1);
+}
+
 double Energy::value(const Positions& x) const {
   std::vector<double> values(stencil_count());
   evaluate_values(x, values.data());

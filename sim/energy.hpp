@@ -38,6 +38,12 @@ class Energy {
   /// x), in one pass: what a line search along d needs (neural/network_line_search).
   virtual void evaluate_values_and_slopes(const Positions& x, const Positions& d, double* values,
                                           double* slopes) const = 0;
+  /// The same at x (values0, slopes0) and at x + d (values1, slopes1), in one
+  /// pass where the energy can: a line search's first two points. x + d is
+  /// computed as x + 1.0 * d would be, so the numbers are bitwise those of two
+  /// evaluate_values_and_slopes calls. The default makes those two calls.
+  virtual void evaluate_values_and_slopes_at_both_ends(const Positions& x, const Positions& d, double* values0,
+                                                       double* slopes0, double* values1, double* slopes1) const;
 
   /// Marks stencils that are inverted at x (only meaningful for volumetric
   /// elements; the default marks none).

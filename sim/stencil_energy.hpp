@@ -56,6 +56,21 @@ class StencilEnergy : public Energy {
       slopes[s] = gradient.dot(gather(d, s));
     });
   }
+  /// One gather of each stencil's x and d for both points: the line search's
+  /// first two evaluations had a parallel pass, a gather and a full x + alpha d
+  /// each.
+  void evaluate_values_and_slopes_at_both_ends(const Positions& x, const Positions& d, double* values0,
+                                               double* slopes0, double* values1,
+                                               double* slopes1) const override {
+    tbb::parallel_for(0, stencil_count(), [&](int s) {
+      const LocalVector xs = gather(x, s), ds = gather(d, s);
+      LocalVector gradient;
+      values0[s] = local_value_and_gradient(s, xs, &gradient);
+      slopes0[s] = gradient.dot(ds);
+      values1[s] = local_value_and_gradient(s, xs + ds, &gradient);
+      slopes1[s] = gradient.dot(ds);
+    });
+  }
   void evaluate_derivatives(const Positions& x, bool project_spd, double* gradients,
                             double* hessians) const override {
     tbb::parallel_for(0, stencil_count(), [&](int s) {

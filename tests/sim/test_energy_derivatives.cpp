@@ -95,6 +95,29 @@ TEST_P(EnergyDerivatives, ValuesAndSlopesInOnePassEqualTheValueAndTheGradientAlo
   EXPECT_NEAR(slope, expected_slope, 1e-12 * std::abs(expected_slope));
 }
 
+// The line search's first two points in one pass are bitwise two separate
+// evaluations, at x and at x + 1.0 * d; the values differ between the ends
+// (so the second end is not the first again; gravity's slope is constant).
+TEST_P(EnergyDerivatives, BothEndsInOnePassAreBitwiseTwoEvaluations) {
+  const EnergyCase c = all_energy_cases()[GetParam()];
+  SCOPED_TRACE(c.name);
+  const Positions x = deformed_state(c.rest, 5, 1.2, 0.05);
+  Positions d = x;
+  flat(d) = 0.05 * random_vector(x.size(), 17);
+  const int n = c.energy->stencil_count();
+  std::vector<double> v0(n), s0(n), v1(n), s1(n), w0(n), t0(n), w1(n), t1(n);
+  c.energy->evaluate_values_and_slopes_at_both_ends(x, d, v0.data(), s0.data(), v1.data(), s1.data());
+  c.energy->evaluate_values_and_slopes(x, d, w0.data(), t0.data());
+  const Positions end = x + 1.0 * d;
+  c.energy->evaluate_values_and_slopes(end, d, w1.data(), t1.data());
+  EXPECT_EQ(v0, w0);
+  EXPECT_EQ(s0, t0);
+  EXPECT_EQ(v1, w1);
+  EXPECT_EQ(s1, t1);
+  EXPECT_NE(v0, v1) << "the two ends must be different points";
+  EXPECT_NE(s0, std::vector<double>(n, 0.0)) << "the slopes must not be vacuous";
+}
+
 INSTANTIATE_TEST_SUITE_P(AllEnergies, EnergyDerivatives,
                          ::testing::Range(0, static_cast<int>(all_energy_cases().size())),
                          [](const ::testing::TestParamInfo<int>& info) {
