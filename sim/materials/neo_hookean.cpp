@@ -55,14 +55,16 @@ NeoHookeanEnergy::NeoHookeanEnergy(const Positions& rest, const TetList& tets,
   }
 }
 
-double NeoHookeanEnergy::psi(const Mat3& F) const {
-  const double J = F.determinant();
+double NeoHookeanEnergy::psi(const Mat3& F) const { return psi(F, F.determinant()); }
+
+double NeoHookeanEnergy::psi(const Mat3& F, double J) const {
   return 0.5 * mu_ * (F.squaredNorm() - 3.0) - mu_ * (J - 1.0) +
          0.5 * lambda_shifted_ * (J - 1.0) * (J - 1.0);
 }
 
-Mat3 NeoHookeanEnergy::first_piola(const Mat3& F) const {
-  const double J = F.determinant();
+Mat3 NeoHookeanEnergy::first_piola(const Mat3& F) const { return first_piola(F, F.determinant()); }
+
+Mat3 NeoHookeanEnergy::first_piola(const Mat3& F, double J) const {
   return mu_ * F + (lambda_shifted_ * (J - 1.0) - mu_) * det_gradient(F);
 }
 
@@ -83,6 +85,13 @@ double NeoHookeanEnergy::local_value(int s, const LocalVector& xs) const {
 NeoHookeanEnergy::LocalVector NeoHookeanEnergy::local_gradient(int s, const LocalVector& xs) const {
   return maps_[s].pull_back_gradient(first_piola(maps_[s].deformation_gradient(xs)),
                                      rest_volume_[s]);
+}
+
+double NeoHookeanEnergy::local_value_and_gradient(int s, const LocalVector& xs, LocalVector* gradient) const {
+  const Mat3 F = maps_[s].deformation_gradient(xs);
+  const double J = F.determinant();
+  *gradient = maps_[s].pull_back_gradient(first_piola(F, J), rest_volume_[s]);
+  return rest_volume_[s] * psi(F, J);
 }
 
 NeoHookeanEnergy::LocalMatrix NeoHookeanEnergy::local_hessian(int s, const LocalVector& xs,

@@ -25,6 +25,9 @@ class NeoHookeanEnergy final : public StencilEnergy<4> {
   std::string name() const override { return "neo_hookean"; }
   double local_value(int s, const LocalVector& xs) const override;
   LocalVector local_gradient(int s, const LocalVector& xs) const override;
+  /// Both from one F and one J = det F (the line search's pass): bitwise
+  /// local_value and local_gradient, which each computed them.
+  double local_value_and_gradient(int s, const LocalVector& xs, LocalVector* gradient) const override;
   LocalMatrix local_hessian(int s, const LocalVector& xs, bool project_spd) const override;
   void mark_inverted(const Positions& x, std::vector<char>* inverted) const override;
 
@@ -37,6 +40,9 @@ class NeoHookeanEnergy final : public StencilEnergy<4> {
   Eigen::Matrix<double, 9, 9> psi_hessian(const Mat3& F) const;
 
  private:
+  double psi(const Mat3& F, double J) const;
+  Mat3 first_piola(const Mat3& F, double J) const;
+
   double mu_, lambda_shifted_;
   std::vector<DeformationGradientMap<4>> maps_;
   std::vector<double> rest_volume_;

@@ -74,6 +74,12 @@ StvkMembraneEnergy::LocalVector StvkMembraneEnergy::local_gradient(int s,
                                      rest_area_[s]);
 }
 
+double StvkMembraneEnergy::local_value_and_gradient(int s, const LocalVector& xs, LocalVector* gradient) const {
+  const MatF F = maps_[s].deformation_gradient(xs);
+  *gradient = maps_[s].pull_back_gradient(first_piola(F), rest_area_[s]);
+  return rest_area_[s] * psi(F);
+}
+
 StvkMembraneEnergy::LocalMatrix StvkMembraneEnergy::local_hessian(int s, const LocalVector& xs,
                                                                   bool project_spd) const {
   Eigen::Matrix<double, 6, 6> HF = psi_hessian(maps_[s].deformation_gradient(xs));

@@ -22,6 +22,8 @@ class StvkMembraneEnergy final : public StencilEnergy<3> {
   std::string name() const override { return "stvk_membrane"; }
   double local_value(int s, const LocalVector& xs) const override;
   LocalVector local_gradient(int s, const LocalVector& xs) const override;
+  /// Both from one F (the line search's pass): bitwise local_value and local_gradient.
+  double local_value_and_gradient(int s, const LocalVector& xs, LocalVector* gradient) const override;
   LocalMatrix local_hessian(int s, const LocalVector& xs, bool project_spd) const override;
 
   double rest_area(int s) const { return rest_area_[s]; }

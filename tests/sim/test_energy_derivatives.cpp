@@ -85,7 +85,7 @@ TEST_P(EnergyDerivatives, ValuesAndSlopesInOnePassEqualTheValueAndTheGradientAlo
   c.energy->evaluate_values(x, separate_values.data());
   double value = 0.0, slope = 0.0;
   for (int s = 0; s < n; ++s) {
-    EXPECT_NEAR(values[s], separate_values[s], 1e-14 * std::abs(separate_values[s])) << "stencil " << s;
+    EXPECT_EQ(values[s], separate_values[s]) << "stencil " << s << ": the same value, bitwise";
     value += values[s];
     slope += slopes[s];
   }
