@@ -61,6 +61,11 @@ endforeach()
 foreach(user impulse impulse_scenes impulse_datagen impulse_contact)
   impulse_forbid_links(${user} FORBIDDEN impulse_openvdb FORBIDDEN_PATTERNS "libopenvdb")
 endforeach()
+# ... and Ipopt only through the NLP-solver module, on their first
+# `ie-constrained` step (sim/nlp_solver.hpp).
+foreach(user impulse impulse_scenes impulse_datagen impulse_sim impulse_constrained)
+  impulse_forbid_links(${user} FORBIDDEN impulse_ipopt FORBIDDEN_PATTERNS "libipopt")
+endforeach()
 
 option(IMPULSE_BUILD_PYTHON "Build the _impulse Python module" ON)
 if(IMPULSE_BUILD_PYTHON)
@@ -70,6 +75,7 @@ if(IMPULSE_BUILD_PYTHON)
   impulse_forbid_links(_impulse FORBIDDEN impulse_gmsh impulse_meshing assimp::assimp
                        FORBIDDEN_PATTERNS "libgmsh" "libassimp")
   impulse_forbid_links(_impulse FORBIDDEN impulse_openvdb FORBIDDEN_PATTERNS "libopenvdb")
+  impulse_forbid_links(_impulse FORBIDDEN impulse_ipopt FORBIDDEN_PATTERNS "libipopt")
 endif()
 
 if(IMPULSE_BUILD_TESTS)
@@ -86,7 +92,7 @@ endif()
 # extension (python/, for PYTHONPATH) and the docs. The installed program finds
 # them from its own location (io/install_layout.hpp).
 install(TARGETS impulse impulse-launcher impulse-file-reader impulse-msh-reader RUNTIME DESTINATION bin)
-install(TARGETS impulse_mesher impulse_level_set LIBRARY DESTINATION lib)  # found as <prefix>/lib (io/install_layout.hpp)
+install(TARGETS impulse_mesher impulse_level_set impulse_nlp_solver LIBRARY DESTINATION lib)  # found as <prefix>/lib (io/install_layout.hpp)
 install(DIRECTORY assets/weights assets/meshes DESTINATION share/impulse/assets)
 install(FILES assets/README.md DESTINATION share/impulse/assets)
 install(DIRECTORY scenes/examples scenes/paper scenes/datasets DESTINATION share/impulse/scenes)

@@ -8,4 +8,4 @@ add_library(impulse_eval
 )
 add_library(impulse::eval ALIAS impulse_eval)
 target_include_directories(impulse_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_eval PUBLIC impulse::scenes impulse::io impulse::sim)
+target_link_libraries(impulse_eval PUBLIC impulse::scenes impulse::io impulse::sim impulse::constrained)

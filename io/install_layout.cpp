@@ -58,6 +58,7 @@ std::vector<std::filesystem::path> file_reader_candidates(const std::string& kin
 
 constexpr const char* kMesherModule = "impulse_mesher.so";
 constexpr const char* kLevelSetModule = "impulse_level_set.so";
+constexpr const char* kNlpSolverModule = "impulse_nlp_solver.so";
 
 /// Where module `name` may be, $env first (mesher_module_file's order).
 std::vector<std::filesystem::path> module_candidates(const char* name, const char* env) {
@@ -96,6 +97,10 @@ std::string mesher_module_search_note() { return module_search_note(kMesherModul
 std::filesystem::path level_set_module_file() { return first_module_file(kLevelSetModule, "IMPULSE_LEVEL_SET"); }
 
 std::string level_set_module_search_note() { return module_search_note(kLevelSetModule, "IMPULSE_LEVEL_SET"); }
+
+std::filesystem::path nlp_solver_module_file() { return first_module_file(kNlpSolverModule, "IMPULSE_NLP_SOLVER"); }
+
+std::string nlp_solver_module_search_note() { return module_search_note(kNlpSolverModule, "IMPULSE_NLP_SOLVER"); }
 
 std::filesystem::path file_reader_program(const std::string& kind) {
   std::error_code ec;

@@ -45,6 +45,11 @@ std::string file_reader_search_note(const std::string& kind);
 std::filesystem::path mesher_module_file();
 /// Where mesher_module_file() looks, for an error message.
 std::string mesher_module_search_note();
+/// The NLP-solver module (sim/nlp_solver.hpp), impulse_nlp_solver.so, looked
+/// for in the same places ($IMPULSE_NLP_SOLVER first).
+std::filesystem::path nlp_solver_module_file();
+std::string nlp_solver_module_search_note();
+
 /// The mesh level-set module (contact/level_set_module.hpp),
 /// impulse_level_set.so, looked for in the same places ($IMPULSE_LEVEL_SET first).
 std::filesystem::path level_set_module_file();

@@ -9,4 +9,4 @@ add_library(impulse_scenes
 )
 add_library(impulse::scenes ALIAS impulse_scenes)
 target_include_directories(impulse_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_scenes PUBLIC impulse::scene_format impulse::io impulse::mesh impulse::sim impulse::contact impulse::neural nlohmann_json::nlohmann_json)
+target_link_libraries(impulse_scenes PUBLIC impulse::scene_format impulse::io impulse::mesh impulse::sim impulse::constrained impulse::contact impulse::neural nlohmann_json::nlohmann_json)

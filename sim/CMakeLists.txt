@@ -2,7 +2,6 @@ add_library(impulse_sim
   library_threads.cpp
   body_momentum.cpp
   cholmod_solver.cpp
-  constrained_implicit_euler_stepper.cpp
   contact_system.cpp
   diagnostics.cpp
   dihedral_angle.cpp
@@ -34,4 +33,18 @@ add_library(impulse_sim
 )
 add_library(impulse::sim ALIAS impulse_sim)
 target_include_directories(impulse_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod impulse_ipopt ${CMAKE_DL_LIBS})
+target_link_libraries(impulse_sim PUBLIC Eigen3::Eigen TBB::tbb PRIVATE impulse_cholmod ${CMAKE_DL_LIBS})
+
+# `ie-constrained` (sim/constrained_implicit_euler_stepper.hpp) sits above
+# impulse_io, whose module lookup finds its Ipopt module; Ipopt itself only
+# in the module, impulse_nlp_solver.so (sim/nlp_solver.hpp), which a process
+# opens on its first constrained step.
+add_library(impulse_constrained constrained_implicit_euler_stepper.cpp nlp_solver_module.cpp)
+add_library(impulse::constrained ALIAS impulse_constrained)
+target_include_directories(impulse_constrained PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(impulse_constrained PUBLIC impulse::sim PRIVATE impulse::io ${CMAKE_DL_LIBS})
+add_library(impulse_nlp_solver MODULE ipopt_nlp_solver.cpp)
+target_include_directories(impulse_nlp_solver PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(impulse_nlp_solver PRIVATE impulse_ipopt)
+set_target_properties(impulse_nlp_solver PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+add_dependencies(impulse_constrained impulse_nlp_solver)

@@ -2,46 +2,20 @@
 
 #include <chrono>
 #include <cstdio>
-
-#include <IpIpoptApplication.hpp>
-#include <IpSolveStatistics.hpp>
-#include <IpTNLP.hpp>
+#include <stdexcept>
 
 #include "sim/contact_system.hpp"
 #include "sim/body_momentum.hpp"
 #include "sim/momentum_step.hpp"
+#include "sim/nlp_solver.hpp"
 #include "sim/potential.hpp"
 #include "sim/step_potential.hpp"
 
 namespace impulse {
 namespace {
 
-using Ipopt::Index;
-using Ipopt::Number;
-
-const char* status_name(Ipopt::ApplicationReturnStatus s) {
-  switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return "Ipopt_Internal_Error";
-  }
-}
-
-/// The NLP over the free DOFs of one step.
-class StepNlp final : public Ipopt::TNLP {
+/// The NLP over the free DOFs of one step, for the NLP-solver module (Ipopt).
+class StepNlp final : public EqualityConstrainedNlp {
  public:
   StepNlp(Potential* potential, const Model& model, const State& start, const Positions& base,
           const Positions& x_warm, const std::vector<int>& bodies, const std::vector<double>& targets)
@@ -49,49 +23,36 @@ class StepNlp final : public Ipopt::TNLP {
         targets_(targets) {}
 
   Positions solution;
-  Ipopt::SolverReturn solver_status = Ipopt::INTERNAL_ERROR;
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
-    n = pot_->free_dof_count();
-    m = 6 * Index(bodies_.size());
-    nnz_jac = 0;
-    for (int b : bodies_) nnz_jac += 3 * free_vertices(b) + 6 * free_vertices(b);  // P: 3 per vertex; L: 6 per vertex
-    nnz_h = pot_->pattern().nonzeros();
-    style = C_STYLE;
-    return true;
+  int variables() const override { return pot_->free_dof_count(); }
+  int constraints() const override { return 6 * int(bodies_.size()); }
+  int jacobian_nonzeros() const override {
+    int nnz = 0;
+    for (int b : bodies_) nnz += 3 * free_vertices(b) + 6 * free_vertices(b);  // P: 3 per vertex; L: 6 per vertex
+    return nnz;
   }
+  int hessian_nonzeros() const override { return int(pot_->pattern().nonzeros()); }
+  double target(int j) const override { return targets_[size_t(j)]; }
 
-  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
-    for (Index i = 0; i < n; ++i) {
-      xl[i] = -1e19;
-      xu[i] = 1e19;
-    }
-    for (Index j = 0; j < m; ++j) gl[j] = gu[j] = targets_[j];
-    return true;
-  }
-
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
-    if (!init_x) return false;
+  void starting_point(double* x) const override {
     for (int v = 0; v < model_.vertex_count(); ++v) {
       const int f = pot_->free_dof(v);
       if (f >= 0)
         for (int c = 0; c < 3; ++c) x[f + c] = warm_(v, c);
     }
-    return true;
   }
 
-  bool eval_f(Index n, const Number* x, bool, Number& f) override {
-    f = pot_->value(positions(x));
-    return std::isfinite(f);
+  bool objective(const double* x, double* f) override {
+    *f = pot_->value(positions(x));
+    return std::isfinite(*f);
   }
 
-  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+  void objective_gradient(const double* x, double* g) override {
     derivatives(x);
-    for (Index i = 0; i < n; ++i) g[i] = grad_[i];
-    return true;
+    for (int i = 0; i < variables(); ++i) g[i] = grad_[i];
   }
 
-  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+  void constraint_values(const double* x, double* g) override {
     const Positions p = positions(x);
     for (size_t k = 0; k < bodies_.size(); ++k) {
       const Body& body = model_.bodies()[bodies_[k]];
@@ -102,11 +63,10 @@ class StepNlp final : public Ipopt::TNLP {
         g[6 * k + 3 + c] = PL.angular[c];
       }
     }
-    return true;
   }
 
-  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
-    Index k = 0;
+  void constraint_jacobian(int* rows, int* cols, double* values) override {
+    int k = 0;
     for (size_t b = 0; b < bodies_.size(); ++b) {
       const Body& body = model_.bodies()[bodies_[b]];
       for (int i = body.first_vertex; i < body.first_vertex + body.vertex_count; ++i) {
@@ -117,7 +77,7 @@ class StepNlp final : public Ipopt::TNLP {
         // dP/dx_i = m/dt I.
         for (int c = 0; c < 3; ++c, ++k) {
           if (rows) {
-            rows[k] = Index(6 * b + c);
+            rows[k] = int(6 * b + c);
             cols[k] = f + c;
           } else {
             values[k] = m_dt;
@@ -128,7 +88,7 @@ class StepNlp final : public Ipopt::TNLP {
         const int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
         for (const auto& rc : pairs) {
           if (rows) {
-            rows[k] = Index(6 * b + 3 + rc[0]);
+            rows[k] = int(6 * b + 3 + rc[0]);
             cols[k] = f + rc[1];
           } else {
             values[k] = X(rc[0], rc[1]);
@@ -137,32 +97,24 @@ class StepNlp final : public Ipopt::TNLP {
         }
       }
     }
-    return true;
   }
 
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
-              Index* rows, Index* cols, Number* values) override {
+  void objective_hessian(const double* x, double factor, int* rows, int* cols, double* values) override {
     const UpperPattern& p = pot_->pattern();
-    if (rows) {  // lower triangle: (row, col) of our upper pattern transposed
-      Index k = 0;
+    if (values == nullptr) {  // lower triangle: (row, col) of our upper pattern transposed
+      int k = 0;
       for (int c = 0; c < p.n; ++c)
         for (int q = p.col_ptr[c]; q < p.col_ptr[c + 1]; ++q, ++k) {
           rows[k] = c;
           cols[k] = p.row_idx[q];
         }
-      return true;
+      return;
     }
     derivatives(x);
-    for (size_t k = 0; k < hess_.size(); ++k) values[k] = obj_factor * hess_[k];
-    return true;
+    for (size_t k = 0; k < hess_.size(); ++k) values[k] = factor * hess_[k];
   }
 
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*, const Number*,
-                         Index, const Number*, const Number*, Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
-    solver_status = status;
-    solution = positions(x);
-  }
+  void finish(const double* x) override { solution = positions(x); }
 
  private:
   int free_vertices(int b) const {
@@ -172,7 +124,7 @@ class StepNlp final : public Ipopt::TNLP {
     return n;
   }
 
-  Positions positions(const Number* x) const {
+  Positions positions(const double* x) const {
     Positions p = base_;
     for (int v = 0; v < model_.vertex_count(); ++v) {
       const int f = pot_->free_dof(v);
@@ -182,8 +134,8 @@ class StepNlp final : public Ipopt::TNLP {
     return p;
   }
 
-  void derivatives(const Number* x) {
-    const Index n = pot_->free_dof_count();
+  void derivatives(const double* x) {
+    const int n = pot_->free_dof_count();
     if (have_ && std::equal(x, x + n, cached_x_.begin())) return;
     cached_x_.assign(x, x + n);
     pot_->gradient_and_hessian(positions(x), /*project_spd=*/false, &grad_, &hess_);
@@ -251,6 +203,15 @@ void ConstrainedImplicitEulerStepper::bind(const Model& model) {
   }
 }
 
+void ConstrainedImplicitEulerStepper::do_prepare(const Model& model) {
+  bind(model);
+  try {
+    nlp_solver_module();
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());  // the caller names the stepper
+  }
+}
+
 void ConstrainedImplicitEulerStepper::do_step(const Model& model, const State& state, State* next,
                                               StepStats* stats) {
   bind(model);
@@ -293,26 +254,21 @@ void ConstrainedImplicitEulerStepper::constrain(const Model& model, const State&
   problem_->step->update_pins(model, t_end);
   problem_->step->begin_step(state, t_end, ImplicitEulerStepper::momentum_step(model, state));
   const Positions warm = next->x;
-  Ipopt::SmartPtr<StepNlp> nlp = new StepNlp(&problem_->step->potential(), model, state, warm, warm, bodies, targets);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetNumericValue("tol", options_.tolerance);
-  app->Options()->SetIntegerValue("max_iter", options_.max_iterations);
-  app->Options()->SetStringValue("linear_solver", options_.linear_solver);
-  app->Options()->SetIntegerValue("print_level", options_.print_level);
-  app->Options()->SetStringValue("sb", "yes");  // no banner
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  app->Options()->SetStringValue("hessian_constant", "no");
-  app->Options()->SetStringValue("jac_c_constant", "yes");
-  app->Options()->SetStringValue("warm_start_init_point", "yes");
+  StepNlp nlp(&problem_->step->potential(), model, state, warm, warm, bodies, targets);
+  NlpSolverOptions solver;
+  solver.tolerance = options_.tolerance;
+  solver.max_iterations = options_.max_iterations;
+  solver.linear_solver = options_.linear_solver;
+  solver.print_level = options_.print_level;
+  const NlpSolverApi& ipopt = nlp_solver_module();  // loaded on the first constrained step
   const auto t0 = std::chrono::steady_clock::now();
-  Ipopt::ApplicationReturnStatus status = app->Initialize();
-  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
+  const NlpOutcome outcome = ipopt.solve(nlp, solver);
   stats->solve_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level)
-    throw SimulationError("ie-constrained: Ipopt stopped with status " + std::string(status_name(status)) +
-                          " at t = " + std::to_string(state.t));
-  if (Ipopt::IsValid(app->Statistics())) stats->iterations += app->Statistics()->IterationCount();
-  next->x = nlp->solution;
+  if (!outcome.solved)
+    throw SimulationError("ie-constrained: Ipopt stopped with status " + outcome.status + " at t = " +
+                          std::to_string(state.t));
+  stats->iterations += outcome.iterations;
+  next->x = nlp.solution;
   next->v = (next->x - state.x) / dt;
   next->t = t_end;
   const Eigen::VectorXd c = constraints(model, state, bodies, next->x);

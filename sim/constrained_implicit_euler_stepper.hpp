@@ -53,6 +53,10 @@ class ConstrainedImplicitEulerStepper final : public Stepper {
 
  protected:
   void do_step(const Model& model, const State& state, State* next, StepStats* stats) override;
+  /// Loads the Ipopt module (sim/nlp_solver.hpp) ahead of the run, so that a
+  /// missing or foreign module is bad input (std::invalid_argument naming it),
+  /// found before the first step.
+  void do_prepare(const Model& model) override;
 
  private:
   struct Problem;

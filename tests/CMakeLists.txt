@@ -104,7 +104,8 @@ add_executable(test_neural
   neural/test_vertex_order.cpp
   sim/test_constrained_implicit_euler.cpp
 )
-target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural impulse::io GTest::gtest_main hdf5::hdf5)
+target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural impulse::io impulse::constrained
+                      GTest::gtest_main hdf5::hdf5)
 target_compile_definitions(test_neural PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
 gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 

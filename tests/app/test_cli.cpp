@@ -127,6 +127,24 @@ TEST(Cli, ALevelSetModuleThatIsNotImpulsesExitsTwoNamingIt) {
   EXPECT_EQ(run("validate " + scene).code, 0) << "impulse's own module, found without the variable";
 }
 
+// ie-constrained's Ipopt module is loaded before the first step, so a module
+// that is not impulse's is bad input (exit 2) naming it, with nothing simulated.
+TEST(Cli, AnNlpSolverModuleThatIsNotImpulsesExitsTwoNamingIt) {
+  const auto dir = fresh_directory();
+  const auto scene = write_file(dir / "cube.json", cube_scene(2));
+  const char* other = "/lib/x86_64-linux-gnu/libm.so.6";  // loads, but is not impulse_nlp_solver.so
+  ASSERT_EQ(::setenv("IMPULSE_NLP_SOLVER", other, 1), 0);
+  const Result r = run("run " + scene.string() + " --stepper ie-constrained --quiet --out " + (dir / "a").string());
+  ::unsetenv("IMPULSE_NLP_SOLVER");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("ie-constrained: impulse's NLP solver (Ipopt) " + std::string(other) + " is from another build"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "a" / "trajectory.h5")) << "nothing was simulated";
+  const Result ok = run("run " + scene.string() + " --stepper ie-constrained --quiet --out " + (dir / "b").string());
+  EXPECT_EQ(ok.code, 0) << "impulse's own module, found without the variable: " << ok.output;
+}
+
 TEST(Cli, ValidatePrintsWhatItWouldBuild) {
   const auto dir = fresh_directory();
   const Result r = run("validate " + write_file(dir / "cube.json", cube_scene(5)).string());

@@ -1,4 +1,7 @@
 // ie-constrained: the momentum-conserving implicit-Euler optimum (Ipopt).
+#include <cstdlib>
+#include <stdexcept>
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -7,7 +10,9 @@
 #include "sim/constrained_implicit_euler_stepper.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/inertia_energy.hpp"
+#include "sim/nlp_solver.hpp"
 #include "sim/potential.hpp"
+#include "tests/support/process_maps.hpp"
 #include "tests/support/test_meshes.hpp"
 
 namespace impulse::testing {
@@ -36,6 +41,48 @@ double phi(const Model& m, const State& s, const Positions& x) {
 
 Eigen::VectorXd targets(const Model& m, const State& s) {
   return ConstrainedImplicitEulerStepper::constraints(m, s, {0}, ImplicitEulerStepper::momentum_step(m, s));
+}
+
+// Ipopt is bound only through its module (sim/nlp_solver.hpp), on the first
+// step that needs it: an implicit-Euler step maps neither.
+TEST(NlpSolverModule, IpoptIsLoadedOnlyWhenAConstrainedStepNeedsIt) {
+  if (nlp_solver_module_loaded()) GTEST_SKIP() << "an earlier test of this process took a constrained step";
+  EXPECT_FALSE(mapped("libipopt")) << "Ipopt is loaded before any constrained step";
+  EXPECT_FALSE(mapped("impulse_nlp_solver.so"));
+  const Model m = soft_cube();
+  const State s = spinning_twisted(m);
+  State next;
+  ImplicitEulerStepper ie;
+  ie.step(m, s, &next);
+  EXPECT_FALSE(mapped("libipopt")) << "an implicit-Euler step loaded Ipopt";
+  ConstrainedImplicitEulerStepper iec;
+  iec.step(m, s, &next);
+  ASSERT_TRUE(iec.last_step_was_constrained());
+  EXPECT_LT(iec.last_constraint_violation(), 1e-8);
+  EXPECT_TRUE(nlp_solver_module_loaded());
+  EXPECT_TRUE(mapped("impulse_nlp_solver.so"));
+  EXPECT_TRUE(mapped("libipopt"));
+}
+
+TEST(NlpSolverModule, AModuleFromElsewhereIsRefusedByName) {
+  if (nlp_solver_module_loaded()) GTEST_SKIP() << "an earlier test of this process loaded the module";
+  const char* other = "/lib/x86_64-linux-gnu/libm.so.6";  // loads, but has no impulse_nlp_solver_api
+  ASSERT_EQ(::setenv("IMPULSE_NLP_SOLVER", other, 1), 0);
+  const Model m = soft_cube();
+  const State s = spinning_twisted(m);
+  State next;
+  ConstrainedImplicitEulerStepper iec;
+  try {
+    iec.step(m, s, &next);
+    ADD_FAILURE() << "took a constrained step through " << other;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(other), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("another build"), std::string::npos) << e.what();
+  }
+  ::unsetenv("IMPULSE_NLP_SOLVER");
+  EXPECT_FALSE(nlp_solver_module_loaded());
+  iec.step(m, s, &next);  // the next call finds the real module
+  EXPECT_TRUE(nlp_solver_module_loaded());
 }
 
 TEST(ConstrainedImplicitEuler, ConstraintsHoldAndThePotentialIsMinimalAmongFeasibleSteps) {
