@@ -28,7 +28,7 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
     case Ipopt::Invalid_Option: return "Invalid_Option";
     case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return "an internal error";
+    default: return "Ipopt_Internal_Error";
   }
 }
 
