@@ -76,7 +76,7 @@ class StepNlp final : public EqualityConstrainedNlp {
         const Vec3 xn = start_.x.row(i).transpose();
         // dP/dx_i = m/dt I.
         for (int c = 0; c < 3; ++c, ++k) {
-          if (rows) {
+          if (values == nullptr) {  // the structure (sim/nlp_solver.hpp)
             rows[k] = int(6 * b + c);
             cols[k] = f + c;
           } else {
@@ -87,7 +87,7 @@ class StepNlp final : public EqualityConstrainedNlp {
         const Mat3 X = m_dt * cross_matrix(xn);
         const int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
         for (const auto& rc : pairs) {
-          if (rows) {
+          if (values == nullptr) {
             rows[k] = int(6 * b + 3 + rc[0]);
             cols[k] = f + rc[1];
           } else {
