@@ -22,6 +22,6 @@ add_library(impulse_io
 )
 add_library(impulse::io ALIAS impulse_io)
 target_include_directories(impulse_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(impulse_io PUBLIC impulse::sim impulse::neural nlohmann_json::nlohmann_json PRIVATE hdf5::hdf5 OpenSSL::Crypto ${CMAKE_DL_LIBS})
+target_link_libraries(impulse_io PUBLIC impulse::sim impulse::neural nlohmann_json::nlohmann_json PRIVATE impulse_hdf5 PkgConfig::NETTLE ${CMAKE_DL_LIBS})
 target_compile_definitions(impulse_io PRIVATE IMPULSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              IMPULSE_BINARY_DIR="${PROJECT_BINARY_DIR}")

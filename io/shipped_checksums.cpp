@@ -1,10 +1,13 @@
 #include "io/shipped_checksums.hpp"
 
-#include <openssl/evp.h>
+// SHA-256 from Nettle (nettle-dev): OpenSSL's libcrypto did the same, but
+// linking it cost every process about 2.5 ms and 120 page faults at start on
+// the development host (docs/performance.md, "HDF5 linked statically").
+#include <nettle/sha2.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <memory>
 #include <vector>
 
 namespace impulse {
@@ -12,21 +15,21 @@ namespace impulse {
 std::string sha256_of_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
-  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1) return "";
+  sha256_ctx context;
+  sha256_init(&context);
   std::vector<char> buffer(1 << 16);
   while (in) {
     in.read(buffer.data(), std::streamsize(buffer.size()));
-    if (in.gcount() > 0 && EVP_DigestUpdate(ctx.get(), buffer.data(), size_t(in.gcount())) != 1) return "";
+    if (in.gcount() > 0)
+      sha256_update(&context, size_t(in.gcount()), reinterpret_cast<const std::uint8_t*>(buffer.data()));
   }
   if (in.bad()) return "";
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  if (EVP_DigestFinal_ex(ctx.get(), digest, &length) != 1) return "";
+  std::uint8_t digest[SHA256_DIGEST_SIZE];
+  sha256_digest(&context, SHA256_DIGEST_SIZE, digest);
   std::string hex;
   char byte[3];
-  for (unsigned int i = 0; i < length; ++i) {
-    std::snprintf(byte, sizeof byte, "%02x", digest[i]);
+  for (std::uint8_t value : digest) {
+    std::snprintf(byte, sizeof byte, "%02x", value);
     hex += byte;
   }
   return hex;

@@ -49,14 +49,17 @@ add_executable(test_scenes
   scenes/test_meshes.cpp
   scenes/test_mesher_module.cpp
   scenes/test_paper_scene_ranges.cpp
+  scenes/test_program_libraries.cpp
   scenes/test_scene_validation.cpp
   scenes/test_stepper_factory.cpp
   scenes/test_trajectory_file.cpp
 )
-target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main hdf5::hdf5)
+target_link_libraries(test_scenes PRIVATE impulse_test_support GTest::gtest_main impulse_hdf5)
 target_compile_definitions(test_scenes PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}"
                                                IMPULSE_PAPER_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes/paper"
-                                               IMPULSE_BIN="$<TARGET_FILE:impulse-launcher>")
+                                               IMPULSE_BIN="$<TARGET_FILE:impulse-launcher>"
+                                               IMPULSE_MAIN_PROGRAM="$<TARGET_FILE:impulse>"
+                                               IMPULSE_FILE_READER_PROGRAM="$<TARGET_FILE:impulse-file-reader>")
 add_dependencies(test_scenes impulse-launcher)
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
@@ -105,7 +108,7 @@ add_executable(test_neural
   sim/test_constrained_implicit_euler.cpp
 )
 target_link_libraries(test_neural PRIVATE impulse_test_support impulse::neural impulse::io impulse::constrained
-                      GTest::gtest_main hdf5::hdf5)
+                      GTest::gtest_main impulse_hdf5)
 target_compile_definitions(test_neural PRIVATE IMPULSE_ASSETS_DIR="${IMPULSE_ASSETS}")
 gtest_discover_tests(test_neural DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 

@@ -9,7 +9,9 @@ packages=(
   ocl-icd-opencl-dev  # libdnnl-dev's CMake config requires OpenCL, only a Recommends of it
   libhdf5-dev hdf5-tools libassimp-dev libopenvdb-dev coinor-libipopt-dev
   libgmsh-dev gmsh python3-gmsh
-  nlohmann-json3-dev libcli11-dev libssl-dev
+  nlohmann-json3-dev libcli11-dev
+  nettle-dev  # SHA-256 of the shipped weights (io/shipped_checksums.cpp)
+  libaec-dev zlib1g-dev  # what the static HDF5 in the programs links (cmake/Dependencies.cmake)
   libboost-dev  # Boost.Graph's reverse Cuthill-McKee order, header-only (neural/vertex_order.hpp)
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-torch python3-h5py python3-numpy
