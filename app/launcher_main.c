@@ -1,20 +1,35 @@
 /* impulse: the program's launcher. It runs impulse-main, the program itself,
- * from its own directory with the same arguments, after adding
- * glibc.malloc.hugetlb=1 to GLIBC_TUNABLES.
+ * from its own directory with the same arguments, after adding three of glibc's
+ * malloc tunables to GLIBC_TUNABLES:
  *
- * glibc's malloc (2.35+) can advise its heap and its mmap'd blocks onto
- * transparent huge pages (madvise(MADV_HUGEPAGE)), so that the first touch of
- * fresh memory costs one page fault per 2 MiB instead of per 4 KiB, but it
- * reads that tunable only from the environment when a process starts. A run's
- * first touches are spread over many allocations (the network's matrices,
- * HDF5's buffers, CHOLMOD's workspace), which sim/huge_pages.hpp's advice on
- * the largest arrays does not reach. Measured: docs/performance.md, "The heap
- * on huge pages". This launcher is plain C on libc alone, so it costs about a
- * millisecond; impulse-main re-executing itself would load its 68 libraries
- * twice (65 ms).
+ * - glibc.malloc.hugetlb=1. glibc's malloc (2.35+) then advises its heap and
+ *   its mmap'd blocks onto transparent huge pages (madvise(MADV_HUGEPAGE)), so
+ *   that the first touch of fresh memory costs one page fault per 2 MiB
+ *   instead of per 4 KiB. A run's first touches are spread over many
+ *   allocations (the network's matrices, HDF5's buffers, CHOLMOD's workspace),
+ *   which sim/huge_pages.hpp's advice on the largest arrays does not reach.
+ *   Measured: docs/performance.md, "The heap on huge pages".
+ * - glibc.malloc.mmap_threshold=33554432 (32 MiB, the largest glibc takes).
+ *   Blocks under it come from malloc's heaps instead of a mapping of their
+ *   own. A mapping of its own is not aligned to 2 MiB, so a block of a few
+ *   MiB got few or no huge pages; a heap grows in aligned 2 MiB steps with
+ *   hugetlb=1. cloth_torus's 20-step `ie` run: 3,829 page faults -> 1,265
+ *   (docs/performance.md, "HDF5 linked statically, and malloc's blocks on its
+ *   heaps").
+ * - glibc.malloc.trim_threshold=67108864 (64 MiB): free memory at the top of
+ *   a heap is given back to the system only past it. A fixed mmap threshold
+ *   turns off glibc's own raising of both thresholds, which reaches 32 and 64
+ *   MiB after a process frees its first large block; without the trim
+ *   threshold the heap shrank and grew again within each step (the
+ *   Armadillo's `ie` steps 0.6-1.5 % slower). The two set from the start
+ *   what glibc would reach.
  *
- * A GLIBC_TUNABLES that already names glibc.malloc.hugetlb is left as it is
- * (glibc.malloc.hugetlb=0 turns this off).
+ * glibc reads tunables only from the environment when a process starts. This
+ * launcher is plain C on libc alone, so it costs about a millisecond;
+ * impulse-main re-executing itself would load its libraries twice.
+ *
+ * A tunable that GLIBC_TUNABLES already names is left as it is
+ * (glibc.malloc.hugetlb=0 turns the first off).
  *
  * Exit status 127 (and a message naming the path) when impulse-main cannot be
  * started; otherwise impulse-main's own. */
@@ -25,7 +40,29 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char kTunable[] = "glibc.malloc.hugetlb";
+/* Each "name=value" is added to GLIBC_TUNABLES unless it names the tunable. */
+static const char* const kTunables[] = {"glibc.malloc.hugetlb=1", "glibc.malloc.mmap_threshold=33554432",
+                                        "glibc.malloc.trim_threshold=67108864"};
+
+/* Appends `setting` to GLIBC_TUNABLES when its name is not there yet. */
+static void add_tunable(const char* setting) {
+  const char* tunables = getenv("GLIBC_TUNABLES");
+  const size_t name_length = strcspn(setting, "=");
+  char name[64];
+  if (name_length >= sizeof name) return;
+  memcpy(name, setting, name_length);
+  name[name_length] = '\0';
+  if (tunables != NULL && strstr(tunables, name) != NULL) return;
+  const size_t length = (tunables ? strlen(tunables) + 1 : 0) + strlen(setting) + 1;
+  char* value = malloc(length);
+  if (value == NULL) return;
+  if (tunables != NULL && *tunables != '\0')
+    snprintf(value, length, "%s:%s", tunables, setting);
+  else
+    snprintf(value, length, "%s", setting);
+  setenv("GLIBC_TUNABLES", value, 1);
+  free(value);
+}
 
 int main(int argc, char** argv) {
   (void)argc;
@@ -43,19 +80,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "impulse: its own path is too long: %s\n", self);
     return 127;
   }
-  const char* tunables = getenv("GLIBC_TUNABLES");
-  if (tunables == NULL || strstr(tunables, kTunable) == NULL) {
-    const size_t length = (tunables ? strlen(tunables) + 1 : 0) + sizeof kTunable + 2;
-    char* value = malloc(length);
-    if (value != NULL) {
-      if (tunables != NULL && *tunables != '\0')
-        snprintf(value, length, "%s:%s=1", tunables, kTunable);
-      else
-        snprintf(value, length, "%s=1", kTunable);
-      setenv("GLIBC_TUNABLES", value, 1);
-      free(value);
-    }
-  }
+  for (size_t i = 0; i < sizeof kTunables / sizeof kTunables[0]; ++i) add_tunable(kTunables[i]);
   execv(program, argv);
   fprintf(stderr, "impulse: cannot run %s: %s\n", program, strerror(errno));
   return 127;

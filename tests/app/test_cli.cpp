@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include <sys/wait.h>
@@ -423,30 +425,82 @@ TEST(Cli, SigintLeavesAReadableFileWithEveryFinishedFrame) {
   EXPECT_TRUE(std::filesystem::exists(out / "trajectory.xdmf"));
 }
 
-// The program executes itself once with glibc.malloc.hugetlb=1
-// (sim/huge_page_malloc.hpp): the running process has the tunable in its
-// environment, and malloc's memory advised onto huge pages ("hg" in smaps).
-TEST(Cli, ARunHasItsHeapAdvisedOntoHugePages) {
-  if (const char* t = std::getenv("GLIBC_TUNABLES"); t && std::string(t).find("glibc.malloc.hugetlb") != std::string::npos)
-    GTEST_SKIP() << "GLIBC_TUNABLES already chooses: " << t;
-  const auto dir = fresh_directory();
+// What a run's process holds once its steps are going: its environment and
+// how many of its mappings are advised onto huge pages ("hg" in smaps).
+struct RunningProcess {
+  std::string environment;  ///< /proc/PID/environ, NUL-separated
+  int advised_mappings = 0;
+  int exit_status = -1;     ///< after SIGINT; -1 unless it exited
+};
+
+RunningProcess inspect_a_running_run(const std::filesystem::path& dir) {
+  RunningProcess seen;
   const auto scene = write_file(dir / "cube.json", cube_scene(100000));
   const pid_t pid = start_long_run(scene, dir / "out");
-  ASSERT_GT(pid, 0);
+  if (pid <= 0) return seen;
   wait_for_diagnostics(dir / "out", 3);
   std::ifstream environ_file("/proc/" + std::to_string(pid) + "/environ");
-  const std::string environ_text((std::istreambuf_iterator<char>(environ_file)), std::istreambuf_iterator<char>());
+  seen.environment.assign(std::istreambuf_iterator<char>(environ_file), std::istreambuf_iterator<char>());
   std::ifstream smaps("/proc/" + std::to_string(pid) + "/smaps");
-  int advised = 0;
   for (std::string line; std::getline(smaps, line);)
-    if (line.rfind("VmFlags:", 0) == 0 && line.find(" hg") != std::string::npos) ++advised;
+    if (line.rfind("VmFlags:", 0) == 0 && line.find(" hg") != std::string::npos) ++seen.advised_mappings;
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
-  EXPECT_NE(environ_text.find(std::string("GLIBC_TUNABLES=glibc.malloc.hugetlb=1") + '\0'), std::string::npos);
-  EXPECT_GT(advised, 0) << "no mapping advised onto huge pages";
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << "the re-executed program still handles SIGINT";
+  if (WIFEXITED(status)) seen.exit_status = WEXITSTATUS(status);
+  return seen;
+}
+
+/// Sets GLIBC_TUNABLES (or unsets it, for nullptr) for this test's children.
+class TunablesForChildren {
+ public:
+  explicit TunablesForChildren(const char* value) {
+    if (const char* old = std::getenv("GLIBC_TUNABLES")) saved_ = old;
+    value ? ::setenv("GLIBC_TUNABLES", value, 1) : ::unsetenv("GLIBC_TUNABLES");
+  }
+  ~TunablesForChildren() { saved_ ? ::setenv("GLIBC_TUNABLES", saved_->c_str(), 1) : ::unsetenv("GLIBC_TUNABLES"); }
+
+ private:
+  std::optional<std::string> saved_;
+};
+
+/// Whether the process's GLIBC_TUNABLES holds `setting` ("name=value"). The
+/// dynamic loader parses the variable in place, ending each value with a NUL,
+/// so /proc/PID/environ shows the settings after the first one as NUL-separated
+/// strings of their own (the process's getenv sees a copy, whole).
+bool has_tunable(const std::string& environment, const std::string& setting) {
+  const size_t start = environment.find("GLIBC_TUNABLES=");
+  if (start == std::string::npos) return false;
+  const std::string nul(1, '\0');
+  std::string rest = environment.substr(start + 15);
+  for (char& c : rest)
+    if (c == ':') c = '\0';
+  return (nul + rest).find(nul + setting + nul) != std::string::npos;
+}
+
+// The launcher (app/launcher_main.c) runs the program with malloc's heap on
+// huge pages and its blocks under 32 MiB on its heaps: the running process has
+// the three tunables in its environment, and malloc's memory advised onto
+// huge pages.
+TEST(Cli, ARunHasItsHeapAdvisedOntoHugePages) {
+  const TunablesForChildren none(nullptr);
+  const RunningProcess run = inspect_a_running_run(fresh_directory());
+  for (const char* setting : {"glibc.malloc.hugetlb=1", "glibc.malloc.mmap_threshold=33554432",
+                              "glibc.malloc.trim_threshold=67108864"})
+    EXPECT_TRUE(has_tunable(run.environment, setting)) << setting;
+  EXPECT_GT(run.advised_mappings, 0) << "no mapping advised onto huge pages";
+  EXPECT_EQ(run.exit_status, 130) << "the program started by the launcher still handles SIGINT";
+}
+
+// A tunable the user names keeps the user's value; the launcher adds the others.
+TEST(Cli, TheLauncherKeepsATunableTheUserSetAndAddsTheOthers) {
+  const TunablesForChildren users("glibc.malloc.mmap_threshold=1048576");
+  const RunningProcess run = inspect_a_running_run(fresh_directory());
+  EXPECT_TRUE(has_tunable(run.environment, "glibc.malloc.mmap_threshold=1048576"));
+  EXPECT_FALSE(has_tunable(run.environment, "glibc.malloc.mmap_threshold=33554432"));
+  EXPECT_TRUE(has_tunable(run.environment, "glibc.malloc.hugetlb=1"));
+  EXPECT_TRUE(has_tunable(run.environment, "glibc.malloc.trim_threshold=67108864"));
+  EXPECT_EQ(run.exit_status, 130);
 }
 
 // A network that blows up (decoder outputs scaled by 1e37) stops cleanly: exit
