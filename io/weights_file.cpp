@@ -1,7 +1,9 @@
 #include "io/weights_file.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <system_error>
 
 #include "io/hdf5_util.hpp"
 #include "io/input_file.hpp"
@@ -69,6 +71,25 @@ MatrixF read_floats(hid_t file, const std::string& path, int rank) {
 VectorF read_vector(hid_t file, const std::string& path) {
   const MatrixF m = read_floats(file, path, 1);
   return Eigen::Map<const VectorF>(m.data(), m.size());
+}
+
+/// Weights files are small: the shipped ones 0.4-0.5 MB, random weights at
+/// the paper's size (latent 128, 20 layers) 11-12 MB. One under this size
+/// is read into memory whole when it is opened (HDF5's core driver, no backing
+/// store), one read instead of about 700 small ones for its metadata and
+/// datasets: a 20-step network run of cloth_torus 2-3 ms sooner
+/// (docs/performance.md, "HDF5 linked statically, and malloc's blocks on its
+/// heaps"). A larger file is read through the default driver.
+constexpr std::uintmax_t kWeightsReadWholeBytes = std::uintmax_t(64) << 20;
+
+/// The file access list for reading the weights file `path`.
+Handle weights_file_access(const std::filesystem::path& path) {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose);
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes < kWeightsReadWholeBytes)
+    check(H5Pset_fapl_core(fapl, std::size_t(1) << 20, false), "read the file into memory");
+  return fapl;
 }
 
 Mlp read_mlp(hid_t file, const std::string& path, bool norm) {
@@ -156,8 +177,8 @@ NetworkWeights read_weights_in_process(const std::filesystem::path& path, std::o
   h5::QuietErrors quiet;
   NetworkWeights w;
   try {
-    Handle file(check(H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "not a readable HDF5 file"),
-                H5Fclose);
+    const Handle access = weights_file_access(path);
+    Handle file(check(H5Fopen(name.c_str(), H5F_ACC_RDONLY, access), "not a readable HDF5 file"), H5Fclose);
     if (!h5::has_attribute(file, "format") || h5::read_string_attribute(file, "format") != kFormat)
       throw WeightsError("not an impulse weights file (attribute 'format' is not '" +
                          std::string(kFormat) + "')");
