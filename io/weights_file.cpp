@@ -77,7 +77,8 @@ VectorF read_vector(hid_t file, const std::string& path) {
 /// the paper's size (latent 128, 20 layers) 11-12 MB. One under this size
 /// is read into memory whole when it is opened (HDF5's core driver, no backing
 /// store), one read instead of about 700 small ones for its metadata and
-/// datasets: a 20-step network run of cloth_torus 2-3 ms sooner
+/// datasets: `impulse weights info` on an 11 MB file takes 58.0-59.6 ms
+/// instead of 62.7-64.6, and no change is measurable on the shipped files
 /// (docs/performance.md, "HDF5 linked statically, and malloc's blocks on its
 /// heaps"). A larger file is read through the default driver.
 constexpr std::uintmax_t kWeightsReadWholeBytes = std::uintmax_t(64) << 20;
