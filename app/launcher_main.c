@@ -1,5 +1,5 @@
 /* impulse: the program's launcher. It runs impulse-main, the program itself,
- * from its own directory with the same arguments, after adding three of glibc's
+ * from its own directory with the same arguments, after adding four of glibc's
  * malloc tunables to GLIBC_TUNABLES:
  *
  * - glibc.malloc.hugetlb=1. glibc's malloc (2.35+) then advises its heap and
@@ -11,18 +11,26 @@
  *   Measured: docs/performance.md, "The heap on huge pages".
  * - glibc.malloc.mmap_threshold=33554432 (32 MiB, the largest glibc takes).
  *   Blocks under it come from malloc's heaps instead of a mapping of their
- *   own. A mapping of its own is not aligned to 2 MiB, so a block of a few
- *   MiB got few or no huge pages; a heap grows in aligned 2 MiB steps with
- *   hugetlb=1. cloth_torus's 20-step `ie` run: 3,829 page faults -> 1,265
- *   (docs/performance.md, "HDF5 linked statically, and malloc's blocks on its
- *   heaps").
+ *   own. The kernel backs only whole, aligned 2 MiB ranges of a mapping with
+ *   huge pages, so a block of a few MiB mapped on its own got one huge page or
+ *   none; a heap is one mapping that blocks share and reuse.
  * - glibc.malloc.trim_threshold=67108864 (64 MiB): free memory at the top of
  *   a heap is given back to the system only past it. A fixed mmap threshold
  *   turns off glibc's own raising of both thresholds, which reaches 32 and 64
  *   MiB after a process frees its first large block; without the trim
  *   threshold the heap shrank and grew again within each step (the
- *   Armadillo's `ie` steps 0.6-1.5 % slower). The two set from the start
+ *   Armadillo's `ie` steps 0.6-1.8 % slower). The two set from the start
  *   what glibc would reach.
+ * - glibc.malloc.top_pad=33554432 (32 MiB): a heap grows by that much more
+ *   than it needs (128 KiB by default). Memory a heap has just grown by is
+ *   touched first, and while the aligned 2 MiB range it lies in is not yet
+ *   wholly inside the heap it gets 4 KiB pages; grown 32 MiB at a time, the
+ *   ranges are whole before they are touched. What stays untouched costs no
+ *   memory (the Armadillo's peak grew by 2-5 MB).
+ *
+ * Together, a 20-step cloth_torus momentum-gnn run's page faults went from
+ * about 2,200 to 700-1,100 (docs/performance.md, "HDF5 linked statically,
+ * and malloc's blocks on its heaps").
  *
  * glibc reads tunables only from the environment when a process starts. This
  * launcher is plain C on libc alone, so it costs about a millisecond;
@@ -42,7 +50,7 @@
 
 /* Each "name=value" is added to GLIBC_TUNABLES unless it names the tunable. */
 static const char* const kTunables[] = {"glibc.malloc.hugetlb=1", "glibc.malloc.mmap_threshold=33554432",
-                                        "glibc.malloc.trim_threshold=67108864"};
+                                        "glibc.malloc.trim_threshold=67108864", "glibc.malloc.top_pad=33554432"};
 
 /* Appends `setting` to GLIBC_TUNABLES when its name is not there yet. */
 static void add_tunable(const char* setting) {

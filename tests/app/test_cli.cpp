@@ -480,13 +480,13 @@ bool has_tunable(const std::string& environment, const std::string& setting) {
 
 // The launcher (app/launcher_main.c) runs the program with malloc's heap on
 // huge pages and its blocks under 32 MiB on its heaps: the running process has
-// the three tunables in its environment, and malloc's memory advised onto
+// the four tunables in its environment, and malloc's memory advised onto
 // huge pages.
 TEST(Cli, ARunHasItsHeapAdvisedOntoHugePages) {
   const TunablesForChildren none(nullptr);
   const RunningProcess run = inspect_a_running_run(fresh_directory());
   for (const char* setting : {"glibc.malloc.hugetlb=1", "glibc.malloc.mmap_threshold=33554432",
-                              "glibc.malloc.trim_threshold=67108864"})
+                              "glibc.malloc.trim_threshold=67108864", "glibc.malloc.top_pad=33554432"})
     EXPECT_TRUE(has_tunable(run.environment, setting)) << setting;
   EXPECT_GT(run.advised_mappings, 0) << "no mapping advised onto huge pages";
   EXPECT_EQ(run.exit_status, 130) << "the program started by the launcher still handles SIGINT";
@@ -500,6 +500,7 @@ TEST(Cli, TheLauncherKeepsATunableTheUserSetAndAddsTheOthers) {
   EXPECT_FALSE(has_tunable(run.environment, "glibc.malloc.mmap_threshold=33554432"));
   EXPECT_TRUE(has_tunable(run.environment, "glibc.malloc.hugetlb=1"));
   EXPECT_TRUE(has_tunable(run.environment, "glibc.malloc.trim_threshold=67108864"));
+  EXPECT_TRUE(has_tunable(run.environment, "glibc.malloc.top_pad=33554432"));
   EXPECT_EQ(run.exit_status, 130);
 }
 
