@@ -43,15 +43,16 @@ target_link_libraries(impulse_openvdb INTERFACE ${OPENVDB_LIBRARY} ${IMATH_LIBRA
 find_package(HDF5 REQUIRED COMPONENTS C)
 # impulse_hdf5: HDF5 for whatever links impulse::io. Programs (executables)
 # take Debian's static archive, libhdf5_serial.a, and shared objects (the
-# Python modules, the mesher module) the shared library. Debian's shared HDF5
-# needs libcurl and libcrypto for its remote-file (ROS3) driver, and with them
-# about 30 more libraries, which the dynamic loader maps and relocates at every
-# program's start: 13 ms of CPU and 450 page faults on the development host
-# (docs/performance.md, "HDF5 linked statically"). impulse never uses that
-# driver, so the archive's ROS3 objects are not linked, nor are libcurl and
-# libcrypto. Each program holds one HDF5 (nothing else in it links the shared
-# one; tests/scenes/test_program_libraries.cpp). The Python modules keep the
-# shared library, so that a process that imports h5py too holds one HDF5.
+# Python modules) the shared library. Debian's shared HDF5 needs libcurl and
+# libcrypto for its remote-file (ROS3) driver, and with them about 30 more
+# libraries, which the dynamic loader maps and relocates at every program's
+# start: 13 ms of CPU and 450 page faults on the development host
+# (docs/performance.md, "HDF5 linked statically, and malloc's blocks on its
+# heaps"). impulse never uses that driver, so the archive's ROS3 objects are
+# not linked, nor are libcurl and libcrypto. Each program holds one HDF5
+# (nothing else in it links the shared one; tests/scenes/test_program_libraries.cpp).
+# The Python modules keep the shared library, so that a process that imports
+# h5py too holds one HDF5.
 get_filename_component(hdf5_library_dir "${HDF5_C_LIBRARY_hdf5}" DIRECTORY)
 find_library(HDF5_STATIC_LIBRARY NAMES libhdf5.a libhdf5_serial.a HINTS ${hdf5_library_dir} REQUIRED)
 find_library(SZIP_LIBRARY NAMES sz REQUIRED)  # libaec's szip interface, which HDF5's filters use

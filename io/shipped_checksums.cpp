@@ -2,7 +2,8 @@
 
 // SHA-256 from Nettle (nettle-dev): OpenSSL's libcrypto did the same, but
 // linking it cost every process about 2.5 ms and 120 page faults at start on
-// the development host (docs/performance.md, "HDF5 linked statically").
+// the development host (docs/performance.md, "HDF5 linked statically, and
+// malloc's blocks on its heaps").
 #include <nettle/sha2.h>
 
 #include <cstdint>
